@@ -1,0 +1,2 @@
+pub mod dem;
+pub mod measure;
