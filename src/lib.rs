@@ -1,2 +1,6 @@
+//! aor-campaign: angle-of-repose DEM campaigns (see ARCHITECTURE.md).
+pub mod bench;
+pub mod cli;
 pub mod dem;
 pub mod measure;
+pub mod verify;

@@ -1,1 +1,26 @@
+//! The DEM kernel: rigid clumps of spheres with the study's contact law (method.md §1–2).
+//! No I/O: files, databases and campaigns live elsewhere.
 
+pub mod bodies;
+pub mod contact_law;
+pub mod distribution;
+pub mod energy;
+pub mod error;
+pub mod material;
+pub mod neighbors;
+pub mod shape;
+pub mod shape_metrics;
+pub mod walls;
+pub mod world;
+
+pub use bodies::{Bodies, Spheres};
+pub use contact_law::{
+    ContactProps, DampingRecipe, damping_for_restitution, restitution_of_damping,
+};
+pub use distribution::Distribution;
+pub use energy::EnergyReport;
+pub use error::Unstable;
+pub use material::{ContactModel, SurfacePair};
+pub use shape::{ClumpTemplate, MemberSphere};
+pub use walls::{Wall, WallShape};
+pub use world::{ContactView, Params, Partner, RemovedBody, World};

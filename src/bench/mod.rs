@@ -1,0 +1,105 @@
+//! Kernel benchmarks: dense settled packings of the study's grain, timed in sphere-steps per
+//! second. Used by `aor-campaign bench kernel` and `cargo bench`.
+
+use crate::dem::{ClumpTemplate, ContactModel, Params, Unstable, Wall, WallShape, World};
+use nalgebra::{UnitQuaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+use std::time::Instant;
+
+pub const RHO: f64 = 10_000.0;
+
+/// Side of the square box that holds `n` grains about 10 cm deep once settled (the study's
+/// plane-strain sample: 2,150 grains in 0.1 x 0.1 m).
+pub fn box_side(n: usize) -> f64 {
+    0.1 * (n as f64 / 2150.0).sqrt()
+}
+
+/// The study's contact set at `dt = 0.3 t_ref`, with local damping for the settling.
+pub fn packing_params(seed: u64) -> Params {
+    let t = ClumpTemplate::jgs_tetra();
+    let contact = ContactModel::study_default();
+    let t_ref = (RHO * t.volume / contact.kn).sqrt();
+    Params {
+        dt: 0.3 * t_ref,
+        seed,
+        contact,
+        local_damping: 0.4,
+        ..Params::default()
+    }
+}
+
+/// `n` grains dropped from a loose lattice into a square box and settled (kinetic energy
+/// below 1e-5 of its peak); local damping is switched off at the end, as in a collapse.
+pub fn dense_packing(
+    n: usize,
+    seed: u64,
+    mut progress: impl FnMut(u64, f64),
+) -> Result<World, Unstable> {
+    let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
+    let l = box_side(n);
+    for (name, normal, at) in [
+        ("floor", Vector3::z(), Vector3::zeros()),
+        ("x0", Vector3::x(), Vector3::zeros()),
+        ("x1", -Vector3::x(), Vector3::new(l, 0.0, 0.0)),
+        ("y0", Vector3::y(), Vector3::zeros()),
+        ("y1", -Vector3::y(), Vector3::new(0.0, l, 0.0)),
+    ] {
+        w.add_wall(Wall::new(name, WallShape::Plane { normal }, at));
+    }
+    let spacing = 2.05 * 5e-3;
+    let per_side = ((l / spacing).floor() as usize).max(1);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    for k in 0..n {
+        let (i, j, h) = (
+            k % per_side,
+            (k / per_side) % per_side,
+            k / (per_side * per_side),
+        );
+        let jitter = |rng: &mut rand_chacha::ChaCha8Rng| rng.random_range(-2e-4..2e-4);
+        let p = Vector3::new(
+            (i as f64 + 0.5) * spacing + jitter(&mut rng),
+            (j as f64 + 0.5) * spacing + jitter(&mut rng),
+            (h as f64 + 0.5) * spacing + 0.001,
+        );
+        let axis = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
+        w.add_body(
+            0,
+            RHO,
+            p,
+            UnitQuaternion::from_scaled_axis(axis * 3.0),
+            Vector3::zeros(),
+            Vector3::zeros(),
+        );
+    }
+    let mut peak: f64 = 0.0;
+    loop {
+        w.run(500)?;
+        let ke = w.energy().kinetic();
+        peak = peak.max(ke);
+        progress(w.step_count(), ke / peak.max(f64::MIN_POSITIVE));
+        if w.time() > 0.3 && ke < 1e-5 * peak || w.time() > 3.0 {
+            break;
+        }
+    }
+    w.params.local_damping = 0.0;
+    Ok(w)
+}
+
+/// Sphere-steps per second over `steps` steps on `threads` threads.
+pub fn time_steps(w: &mut World, steps: u64, threads: usize) -> Result<f64, Unstable> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool");
+    let spheres = w.spheres().len() as f64;
+    pool.install(|| {
+        w.run(10)?;
+        let t0 = Instant::now();
+        w.run(steps)?;
+        Ok(spheres * steps as f64 / t0.elapsed().as_secs_f64())
+    })
+}

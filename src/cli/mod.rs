@@ -1,0 +1,53 @@
+//! The command line: one file per subcommand, each parsing its flags and calling the library.
+
+mod bench;
+mod shape;
+mod verify;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "aor-campaign",
+    version,
+    about = "Angle-of-repose DEM campaigns"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the kernel's verification cases and print the table.
+    Verify(verify::VerifyArgs),
+    /// Print a clump template's mass properties and shape descriptors.
+    Shape(shape::ShapeArgs),
+    /// Benchmarks (sphere-steps per second).
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
+}
+
+pub fn main() -> ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Verify(a) => verify::run(a),
+        Command::Shape(a) => shape::run(a),
+        Command::Bench(c) => bench::run(c),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

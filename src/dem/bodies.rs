@@ -1,0 +1,104 @@
+//! Body state as struct-of-arrays, and the member spheres derived from it.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// Rigid bodies (clumps). Velocities and angular momenta live at half steps (leapfrog).
+#[derive(Clone, Debug, Default)]
+pub struct Bodies {
+    /// Stable identity of each body within a run (survives removals).
+    pub uid: Vec<u32>,
+    pub template: Vec<u32>,
+    pub position: Vec<Vector3<f64>>,
+    /// Rotation from the template's principal frame to the world frame.
+    pub orientation: Vec<UnitQuaternion<f64>>,
+    pub velocity: Vec<Vector3<f64>>,
+    /// Angular momentum in the world frame (what a torque-free body keeps exactly).
+    pub angular_momentum: Vec<Vector3<f64>>,
+    /// Angular velocity in the world frame, derived from the angular momentum.
+    pub angular_velocity: Vec<Vector3<f64>>,
+    pub mass: Vec<f64>,
+    /// Principal moments of inertia, kg m^2.
+    pub inertia: Vec<Vector3<f64>>,
+    /// Net force of the last step (contacts and gravity, before local damping), N.
+    pub force: Vec<Vector3<f64>>,
+    /// Kinetic energy at the last full step, `m v(t-dt/2).v(t+dt/2) / 2` plus its rotational
+    /// analogue: the leapfrog-consistent value the energy balance uses (it can dip below zero
+    /// for an instant at a rebound).
+    pub kinetic_at_step: Vec<f64>,
+    /// Energy this body has lost to local damping, J.
+    pub damping_dissipated: Vec<f64>,
+}
+
+impl Bodies {
+    pub fn len(&self) -> usize {
+        self.uid.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.uid.is_empty()
+    }
+
+    /// World angular velocity from world angular momentum: `omega = R I^-1 R^T L`.
+    #[inline]
+    pub fn omega_of(
+        q: &UnitQuaternion<f64>,
+        inertia: &Vector3<f64>,
+        l: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let lb = q.inverse_transform_vector(l);
+        q.transform_vector(&lb.component_div(inertia))
+    }
+
+    /// Keeps the bodies for which `keep[i]` is true, in their order.
+    pub fn retain(&mut self, keep: &[bool]) {
+        fn filter<T: Clone>(v: &mut Vec<T>, keep: &[bool]) {
+            let mut i = 0;
+            v.retain(|_| {
+                let k = keep[i];
+                i += 1;
+                k
+            });
+        }
+        filter(&mut self.uid, keep);
+        filter(&mut self.template, keep);
+        filter(&mut self.position, keep);
+        filter(&mut self.orientation, keep);
+        filter(&mut self.velocity, keep);
+        filter(&mut self.angular_momentum, keep);
+        filter(&mut self.angular_velocity, keep);
+        filter(&mut self.mass, keep);
+        filter(&mut self.inertia, keep);
+        filter(&mut self.force, keep);
+        filter(&mut self.kinetic_at_step, keep);
+        filter(&mut self.damping_dissipated, keep);
+    }
+}
+
+/// Member spheres in world coordinates, laid out body after body.
+#[derive(Clone, Debug, Default)]
+pub struct Spheres {
+    pub body: Vec<u32>,
+    pub member: Vec<u32>,
+    pub radius: Vec<f64>,
+    /// Offset from the centre of mass in the body's principal frame (from its template).
+    pub local: Vec<Vector3<f64>>,
+    /// Stable key `uid << 8 | member`, the sphere's identity for contacts.
+    pub key: Vec<u64>,
+    pub position: Vec<Vector3<f64>>,
+    /// Offset from the body's centre of mass, world frame.
+    pub arm: Vec<Vector3<f64>>,
+}
+
+impl Spheres {
+    pub fn len(&self) -> usize {
+        self.body.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.body.is_empty()
+    }
+
+    pub fn key_of(uid: u32, member: u32) -> u64 {
+        ((uid as u64) << 8) | member as u64
+    }
+}

@@ -1,0 +1,78 @@
+//! Energy accounting: what the bodies and contacts hold, what dissipation has taken, what
+//! moving walls have given, and what left with removed bodies. Their balance closes for a
+//! stable run and is a diagnostic of the time step.
+
+use super::contact_law::ContactState;
+use serde::Serialize;
+
+/// The ledger at one instant, J.
+#[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
+pub struct EnergyReport {
+    pub kinetic_translational: f64,
+    pub kinetic_rotational: f64,
+    /// Kinetic energy at the full step as leapfrog sees it (`m v(t-dt/2).v(t+dt/2) / 2`,
+    /// which a linear spring conserves exactly together with its elastic energy).
+    pub kinetic_at_step: f64,
+    /// `-sum m g . x` (zero at `z = 0` for gravity along `-z`).
+    pub gravitational: f64,
+    /// Normal and tangential springs.
+    pub elastic: f64,
+    /// By the normal dashpots (and the force cut at zero).
+    pub dissipated_normal: f64,
+    /// By the Coulomb sliders.
+    pub dissipated_friction: f64,
+    /// By Cundall's local damping.
+    pub dissipated_damping: f64,
+    /// Work done by moving walls on the bodies.
+    pub wall_work: f64,
+    /// Mechanical energy of removed bodies (and springs of their contacts).
+    pub removed: f64,
+    /// Everything held, dissipated or removed, less the wall work: constant when balanced.
+    pub total: f64,
+    /// `total` minus its value at the first step.
+    pub error: f64,
+}
+
+impl EnergyReport {
+    pub fn kinetic(&self) -> f64 {
+        self.kinetic_translational + self.kinetic_rotational
+    }
+
+    pub fn dissipated(&self) -> f64 {
+        self.dissipated_normal + self.dissipated_friction + self.dissipated_damping
+    }
+}
+
+/// Energy of contacts and bodies that no longer exist, and the reference total.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Ledger {
+    pub closed_normal: f64,
+    pub closed_friction: f64,
+    pub closed_damping: f64,
+    pub closed_wall_work: f64,
+    pub removed: f64,
+    pub baseline: Option<f64>,
+    pub peak_mechanical: f64,
+}
+
+impl Ledger {
+    /// Books a contact slot that is dropped from the lists.
+    pub fn close(&mut self, state: &ContactState, wall_work: f64) {
+        self.closed_normal += state.dissipated_normal;
+        self.closed_friction += state.dissipated_friction;
+        self.closed_wall_work += wall_work;
+        self.removed += state.elastic_energy();
+    }
+
+    /// Adds the closed books to a report of the live ones and computes the totals.
+    pub fn complete(&self, r: &mut EnergyReport) {
+        r.dissipated_normal += self.closed_normal;
+        r.dissipated_friction += self.closed_friction;
+        r.dissipated_damping += self.closed_damping;
+        r.wall_work += self.closed_wall_work;
+        r.removed += self.removed;
+        r.total = r.kinetic_at_step + r.gravitational + r.elastic + r.dissipated() + r.removed
+            - r.wall_work;
+        r.error = self.baseline.map_or(0.0, |b| r.total - b);
+    }
+}

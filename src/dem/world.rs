@@ -1,0 +1,936 @@
+//! The simulated world and its time step, in named stages (architecture.md):
+//! sphere poses → broad phase (when stale) → contact law per pair → gather per body and
+//! integrate → move walls → checks.
+//!
+//! Determinism: every pair's force goes into its own slot; bodies gather their slots through
+//! an adjacency list sorted by slot, so floating-point sums never depend on the thread count.
+
+use super::bodies::{Bodies, Spheres};
+use super::contact_law::ContactState;
+use super::energy::{EnergyReport, Ledger};
+use super::error::Unstable;
+use super::material::{ContactModel, pair_identity, wall_identity};
+use super::neighbors::candidate_pairs;
+use super::shape::ClumpTemplate;
+use super::walls::Wall;
+use nalgebra::{UnitQuaternion, Vector3};
+use rayon::prelude::*;
+
+/// Every numerical knob of the kernel, in one place.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Time step, s.
+    pub dt: f64,
+    pub gravity: Vector3<f64>,
+    pub contact: ContactModel,
+    /// Seed of the per-contact property draws.
+    pub seed: u64,
+    /// Cundall's non-viscous local damping coefficient (0 switches it off).
+    pub local_damping: f64,
+    /// Verlet skin as a fraction of the smallest member radius.
+    pub skin_fraction: f64,
+    /// An overlap beyond this fraction of the smaller radius stops the run as unstable.
+    pub max_overlap_fraction: f64,
+    /// Steps between the energy-balance stability checks.
+    pub check_interval: u64,
+    /// Energy gained beyond the balance, as a fraction of the energy scale (dissipated plus
+    /// peak mechanical), that stops the run as unstable.
+    pub energy_growth_tolerance: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            dt: 1e-5,
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+            contact: ContactModel::study_default(),
+            seed: 0,
+            local_damping: 0.0,
+            skin_fraction: 0.3,
+            max_overlap_fraction: 0.3,
+            check_interval: 100,
+            energy_growth_tolerance: 0.1,
+        }
+    }
+}
+
+/// Output of a contact evaluation, read by the gather.
+#[derive(Clone, Copy, Debug, Default)]
+struct ContactOut {
+    /// Force on the second partner (the sphere, for a wall contact).
+    force: Vector3<f64>,
+    point: Vector3<f64>,
+}
+
+/// A candidate sphere pair; `a` has the smaller key.
+#[derive(Clone, Debug)]
+struct PairSlot {
+    a: u32,
+    b: u32,
+    key: (u64, u64),
+    state: ContactState,
+}
+
+#[derive(Clone, Debug)]
+struct WallSlot {
+    sphere: u32,
+    wall: u32,
+    key: u64,
+    state: ContactState,
+    /// Work the wall has done on the sphere, J.
+    work: f64,
+}
+
+/// Compressed adjacency: for body `k`, `entries[start[k]..start[k + 1]]`.
+#[derive(Clone, Debug, Default)]
+struct Adjacency {
+    start: Vec<u32>,
+    entries: Vec<u32>,
+}
+
+impl Adjacency {
+    fn of(&self, k: usize) -> &[u32] {
+        &self.entries[self.start[k] as usize..self.start[k + 1] as usize]
+    }
+}
+
+/// A touching contact as seen from outside the kernel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactView {
+    /// Body index of the first partner.
+    pub body_a: usize,
+    pub member_a: u32,
+    /// The other partner.
+    pub other: Partner,
+    pub point: Vector3<f64>,
+    /// Force on `body_a`, N.
+    pub force_on_a: Vector3<f64>,
+    pub overlap: f64,
+    pub normal_force: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Partner {
+    Body { index: usize, member: u32 },
+    Wall(usize),
+}
+
+/// A body taken out of the world (a lost grain).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RemovedBody {
+    pub uid: u32,
+    pub position: Vector3<f64>,
+    pub velocity: Vector3<f64>,
+}
+
+pub struct World {
+    pub params: Params,
+    templates: Vec<ClumpTemplate>,
+    bodies: Bodies,
+    spheres: Spheres,
+    walls: Vec<Wall>,
+    pairs: Vec<PairSlot>,
+    pair_out: Vec<ContactOut>,
+    wall_slots: Vec<WallSlot>,
+    wall_out: Vec<ContactOut>,
+    body_pairs: Adjacency,
+    body_walls: Adjacency,
+    built_sphere_pos: Vec<Vector3<f64>>,
+    built_wall_pos: Vec<Vector3<f64>>,
+    layout_dirty: bool,
+    lists_stale: bool,
+    next_uid: u32,
+    step: u64,
+    time: f64,
+    rebuilds: u64,
+    ledger: Ledger,
+}
+
+impl World {
+    pub fn new(params: Params, templates: Vec<ClumpTemplate>) -> Self {
+        Self {
+            params,
+            templates,
+            bodies: Bodies::default(),
+            spheres: Spheres::default(),
+            walls: Vec::new(),
+            pairs: Vec::new(),
+            pair_out: Vec::new(),
+            wall_slots: Vec::new(),
+            wall_out: Vec::new(),
+            body_pairs: Adjacency::default(),
+            body_walls: Adjacency::default(),
+            built_sphere_pos: Vec::new(),
+            built_wall_pos: Vec::new(),
+            layout_dirty: true,
+            lists_stale: true,
+            next_uid: 0,
+            step: 0,
+            time: 0.0,
+            rebuilds: 0,
+            ledger: Ledger::default(),
+        }
+    }
+
+    pub fn templates(&self) -> &[ClumpTemplate] {
+        &self.templates
+    }
+
+    pub fn bodies(&self) -> &Bodies {
+        &self.bodies
+    }
+
+    /// Member spheres in world coordinates (current after every step).
+    pub fn spheres(&mut self) -> &Spheres {
+        self.refresh_layout();
+        &self.spheres
+    }
+
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+
+    /// Walls may be moved, given velocities or switched off between steps.
+    pub fn walls_mut(&mut self) -> &mut Vec<Wall> {
+        self.lists_stale = true;
+        &mut self.walls
+    }
+
+    pub fn add_wall(&mut self, wall: Wall) -> usize {
+        self.walls.push(wall);
+        self.lists_stale = true;
+        self.walls.len() - 1
+    }
+
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// How many times the contact lists have been rebuilt.
+    pub fn rebuild_count(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// Adds a body of `template` with density `rho`; `orientation` maps the template's
+    /// principal frame to the world. Returns the body's stable uid.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_body(
+        &mut self,
+        template: usize,
+        rho: f64,
+        position: Vector3<f64>,
+        orientation: UnitQuaternion<f64>,
+        velocity: Vector3<f64>,
+        angular_velocity: Vector3<f64>,
+    ) -> u32 {
+        let t = &self.templates[template];
+        let mass = rho * t.volume;
+        let mut inertia = t.principal_inertia_per_density * rho;
+        if t.is_isotropic(1e-3) {
+            // Numerically isotropic: rotate it as a sphere with the mean moment.
+            inertia = Vector3::repeat(inertia.sum() / 3.0);
+        }
+        let lb = orientation.inverse_transform_vector(&angular_velocity);
+        let l = orientation.transform_vector(&lb.component_mul(&inertia));
+        let uid = self.next_uid;
+        self.next_uid += 1;
+        let b = &mut self.bodies;
+        b.uid.push(uid);
+        b.template.push(template as u32);
+        b.position.push(position);
+        b.orientation.push(orientation);
+        b.velocity.push(velocity);
+        b.angular_momentum.push(l);
+        b.angular_velocity.push(angular_velocity);
+        b.mass.push(mass);
+        b.inertia.push(inertia);
+        b.force.push(Vector3::zeros());
+        b.kinetic_at_step
+            .push(0.5 * mass * velocity.norm_squared() + 0.5 * angular_velocity.dot(&l));
+        b.damping_dissipated.push(0.0);
+        self.layout_dirty = true;
+        self.ledger.baseline = None;
+        uid
+    }
+
+    /// Sets a body's velocities (e.g. a test's initial condition).
+    pub fn set_velocity(&mut self, body: usize, v: Vector3<f64>, omega: Vector3<f64>) {
+        let b = &mut self.bodies;
+        b.velocity[body] = v;
+        let q = b.orientation[body];
+        let lb = q.inverse_transform_vector(&omega);
+        b.angular_momentum[body] = q.transform_vector(&lb.component_mul(&b.inertia[body]));
+        b.angular_velocity[body] = omega;
+        b.kinetic_at_step[body] =
+            0.5 * b.mass[body] * v.norm_squared() + 0.5 * omega.dot(&b.angular_momentum[body]);
+        self.ledger.baseline = None;
+    }
+
+    /// Changes gravity. The potential energy's reference changes with it, so the energy
+    /// balance starts again from the current state.
+    pub fn set_gravity(&mut self, g: Vector3<f64>) {
+        self.params.gravity = g;
+        self.ledger.baseline = None;
+    }
+
+    /// Replaces the contact model; every existing contact draws its properties again
+    /// (the collapse takes the run's values after a generation with `phi_gen`).
+    pub fn set_contact_model(&mut self, model: ContactModel) {
+        self.params.contact = model;
+        for p in &mut self.pairs {
+            p.state.has_props = false;
+        }
+        for w in &mut self.wall_slots {
+            w.state.has_props = false;
+        }
+    }
+
+    /// Removes the bodies marked in `remove`; their energy is booked as removed.
+    pub fn remove_bodies(&mut self, remove: &[bool]) -> Vec<RemovedBody> {
+        assert_eq!(remove.len(), self.bodies.len());
+        let mut removed = Vec::new();
+        for (k, &r) in remove.iter().enumerate() {
+            if r {
+                self.ledger.removed += self.body_mechanical_energy(k);
+                self.ledger.closed_damping += self.bodies.damping_dissipated[k];
+                removed.push(RemovedBody {
+                    uid: self.bodies.uid[k],
+                    position: self.bodies.position[k],
+                    velocity: self.bodies.velocity[k],
+                });
+            }
+        }
+        if removed.is_empty() {
+            return removed;
+        }
+        let keep: Vec<bool> = remove.iter().map(|r| !r).collect();
+        self.bodies.retain(&keep);
+        self.layout_dirty = true;
+        // Rebuild now, so that contact views never refer to stale sphere indices.
+        self.refresh_layout();
+        self.rebuild_lists();
+        removed
+    }
+
+    fn body_mechanical_energy(&self, k: usize) -> f64 {
+        let b = &self.bodies;
+        b.kinetic_at_step[k] - b.mass[k] * self.params.gravity.dot(&b.position[k])
+    }
+
+    /// `sqrt(m_min / K_n)`, the time scale of the stiffest contact (method.md §4).
+    pub fn t_ref(&self) -> f64 {
+        let m_min = self
+            .bodies
+            .mass
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        (m_min / self.params.contact.kn).sqrt()
+    }
+
+    /// Advances `n` steps.
+    pub fn run(&mut self, n: u64) -> Result<(), Unstable> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// One time step.
+    pub fn step(&mut self) -> Result<(), Unstable> {
+        self.refresh_layout();
+        if self.lists_stale {
+            self.rebuild_lists();
+        }
+        let dt = self.params.dt;
+        let worst = max_ratio(self.pair_forces(), self.wall_forces());
+        if worst.0 > self.params.max_overlap_fraction {
+            return Err(self.unstable(format!(
+                "overlap {:.3} of the smaller radius at {} (limit {})",
+                worst.0,
+                self.describe_contact(worst.1),
+                self.params.max_overlap_fraction
+            )));
+        }
+        if self.ledger.baseline.is_none() {
+            self.ledger.baseline = Some(self.energy().total);
+        }
+        if let Some(k) = self.integrate() {
+            return Err(self.unstable(format!(
+                "non-finite state of body {} (uid {})",
+                k, self.bodies.uid[k]
+            )));
+        }
+        for w in &mut self.walls {
+            w.position += w.velocity * dt;
+        }
+        self.update_spheres();
+        self.step += 1;
+        self.time += dt;
+        if self.step % self.params.check_interval.max(1) == 0 {
+            self.check_energy()?;
+        }
+        Ok(())
+    }
+
+    fn unstable(&self, reason: String) -> Unstable {
+        Unstable {
+            step: self.step,
+            reason,
+        }
+    }
+
+    /// `u64::MAX / 2 + k` encodes wall slot `k` in the overlap report.
+    fn describe_contact(&self, code: u64) -> String {
+        let uid = |s: u32| self.bodies.uid[self.spheres.body[s as usize] as usize];
+        if code >= u64::MAX / 2 {
+            let w = &self.wall_slots[(code - u64::MAX / 2) as usize];
+            format!(
+                "the contact of body uid {} with wall `{}`",
+                uid(w.sphere),
+                self.walls[w.wall as usize].name
+            )
+        } else {
+            let p = &self.pairs[code as usize];
+            format!("the contact of bodies uid {} and {}", uid(p.a), uid(p.b))
+        }
+    }
+
+    fn refresh_layout(&mut self) {
+        if !self.layout_dirty {
+            return;
+        }
+        let s = &mut self.spheres;
+        *s = Spheres::default();
+        for k in 0..self.bodies.len() {
+            let t = &self.templates[self.bodies.template[k] as usize];
+            for (m, member) in t.members.iter().enumerate() {
+                s.body.push(k as u32);
+                s.member.push(m as u32);
+                s.radius.push(member.radius);
+                s.local.push(member.offset);
+                s.key.push(Spheres::key_of(self.bodies.uid[k], m as u32));
+            }
+        }
+        let n = s.body.len();
+        s.position = vec![Vector3::zeros(); n];
+        s.arm = vec![Vector3::zeros(); n];
+        self.layout_dirty = false;
+        self.lists_stale = true;
+        self.update_spheres();
+    }
+
+    /// Member positions from the body poses; marks the lists stale once a sphere or a wall
+    /// has moved far enough to invalidate them.
+    fn update_spheres(&mut self) {
+        let b = &self.bodies;
+        let s = &mut self.spheres;
+        let built = &self.built_sphere_pos;
+        let have_built = built.len() == s.body.len();
+        let max_disp2 = (
+            s.position.par_iter_mut(),
+            s.arm.par_iter_mut(),
+            s.body.par_iter(),
+            s.local.par_iter(),
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(1024)
+            .map(|(i, (p, arm, &k, local))| {
+                let k = k as usize;
+                *arm = b.orientation[k].transform_vector(local);
+                *p = b.position[k] + *arm;
+                if have_built {
+                    (*p - built[i]).norm_squared()
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .reduce(|| 0.0, f64::max);
+        let skin = self.skin();
+        let max_disp = max_disp2.sqrt();
+        let wall_shift = self
+            .walls
+            .iter()
+            .zip(&self.built_wall_pos)
+            .map(|(w, p0)| w.support_shift(&(w.position - p0)))
+            .fold(0.0, f64::max);
+        if self.built_wall_pos.len() != self.walls.len()
+            || 2.0 * max_disp >= skin
+            || max_disp + wall_shift >= skin
+        {
+            self.lists_stale = true;
+        }
+    }
+
+    fn skin(&self) -> f64 {
+        let r_min = self
+            .spheres
+            .radius
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        self.params.skin_fraction * if r_min.is_finite() { r_min } else { 0.0 }
+    }
+
+    /// Broad phase and wall candidates; contact state is carried over by key.
+    fn rebuild_lists(&mut self) {
+        let skin = self.skin();
+        let s = &self.spheres;
+        let mut candidates: Vec<(u64, u64, u32, u32)> =
+            candidate_pairs(&s.position, &s.radius, &s.body, skin)
+                .into_iter()
+                .map(|(i, j)| {
+                    let (ki, kj) = (s.key[i as usize], s.key[j as usize]);
+                    if ki < kj {
+                        (ki, kj, i, j)
+                    } else {
+                        (kj, ki, j, i)
+                    }
+                })
+                .collect();
+        candidates.par_sort_unstable_by_key(|c| (c.0, c.1));
+
+        // Merge with the old slots (both sorted by key) to keep the persistent state.
+        let old = std::mem::take(&mut self.pairs);
+        let old_out = std::mem::take(&mut self.pair_out);
+        let mut pairs = Vec::with_capacity(candidates.len());
+        let mut out = Vec::with_capacity(candidates.len());
+        let mut o = 0;
+        for &(ka, kb, a, b) in &candidates {
+            while o < old.len() && old[o].key < (ka, kb) {
+                self.ledger.close(&old[o].state, 0.0);
+                o += 1;
+            }
+            if o < old.len() && old[o].key == (ka, kb) {
+                pairs.push(PairSlot {
+                    a,
+                    b,
+                    key: (ka, kb),
+                    state: old[o].state,
+                });
+                out.push(old_out[o]);
+                o += 1;
+            } else {
+                pairs.push(PairSlot {
+                    a,
+                    b,
+                    key: (ka, kb),
+                    state: ContactState::default(),
+                });
+                out.push(ContactOut::default());
+            }
+        }
+        for slot in &old[o..] {
+            self.ledger.close(&slot.state, 0.0);
+        }
+        self.pairs = pairs;
+        self.pair_out = out;
+
+        let mut wall_candidates: Vec<(u32, u64, u32)> = Vec::new();
+        for (w, wall) in self.walls.iter().enumerate() {
+            if !wall.active {
+                continue;
+            }
+            for i in 0..s.len() {
+                if wall.support_distance(&s.position[i]) < s.radius[i] + skin {
+                    wall_candidates.push((w as u32, s.key[i], i as u32));
+                }
+            }
+        }
+        wall_candidates.sort_unstable_by_key(|c| (c.0, c.1));
+        let old = std::mem::take(&mut self.wall_slots);
+        let old_out = std::mem::take(&mut self.wall_out);
+        let mut slots = Vec::with_capacity(wall_candidates.len());
+        let mut out = Vec::with_capacity(wall_candidates.len());
+        let mut o = 0;
+        for &(w, key, i) in &wall_candidates {
+            while o < old.len() && (old[o].wall, old[o].key) < (w, key) {
+                self.ledger.close(&old[o].state, old[o].work);
+                o += 1;
+            }
+            if o < old.len() && (old[o].wall, old[o].key) == (w, key) {
+                slots.push(WallSlot {
+                    sphere: i,
+                    ..old[o].clone()
+                });
+                out.push(old_out[o]);
+                o += 1;
+            } else {
+                slots.push(WallSlot {
+                    sphere: i,
+                    wall: w,
+                    key,
+                    state: ContactState::default(),
+                    work: 0.0,
+                });
+                out.push(ContactOut::default());
+            }
+        }
+        for slot in &old[o..] {
+            self.ledger.close(&slot.state, slot.work);
+        }
+        self.wall_slots = slots;
+        self.wall_out = out;
+
+        let n_bodies = self.bodies.len();
+        let body_of = |sphere: u32| self.spheres.body[sphere as usize];
+        self.body_pairs = adjacency(
+            n_bodies,
+            self.pairs.iter().enumerate().flat_map(|(k, p)| {
+                [
+                    (body_of(p.a), (k as u32) << 1),
+                    (body_of(p.b), ((k as u32) << 1) | 1),
+                ]
+            }),
+        );
+        self.body_walls = adjacency(
+            n_bodies,
+            self.wall_slots
+                .iter()
+                .enumerate()
+                .map(|(k, w)| (body_of(w.sphere), k as u32)),
+        );
+        self.built_sphere_pos = self.spheres.position.clone();
+        self.built_wall_pos = self.walls.iter().map(|w| w.position).collect();
+        self.lists_stale = false;
+        self.rebuilds += 1;
+    }
+
+    /// Sphere–sphere contact law over all candidate pairs; returns the largest overlap
+    /// ratio and its slot.
+    fn pair_forces(&mut self) -> (f64, u64) {
+        let (s, b, p) = (&self.spheres, &self.bodies, &self.params);
+        let dt = p.dt;
+        self.pairs
+            .par_iter_mut()
+            .zip(self.pair_out.par_iter_mut())
+            .enumerate()
+            .with_min_len(512)
+            .map(|(k, (slot, out))| {
+                let (i, j) = (slot.a as usize, slot.b as usize);
+                let d = s.position[j] - s.position[i];
+                let (ri, rj) = (s.radius[i], s.radius[j]);
+                let rsum = ri + rj;
+                let dist2 = d.norm_squared();
+                if dist2 >= rsum * rsum {
+                    if slot.state.touching {
+                        slot.state.separate(dt);
+                        *out = ContactOut::default();
+                    }
+                    return (0.0, k as u64);
+                }
+                let dist = dist2.sqrt();
+                let n = d / dist;
+                let un = rsum - dist;
+                let (ba, bb) = (s.body[i] as usize, s.body[j] as usize);
+                if !slot.state.has_props {
+                    let m_eff = b.mass[ba] * b.mass[bb] / (b.mass[ba] + b.mass[bb]);
+                    slot.state.props =
+                        p.contact
+                            .draw(p.seed, pair_identity(slot.key.0, slot.key.1), false, m_eff);
+                    slot.state.has_props = true;
+                }
+                let point = s.position[i] + n * (ri - 0.5 * un);
+                let (wa, wb) = (b.angular_velocity[ba], b.angular_velocity[bb]);
+                let va = b.velocity[ba] + wa.cross(&(point - b.position[ba]));
+                let vb = b.velocity[bb] + wb.cross(&(point - b.position[bb]));
+                let spin = 0.5 * (wa + wb).dot(&n);
+                let law = slot.state.evaluate(n, un, vb - va, spin, dt);
+                *out = ContactOut {
+                    force: law.force,
+                    point,
+                };
+                (un / ri.min(rj), k as u64)
+            })
+            .reduce(|| (0.0, 0), max_ratio)
+    }
+
+    /// Sphere–wall contact law; the wall is the first partner.
+    fn wall_forces(&mut self) -> (f64, u64) {
+        let (s, b, p, walls) = (&self.spheres, &self.bodies, &self.params, &self.walls);
+        let dt = p.dt;
+        self.wall_slots
+            .par_iter_mut()
+            .zip(self.wall_out.par_iter_mut())
+            .enumerate()
+            .with_min_len(256)
+            .map(|(k, (slot, out))| {
+                let i = slot.sphere as usize;
+                let wall = &walls[slot.wall as usize];
+                let r = s.radius[i];
+                let Some(touch) = wall.touch(&s.position[i], r) else {
+                    if slot.state.touching {
+                        slot.state.separate(dt);
+                        *out = ContactOut::default();
+                    }
+                    return (0.0, u64::MAX / 2 + k as u64);
+                };
+                let body = s.body[i] as usize;
+                if !slot.state.has_props {
+                    slot.state.props = p.contact.draw(
+                        p.seed,
+                        wall_identity(slot.key, slot.wall),
+                        true,
+                        b.mass[body],
+                    );
+                    slot.state.has_props = true;
+                }
+                let n = touch.normal;
+                let point = s.position[i] - n * (r - 0.5 * touch.overlap);
+                let w = b.angular_velocity[body];
+                let v = b.velocity[body] + w.cross(&(point - b.position[body]));
+                let law =
+                    slot.state
+                        .evaluate(n, touch.overlap, v - wall.velocity, w.dot(&n) * 0.5, dt);
+                slot.work += law.force.dot(&wall.velocity) * dt;
+                *out = ContactOut {
+                    force: law.force,
+                    point,
+                };
+                (touch.overlap / r, u64::MAX / 2 + k as u64)
+            })
+            .reduce(|| (0.0, u64::MAX / 2), max_ratio)
+    }
+
+    /// Gathers each body's contact forces in slot order, adds gravity and local damping, and
+    /// advances it one leapfrog step. Returns the first body whose state became non-finite.
+    fn integrate(&mut self) -> Option<usize> {
+        let p = &self.params;
+        let (dt, g, lambda) = (p.dt, p.gravity, p.local_damping);
+        let (pairs, walls) = (&self.pair_out, &self.wall_out);
+        let (adj_p, adj_w) = (&self.body_pairs, &self.body_walls);
+        let b = &mut self.bodies;
+        let (mass, inertia) = (&b.mass, &b.inertia);
+        (
+            b.position.par_iter_mut(),
+            b.orientation.par_iter_mut(),
+            b.velocity.par_iter_mut(),
+            b.angular_momentum.par_iter_mut(),
+            b.angular_velocity.par_iter_mut(),
+            b.force.par_iter_mut(),
+            b.kinetic_at_step.par_iter_mut(),
+            b.damping_dissipated.par_iter_mut(),
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(256)
+            .map(|(k, (x, q, v, l, w, f_net, kin, diss))| {
+                let mut f = Vector3::zeros();
+                let mut t = Vector3::zeros();
+                for &e in adj_p.of(k) {
+                    let out = &pairs[(e >> 1) as usize];
+                    let fc = if e & 1 == 1 { out.force } else { -out.force };
+                    f += fc;
+                    t += (out.point - *x).cross(&fc);
+                }
+                for &e in adj_w.of(k) {
+                    let out = &walls[e as usize];
+                    f += out.force;
+                    t += (out.point - *x).cross(&out.force);
+                }
+                let m = mass[k];
+                f += g * m;
+                *f_net = f;
+                let i = inertia[k];
+                let isotropic = i.x == i.y && i.y == i.z;
+                let (v_old, w_old) = (*v, *w);
+                if lambda > 0.0 {
+                    // Cundall: -lambda |F| sign(v) per degree of freedom, v estimated at t.
+                    let v_t = *v + f * (0.5 * dt / m);
+                    let w_t = *w;
+                    let fd = damp(&f, &v_t, lambda);
+                    let td = damp(&t, &w_t, lambda);
+                    let v_new = *v + (f + fd) * (dt / m);
+                    let l_new = *l + (t + td) * dt;
+                    let w_new = Bodies::omega_of(q, &i, &l_new);
+                    *diss -= fd.dot(&(*v + v_new)) * 0.5 * dt + td.dot(&(*w + w_new)) * 0.5 * dt;
+                    *v = v_new;
+                    *l = l_new;
+                } else {
+                    *v += f * (dt / m);
+                    *l += t * dt;
+                }
+                *x += *v * dt;
+                *q = if isotropic {
+                    UnitQuaternion::from_scaled_axis(*l * (dt / i.x)) * *q
+                } else {
+                    rotate_free(*q, l, &i, dt)
+                };
+                *w = Bodies::omega_of(q, &i, l);
+                *kin = 0.5 * m * v_old.dot(v) + 0.5 * w_old.dot(l);
+                let finite = x
+                    .iter()
+                    .chain(v.iter())
+                    .chain(w.iter())
+                    .all(|c| c.is_finite());
+                (!finite).then_some(k)
+            })
+            .reduce(|| None, |a, b| a.min(b).or(a).or(b))
+    }
+
+    fn check_energy(&mut self) -> Result<(), Unstable> {
+        let e = self.energy();
+        let mechanical = e.kinetic() + e.elastic;
+        self.ledger.peak_mechanical = self.ledger.peak_mechanical.max(mechanical);
+        let scale = self.ledger.peak_mechanical + e.dissipated() + e.wall_work.abs();
+        if e.error > self.params.energy_growth_tolerance * scale && e.error > 0.0 {
+            return Err(self.unstable(format!(
+                "energy grew {:.3e} J beyond the balance (energy scale {:.3e} J)",
+                e.error, scale
+            )));
+        }
+        Ok(())
+    }
+
+    /// The energy ledger now (sums in body and slot order: deterministic).
+    pub fn energy(&self) -> EnergyReport {
+        let b = &self.bodies;
+        let mut r = EnergyReport::default();
+        for k in 0..b.len() {
+            r.kinetic_translational += 0.5 * b.mass[k] * b.velocity[k].norm_squared();
+            r.kinetic_rotational += 0.5 * b.angular_velocity[k].dot(&b.angular_momentum[k]);
+            r.kinetic_at_step += b.kinetic_at_step[k];
+            r.gravitational -= b.mass[k] * self.params.gravity.dot(&b.position[k]);
+            r.dissipated_damping += b.damping_dissipated[k];
+        }
+        for slot in &self.pairs {
+            r.elastic += slot.state.elastic_energy();
+            r.dissipated_normal += slot.state.dissipated_normal;
+            r.dissipated_friction += slot.state.dissipated_friction;
+        }
+        for slot in &self.wall_slots {
+            r.elastic += slot.state.elastic_energy();
+            r.dissipated_normal += slot.state.dissipated_normal;
+            r.dissipated_friction += slot.state.dissipated_friction;
+            r.wall_work += slot.work;
+        }
+        self.ledger.complete(&mut r);
+        r
+    }
+
+    /// Mean net force on the bodies over the mean contact force (YADE's unbalanced force).
+    pub fn unbalanced_force(&self) -> f64 {
+        let n = self.bodies.len();
+        if n == 0 {
+            return 0.0;
+        }
+        let mean_net = self.bodies.force.iter().map(|f| f.norm()).sum::<f64>() / n as f64;
+        let (mut sum, mut count) = (0.0, 0usize);
+        for v in self.contacts() {
+            sum += v.force_on_a.norm();
+            count += 1;
+        }
+        if count == 0 || sum == 0.0 {
+            return f64::INFINITY;
+        }
+        mean_net / (sum / count as f64)
+    }
+
+    /// The touching contacts with their forces (pairs in key order, then walls).
+    pub fn contacts(&self) -> impl Iterator<Item = ContactView> + '_ {
+        let s = &self.spheres;
+        let pairs = self
+            .pairs
+            .iter()
+            .zip(&self.pair_out)
+            .filter(|(p, _)| p.state.touching)
+            .map(move |(p, out)| ContactView {
+                body_a: s.body[p.a as usize] as usize,
+                member_a: s.member[p.a as usize],
+                other: Partner::Body {
+                    index: s.body[p.b as usize] as usize,
+                    member: s.member[p.b as usize],
+                },
+                point: out.point,
+                force_on_a: -out.force,
+                overlap: p.state.overlap,
+                normal_force: out.force.dot(&p.state.normal),
+            });
+        let walls = self
+            .wall_slots
+            .iter()
+            .zip(&self.wall_out)
+            .filter(|(w, _)| w.state.touching)
+            .map(move |(w, out)| ContactView {
+                body_a: s.body[w.sphere as usize] as usize,
+                member_a: s.member[w.sphere as usize],
+                other: Partner::Wall(w.wall as usize),
+                point: out.point,
+                force_on_a: out.force,
+                overlap: w.state.overlap,
+                normal_force: out.force.dot(&w.state.normal),
+            });
+        pairs.chain(walls)
+    }
+
+    /// Number of candidate pairs in the broad-phase list (for the benchmark's statistics).
+    pub fn candidate_pair_count(&self) -> usize {
+        self.pairs.len()
+    }
+}
+
+fn max_ratio(a: (f64, u64), b: (f64, u64)) -> (f64, u64) {
+    if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
+        b
+    } else {
+        a
+    }
+}
+
+/// Cundall's damping force for a generalised force `f` and velocity `v`.
+#[inline]
+fn damp(f: &Vector3<f64>, v: &Vector3<f64>, lambda: f64) -> Vector3<f64> {
+    Vector3::from_fn(|i, _| {
+        let s = if v[i] > 0.0 {
+            1.0
+        } else if v[i] < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        -lambda * f[i].abs() * s
+    })
+}
+
+/// Torque-free rotation of a body with distinct principal moments over `dt`: a symmetric
+/// splitting into exact rotations about the principal axes (Dullweber, Leimkuhler &
+/// McLachlan 1997), which keeps the world angular momentum exactly and the energy without drift.
+fn rotate_free(
+    q: UnitQuaternion<f64>,
+    l: &Vector3<f64>,
+    inertia: &Vector3<f64>,
+    dt: f64,
+) -> UnitQuaternion<f64> {
+    let mut q = q;
+    for (axis, h) in [(0, 0.5), (1, 0.5), (2, 1.0), (1, 0.5), (0, 0.5)] {
+        let lb = q.inverse_transform_vector(l);
+        let theta = h * dt * lb[axis] / inertia[axis];
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::ith_axis(axis), theta);
+        q *= rot;
+    }
+    q.renormalize();
+    q
+}
+
+/// Adjacency lists from `(owner, entry)` pairs, entries kept in their given order.
+fn adjacency(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> Adjacency {
+    let mut start = vec![0u32; n + 1];
+    for (owner, _) in items.clone() {
+        start[owner as usize + 1] += 1;
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut fill = start.clone();
+    let mut entries = vec![0u32; start[n] as usize];
+    for (owner, e) in items {
+        entries[fill[owner as usize] as usize] = e;
+        fill[owner as usize] += 1;
+    }
+    Adjacency { start, entries }
+}

@@ -1,0 +1,165 @@
+//! Small scenes shared by the verification cases.
+
+use crate::dem::{
+    ClumpTemplate, ContactModel, DampingRecipe, Params, Unstable, Wall, WallShape, World,
+};
+use nalgebra::{UnitQuaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+
+/// Radius and density of the colliding spheres (the grain's circumscribed sphere at the
+/// study's speed-up density).
+pub const R: f64 = 5e-3;
+pub const RHO: f64 = 10_000.0;
+pub const KN: f64 = 58_250.0;
+
+/// What a head-on collision of two equal spheres gave.
+pub struct Collision {
+    /// Ratio of the relative normal speeds after and before.
+    pub restitution: f64,
+    /// Time between the interpolated first touch and last separation, s.
+    pub duration: f64,
+    /// Kinetic energy after over before.
+    pub energy_ratio: f64,
+    /// `sqrt(m / K_n)` for one sphere.
+    pub t_ref: f64,
+    /// Reduced mass, kg.
+    pub m_eff: f64,
+}
+
+/// Two equal spheres approaching at `speed` along x without gravity or friction; `phase` in
+/// `[0, 1)` places the first touch within a time step.
+pub fn head_on(
+    e: f64,
+    recipe: DampingRecipe,
+    speed: f64,
+    dt_fraction: f64,
+    phase: f64,
+) -> Collision {
+    let mut model = ContactModel::fixed(KN, 0.37, 0.0, 0.0, e);
+    model.damping = recipe;
+    let sphere = ClumpTemplate::sphere(R).expect("valid radius");
+    let mass = RHO * sphere.volume;
+    let t_ref = (mass / KN).sqrt();
+    let dt = dt_fraction * t_ref;
+    let params = Params {
+        dt,
+        gravity: Vector3::zeros(),
+        contact: model,
+        ..Params::default()
+    };
+    let mut w = World::new(params, vec![sphere]);
+    // The gap closes at `speed`: start it `2 + phase` steps of travel short of touching.
+    let gap = speed * dt * (2.0 + phase);
+    let id = UnitQuaternion::identity();
+    let half = Vector3::new(0.5 * speed, 0.0, 0.0);
+    w.add_body(0, RHO, Vector3::zeros(), id, half, Vector3::zeros());
+    w.add_body(
+        0,
+        RHO,
+        Vector3::new(2.0 * R + gap, 0.0, 0.0),
+        id,
+        -half,
+        Vector3::zeros(),
+    );
+    let gap_now = |w: &World| w.bodies().position[1].x - w.bodies().position[0].x - 2.0 * R;
+    let ke = |w: &World| {
+        let b = w.bodies();
+        0.5 * b.mass[0] * b.velocity[0].norm_squared()
+            + 0.5 * b.mass[1] * b.velocity[1].norm_squared()
+    };
+    let ke0 = ke(&w);
+    let (mut start, mut end) = (None, None);
+    let mut prev = gap_now(&w);
+    let max_steps = (50.0 / dt_fraction) as usize + 1000;
+    for _ in 0..max_steps {
+        w.step().expect("a binary collision is stable");
+        let g = gap_now(&w);
+        let t = w.time();
+        if start.is_none() && g <= 0.0 && prev > 0.0 {
+            start = Some(t - dt * g / (g - prev));
+        }
+        if start.is_some() && g > 0.0 && prev <= 0.0 {
+            end = Some(t - dt * g / (g - prev));
+        }
+        prev = g;
+        if end.is_some() && g > 2.0 * speed * dt {
+            break;
+        }
+    }
+    let b = w.bodies();
+    let rel_after = b.velocity[1].x - b.velocity[0].x;
+    Collision {
+        restitution: rel_after / speed,
+        duration: end.unwrap_or(f64::NAN) - start.unwrap_or(f64::NAN),
+        energy_ratio: ke(&w) / ke0,
+        t_ref,
+        m_eff: 0.5 * mass,
+    }
+}
+
+/// An open-topped box `[0, l] x [0, l]` with a floor at `z = 0`: one-sided planes facing in.
+pub fn add_box(w: &mut World, l: f64) {
+    let planes = [
+        ("floor", Vector3::z(), Vector3::zeros()),
+        ("x0", Vector3::x(), Vector3::zeros()),
+        ("x1", -Vector3::x(), Vector3::new(l, 0.0, 0.0)),
+        ("y0", Vector3::y(), Vector3::zeros()),
+        ("y1", -Vector3::y(), Vector3::new(0.0, l, 0.0)),
+    ];
+    for (name, normal, at) in planes {
+        w.add_wall(Wall::new(name, WallShape::Plane { normal }, at));
+    }
+}
+
+/// `n` study grains on a loose lattice in a box, random orientations and small random
+/// velocities drawn from `seed`.
+pub fn clumps_in_box(n: usize, seed: u64, params: Params) -> World {
+    let mut w = World::new(params, vec![ClumpTemplate::jgs_tetra()]);
+    let spacing = 2.2 * 5e-3;
+    let per_side = 8usize;
+    let l = spacing * per_side as f64;
+    add_box(&mut w, l);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    for k in 0..n {
+        let (i, j, h) = (
+            k % per_side,
+            (k / per_side) % per_side,
+            k / (per_side * per_side),
+        );
+        let p = Vector3::new(
+            (i as f64 + 0.5) * spacing,
+            (j as f64 + 0.5) * spacing,
+            (h as f64 + 0.5) * spacing + 0.005,
+        );
+        let axis = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
+        let q = UnitQuaternion::from_scaled_axis(axis * 3.0);
+        let v = Vector3::new(
+            rng.random_range(-0.05..0.05),
+            rng.random_range(-0.05..0.05),
+            rng.random_range(-0.05..0.05),
+        );
+        w.add_body(0, RHO, p, q, v, Vector3::zeros());
+    }
+    w
+}
+
+/// Runs until the kinetic energy falls below `fraction` of its peak (checked every 100
+/// steps) or `max_steps` pass.
+pub fn settle(w: &mut World, fraction: f64, max_steps: u64) -> Result<u64, Unstable> {
+    let mut peak: f64 = 0.0;
+    let mut steps = 0;
+    while steps < max_steps {
+        w.run(100)?;
+        steps += 100;
+        let ke = w.energy().kinetic();
+        peak = peak.max(ke);
+        if steps > 2000 && ke < fraction * peak {
+            break;
+        }
+    }
+    Ok(steps)
+}
