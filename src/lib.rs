@@ -1,2 +1,3 @@
+pub mod cli;
 pub mod dem;
 pub mod measure;

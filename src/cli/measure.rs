@@ -1,0 +1,79 @@
+//! `aor-campaign measure STATE`: re-measure a saved state with chosen method parameters and
+//! print the measurements as JSON, without re-simulating.
+
+use crate::measure::{MeasureSettings, StateKind, measure_heap, read_state};
+use anyhow::Context;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct MeasureArgs {
+    /// The state file (a cached sample or an end state).
+    pub state: PathBuf,
+    /// Which state it is: decides the sub-volume's shape and which quantities are measured.
+    #[arg(long, value_enum, default_value_t = StateKind::Final)]
+    pub kind: StateKind,
+    /// A JSON file with a `measure` settings block; the flags below override it.
+    #[arg(long)]
+    pub settings: Option<PathBuf>,
+    /// Sub-volume factor C in (0.5, 1].
+    #[arg(long)]
+    pub c: Option<f64>,
+    /// Monte Carlo points per cut particle (sub-volume method).
+    #[arg(long)]
+    pub n_mc: Option<usize>,
+    /// Monte Carlo points per tetrahedron (tetrahedra method).
+    #[arg(long)]
+    pub tet_n_mc: Option<usize>,
+    /// x~_min of the AOR window, in grain diameters.
+    #[arg(long)]
+    pub x_min_d: Option<f64>,
+    /// x~_max of the AOR window as a fraction of x~_box.
+    #[arg(long)]
+    pub x_max_frac: Option<f64>,
+    /// Base seed of the Monte Carlo estimates.
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+impl MeasureArgs {
+    /// The settings file (or the defaults) with the flags applied.
+    pub fn settings(&self) -> anyhow::Result<MeasureSettings> {
+        let mut s: MeasureSettings = match &self.settings {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("reading the settings file {}", path.display()))?;
+                serde_json::from_str(&text).with_context(|| {
+                    format!("{} is not a valid measure settings block", path.display())
+                })?
+            }
+            None => MeasureSettings::default(),
+        };
+        if let Some(c) = self.c {
+            s.subvolume_c = c;
+        }
+        if let Some(n) = self.n_mc {
+            s.n_mc = n;
+        }
+        if let Some(n) = self.tet_n_mc {
+            s.tet_n_mc = n;
+        }
+        if let Some(x) = self.x_min_d {
+            s.x_min_clump_diameters = x;
+        }
+        if let Some(x) = self.x_max_frac {
+            s.x_max_frac = x;
+        }
+        if let Some(seed) = self.seed {
+            s.seed = seed;
+        }
+        Ok(s)
+    }
+}
+
+pub fn run(args: &MeasureArgs) -> anyhow::Result<()> {
+    let settings = args.settings()?;
+    let snapshot = read_state(&args.state)?;
+    let measurements = measure_heap(&snapshot, &settings, args.kind);
+    println!("{}", serde_json::to_string_pretty(&measurements)?);
+    Ok(())
+}
