@@ -213,8 +213,8 @@ fn static_column_between_frictionless_walls() {
     assert!(
         (st.mean_stress / (-(szz + sxx + syy) / 3.0) - 1.0).abs() < 1e-12 && st.mean_stress > 0.0
     );
-    for k in 0..3 {
-        assert!((st.principal[k] / principal[k] - 1.0).abs() < 1e-9);
+    for (got, want) in st.principal.iter().zip(&principal) {
+        assert!((got / want - 1.0).abs() < 1e-9);
     }
     let (s1, s3) = (principal[0], principal[2]);
     let phi = ((s1 - s3) / (2.0 * (s1 * s3).sqrt())).atan().to_degrees();

@@ -247,8 +247,9 @@ fn sub_volume_scatters_at_small_c() {
     // One packed sample of tetra clumps, N_mc = 100, 12 Monte Carlo seeds. At C = 0.55 the
     // sub-box is a tenth of the sample across: about one clump, all of it cut, so the
     // estimate scatters; at C = 0.8 most clumps inside are whole. The spread (standard
-    // deviation over seeds) at 0.55 must exceed 3 times the one at 0.8 (observed: 20x or
-    // more, since the relative error grows as the inverse square of the sub-box size).
+    // deviation over seeds) at 0.55 must exceed 3 times the one at 0.8 (about 30x on the
+    // sample of examples/measure_figures.rs: the relative error grows as the inverse square
+    // of the sub-box size).
     let bodies = packed_clumps(5, 0.0095, 1);
     let spread = |c: f64| {
         let e: Vec<f64> = (0..12)
