@@ -1,6 +1,7 @@
 //! The command line: one file per subcommand, each parsing its flags and calling the library.
 
 mod bench;
+pub mod measure;
 mod shape;
 mod verify;
 
@@ -24,6 +25,8 @@ enum Command {
     Verify(verify::VerifyArgs),
     /// Print a clump template's mass properties and shape descriptors.
     Shape(shape::ShapeArgs),
+    /// Re-measure a saved state (JSON snapshot) with chosen method settings; prints JSON.
+    Measure(measure::MeasureArgs),
     /// Benchmarks (sphere-steps per second).
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -42,6 +45,7 @@ pub fn main() -> ExitCode {
         Command::Verify(a) => verify::run(a),
         Command::Shape(a) => shape::run(a),
         Command::Bench(c) => bench::run(c),
+        Command::Measure(a) => measure::run(a).map(|()| ExitCode::SUCCESS),
     };
     match result {
         Ok(code) => code,
