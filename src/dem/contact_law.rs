@@ -78,7 +78,7 @@ fn invert_restitution(e: f64, guess: f64) -> f64 {
         let h = 1e-7 * b.max(1e-3);
         let slope = (g(b + h) - g(b - h)) / (2.0 * h);
         let mut next = b - gb / slope;
-        if !(next > lo && next < hi) || !next.is_finite() {
+        if !(next > lo && next < hi && next.is_finite()) {
             next = 0.5 * (lo + hi);
         }
         if (next - b).abs() <= 1e-15 * b.max(1e-12) {

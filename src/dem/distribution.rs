@@ -55,7 +55,7 @@ impl Distribution {
                 if n.std < 0.0 {
                     return Err(format!("normal.std must be >= 0, got {}", n.std));
                 }
-                if !(n.truncate_sigma > 0.0) {
+                if n.truncate_sigma.is_nan() || n.truncate_sigma <= 0.0 {
                     return Err(format!(
                         "normal.truncate_sigma must be > 0, got {}",
                         n.truncate_sigma

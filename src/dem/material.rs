@@ -105,7 +105,8 @@ impl ContactModel {
     /// Draws the properties of the contact `identity` (see [`contact_identity`]) whose
     /// reduced mass is `m_eff`.
     pub fn draw(&self, seed: u64, identity: u64, wall: bool, m_eff: f64) -> ContactProps {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(mix(seed ^ 0x5eed_c0_47ac7, identity));
+        let mut rng =
+            rand_chacha::ChaCha8Rng::seed_from_u64(mix(seed ^ 0x05ee_dc04_7ac7, identity));
         let pair = if wall {
             &self.particle_wall
         } else {

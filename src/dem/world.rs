@@ -371,7 +371,7 @@ impl World {
         self.update_spheres();
         self.step += 1;
         self.time += dt;
-        if self.step % self.params.check_interval.max(1) == 0 {
+        if self.step.is_multiple_of(self.params.check_interval.max(1)) {
             self.check_energy()?;
         }
         Ok(())
