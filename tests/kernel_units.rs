@@ -168,3 +168,47 @@ fn removing_bodies_keeps_the_energy_books_and_the_others_moving() {
     w.run(100).unwrap();
     assert_eq!(w.spheres().len(), 8);
 }
+
+#[test]
+fn a_moving_wall_enters_the_contact_and_its_work_is_booked() {
+    // An elastic, frictionless sphere hit by a wall moving at V leaves at 2V (the wall's mass
+    // is infinite); the kinetic energy it gains is the wall's work. dt = t_ref/100: the
+    // collision is resolved to well under 1 %.
+    let sphere = ClumpTemplate::sphere(5e-3).unwrap();
+    let m = 10_000.0 * sphere.volume;
+    let dt = 0.01 * (m / 58_250.0f64).sqrt();
+    let mut w = World::new(
+        Params {
+            dt,
+            gravity: Vector3::zeros(),
+            contact: ContactModel::fixed(58_250.0, 0.37, 0.0, 0.0, 1.0),
+            ..Params::default()
+        },
+        vec![sphere],
+    );
+    let wall = w.add_wall(Wall::new(
+        "piston",
+        WallShape::Plane {
+            normal: Vector3::x(),
+        },
+        Vector3::zeros(),
+    ));
+    w.walls_mut()[wall].velocity = Vector3::new(0.1, 0.0, 0.0);
+    w.add_body(
+        0,
+        10_000.0,
+        Vector3::new(5.1e-3, 0.0, 0.0),
+        UnitQuaternion::identity(),
+        Vector3::zeros(),
+        Vector3::zeros(),
+    );
+    w.run(3000).unwrap();
+    let v = w.bodies().velocity[0].x;
+    assert!((v - 0.2).abs() < 2e-3, "sphere leaves at {v}");
+    let e = w.energy();
+    assert!(
+        (e.wall_work - 0.5 * m * v * v).abs() < 1e-2 * e.wall_work,
+        "{e:?}"
+    );
+    assert!(e.error.abs() < 1e-2 * e.wall_work, "{e:?}");
+}

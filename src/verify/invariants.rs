@@ -118,7 +118,7 @@ fn final_bits(threads: usize) -> Vec<u64> {
         .build()
         .expect("thread pool");
     pool.install(|| {
-        let mut w = clumps_in_box(300, 11, settling_params(0.3));
+        let mut w = clumps_in_box(500, 11, settling_params(0.3));
         w.run(1500).expect("stable");
         let b = w.bodies();
         let mut bits = Vec::new();
@@ -148,7 +148,7 @@ pub fn determinism() -> CaseResult {
         tolerance: 0.0,
         pass: differing == 0 && !one.is_empty(),
         detail: format!(
-            "number of differing f64 values (of {}) in the final state of 300 clumps after 1500 \
+            "number of differing f64 values (of {}) in the final state of 500 clumps after 1500 \
              steps, 1 thread against 2 (same seed)",
             one.len()
         ),
