@@ -1,7 +1,7 @@
 //! Kernel benchmarks: dense settled packings of the study's grain, timed in sphere-steps per
 //! second. Used by `aor-campaign bench kernel` and `cargo bench`.
 
-use crate::dem::{ClumpTemplate, ContactModel, Params, Unstable, Wall, WallShape, World};
+use crate::dem::{ClumpTemplate, ContactModel, Params, Unstable, World, walls::open_box};
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use std::time::Instant;
@@ -37,14 +37,8 @@ pub fn dense_packing(
 ) -> Result<World, Unstable> {
     let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
     let l = box_side(n);
-    for (name, normal, at) in [
-        ("floor", Vector3::z(), Vector3::zeros()),
-        ("x0", Vector3::x(), Vector3::zeros()),
-        ("x1", -Vector3::x(), Vector3::new(l, 0.0, 0.0)),
-        ("y0", Vector3::y(), Vector3::zeros()),
-        ("y1", -Vector3::y(), Vector3::new(0.0, l, 0.0)),
-    ] {
-        w.add_wall(Wall::new(name, WallShape::Plane { normal }, at));
+    for wall in open_box(l) {
+        w.add_wall(wall);
     }
     let spacing = 2.05 * 5e-3;
     let per_side = ((l / spacing).floor() as usize).max(1);

@@ -189,6 +189,21 @@ impl Wall {
     }
 }
 
+/// An open-topped box `[0, l] x [0, l]` with its floor at `z = 0`: five one-sided planes
+/// facing in (`floor`, `x0`, `x1`, `y0`, `y1`).
+pub fn open_box(l: f64) -> Vec<Wall> {
+    [
+        ("floor", Vector3::z(), Vector3::zeros()),
+        ("x0", Vector3::x(), Vector3::zeros()),
+        ("x1", -Vector3::x(), Vector3::new(l, 0.0, 0.0)),
+        ("y0", Vector3::y(), Vector3::zeros()),
+        ("y1", -Vector3::y(), Vector3::new(0.0, l, 0.0)),
+    ]
+    .into_iter()
+    .map(|(name, normal, at)| Wall::new(name, WallShape::Plane { normal }, at))
+    .collect()
+}
+
 /// One-sided face: the centre must be on the normal's side, closer than `r`.
 #[inline]
 fn face(h: f64, normal: Vector3<f64>, r: f64) -> Option<WallTouch> {

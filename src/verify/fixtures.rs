@@ -1,7 +1,7 @@
 //! Small scenes shared by the verification cases.
 
 use crate::dem::{
-    ClumpTemplate, ContactModel, DampingRecipe, Params, Unstable, Wall, WallShape, World,
+    ClumpTemplate, ContactModel, DampingRecipe, Params, Unstable, World, walls::open_box,
 };
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
@@ -97,20 +97,6 @@ pub fn head_on(
     }
 }
 
-/// An open-topped box `[0, l] x [0, l]` with a floor at `z = 0`: one-sided planes facing in.
-pub fn add_box(w: &mut World, l: f64) {
-    let planes = [
-        ("floor", Vector3::z(), Vector3::zeros()),
-        ("x0", Vector3::x(), Vector3::zeros()),
-        ("x1", -Vector3::x(), Vector3::new(l, 0.0, 0.0)),
-        ("y0", Vector3::y(), Vector3::zeros()),
-        ("y1", -Vector3::y(), Vector3::new(0.0, l, 0.0)),
-    ];
-    for (name, normal, at) in planes {
-        w.add_wall(Wall::new(name, WallShape::Plane { normal }, at));
-    }
-}
-
 /// `n` study grains on a loose lattice in a box, random orientations and small random
 /// velocities drawn from `seed`.
 pub fn clumps_in_box(n: usize, seed: u64, params: Params) -> World {
@@ -118,7 +104,9 @@ pub fn clumps_in_box(n: usize, seed: u64, params: Params) -> World {
     let spacing = 2.2 * 5e-3;
     let per_side = 8usize;
     let l = spacing * per_side as f64;
-    add_box(&mut w, l);
+    for wall in open_box(l) {
+        w.add_wall(wall);
+    }
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     for k in 0..n {
         let (i, j, h) = (
