@@ -1,0 +1,71 @@
+//! The kernel's commands as a user sees them: `verify --json` and `shape --json`.
+
+use std::process::Command;
+
+fn aor(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_aor-campaign"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn verify_json_has_the_documented_fields_and_exit_code() {
+    let out = aor(&["verify", "--json", "--only", "clump-volume"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON array");
+    let row = &rows.as_array().expect("array")[0];
+    for field in ["case", "expected", "measured", "tolerance", "pass"] {
+        assert!(row.get(field).is_some(), "missing `{field}` in {row}");
+    }
+    assert_eq!(row["case"], "clump-volume");
+    assert_eq!(row["pass"], true);
+}
+
+#[test]
+fn verify_rejects_an_unknown_case_by_name() {
+    let out = aor(&["verify", "--only", "no-such-case"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("no-such-case") && err.contains("clump-volume"),
+        "{err}"
+    );
+}
+
+#[test]
+fn shape_json_matches_the_spec_values() {
+    let out = aor(&["shape", "jgs-tetra", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON object");
+    // method.md §1 reference values; 0.5 % for mass properties, 1 % for the descriptors.
+    let close = |field: &str, expected: f64, tol: f64| {
+        let got = v[field]
+            .as_f64()
+            .unwrap_or_else(|| panic!("`{field}` in {v}"));
+        assert!(
+            (got - expected).abs() <= tol * expected,
+            "{field}: {got} vs {expected}"
+        );
+    };
+    close("volume", 3.3304e-7, 5e-3);
+    close("surface_area", 2.491e-4, 1e-2);
+    close("convexity", 0.9488, 1e-2);
+    close("sphericity", 0.9328, 1e-2);
+    let inertia = v["inertia_per_density"].as_array().expect("3x3");
+    assert_eq!(inertia.len(), 3);
+    let diag = inertia[1].as_array().expect("row")[1]
+        .as_f64()
+        .expect("number");
+    assert!((diag - 2.584e-12).abs() <= 5e-3 * 2.584e-12);
+    let unknown = aor(&["shape", "cube"]);
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown shape `cube`"));
+}
