@@ -75,7 +75,7 @@ pub fn dense_packing(
         let ke = w.energy().kinetic();
         peak = peak.max(ke);
         progress(w.step_count(), ke / peak.max(f64::MIN_POSITIVE));
-        if w.time() > 0.3 && ke < 1e-5 * peak || w.time() > 3.0 {
+        if w.time() > 0.3 && ke < 1e-7 * peak || w.time() > 3.0 {
             break;
         }
     }

@@ -43,13 +43,23 @@ pub fn run(cmd: &BenchCommand) -> anyhow::Result<ExitCode> {
         let candidates = w.candidate_pair_count() as f64 / spheres as f64;
         for &t in &a.threads {
             let mut rates = Vec::new();
-            for _ in 0..a.repeat {
+            for _ in 1..a.repeat.max(1) {
                 rates.push(time_steps(&mut w, a.steps, t)?);
             }
+            w.reset_stage_times();
+            rates.push(time_steps(&mut w, a.steps, t)?);
             rates.sort_by(f64::total_cmp);
+            let split: Vec<String> = w
+                .stage_times()
+                .shares()
+                .iter()
+                .map(|(n, s)| format!("{n} {:.0}%", 100.0 * s))
+                .chain(std::iter::once(format!("{} rebuilds", w.rebuild_count())))
+                .collect();
             println!(
-                "{n:>6}  {spheres:>7}  {contacts:>15.2}  {candidates:>17.2}  {t:>7}  {:>14.3e}",
-                rates[rates.len() / 2]
+                "{n:>6}  {spheres:>7}  {contacts:>15.2}  {candidates:>17.2}  {t:>7}  {:>14.3e}   {}",
+                rates[rates.len() / 2],
+                split.join(", ")
             );
         }
     }

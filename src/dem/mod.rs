@@ -23,4 +23,4 @@ pub use error::Unstable;
 pub use material::{ContactModel, SurfacePair};
 pub use shape::{ClumpTemplate, MemberSphere};
 pub use walls::{Wall, WallShape};
-pub use world::{ContactView, Params, Partner, RemovedBody, World};
+pub use world::{ContactView, Params, Partner, RemovedBody, StageTimes, World};

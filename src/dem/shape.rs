@@ -168,7 +168,8 @@ impl ClumpTemplate {
 }
 
 /// Principal moments (ascending) and the rotation from the principal to the input frame.
-/// A (nearly) isotropic tensor keeps the input axes, so that the frame is well defined.
+/// A diagonal or (nearly) isotropic tensor keeps the input axes, so that the frame is well
+/// defined and the template's members keep the coordinates they were given.
 fn principal_frame(inertia: &Matrix3<f64>) -> (Vector3<f64>, UnitQuaternion<f64>) {
     let diag = Vector3::new(inertia[(0, 0)], inertia[(1, 1)], inertia[(2, 2)]);
     let off = inertia[(0, 1)].abs() + inertia[(0, 2)].abs() + inertia[(1, 2)].abs();
@@ -176,6 +177,14 @@ fn principal_frame(inertia: &Matrix3<f64>) -> (Vector3<f64>, UnitQuaternion<f64>
         return (diag, UnitQuaternion::identity());
     }
     let eig = SymmetricEigen::new(*inertia);
+    let (lo, hi) = (eig.eigenvalues.min(), eig.eigenvalues.max());
+    if hi - lo <= 1e-6 * hi {
+        // Isotropic up to the integration error: every frame is principal, keep the input's.
+        return (
+            Vector3::repeat(inertia.trace() / 3.0),
+            UnitQuaternion::identity(),
+        );
+    }
     let mut order = [0usize, 1, 2];
     order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
     let mut axes = Matrix3::zeros();

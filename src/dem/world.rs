@@ -15,6 +15,7 @@ use super::shape::ClumpTemplate;
 use super::walls::Wall;
 use nalgebra::{UnitQuaternion, Vector3};
 use rayon::prelude::*;
+use std::time::{Duration, Instant};
 
 /// Every numerical knob of the kernel, in one place.
 #[derive(Clone, Debug, PartialEq)]
@@ -144,6 +145,44 @@ pub struct World {
     time: f64,
     rebuilds: u64,
     ledger: Ledger,
+    stage_times: StageTimes,
+}
+
+/// Wall time per stage of the step (as rapier's counters): where a step's time goes.
+#[derive(Clone, Debug, Default)]
+pub struct StageTimes {
+    pub steps: u64,
+    /// Contact-list rebuilds (cell grid, merge of persistent state, adjacency).
+    pub broad_phase: Duration,
+    /// Sphere–sphere contact law.
+    pub pair_law: Duration,
+    /// Sphere–wall contact law.
+    pub wall_law: Duration,
+    /// Gather per body, gravity, damping, leapfrog, wall motion.
+    pub integrate: Duration,
+    /// Member-sphere poses from body poses.
+    pub poses: Duration,
+    /// Energy balance and stability checks.
+    pub checks: Duration,
+}
+
+impl StageTimes {
+    /// `(name, share of the total)` for each stage.
+    pub fn shares(&self) -> Vec<(&'static str, f64)> {
+        let parts = [
+            ("broad-phase", self.broad_phase),
+            ("pair-law", self.pair_law),
+            ("wall-law", self.wall_law),
+            ("integrate", self.integrate),
+            ("poses", self.poses),
+            ("checks", self.checks),
+        ];
+        let total: f64 = parts.iter().map(|p| p.1.as_secs_f64()).sum();
+        parts
+            .iter()
+            .map(|(n, d)| (*n, d.as_secs_f64() / total.max(f64::MIN_POSITIVE)))
+            .collect()
+    }
 }
 
 impl World {
@@ -169,6 +208,7 @@ impl World {
             time: 0.0,
             rebuilds: 0,
             ledger: Ledger::default(),
+            stage_times: StageTimes::default(),
         }
     }
 
@@ -342,12 +382,23 @@ impl World {
 
     /// One time step.
     pub fn step(&mut self) -> Result<(), Unstable> {
+        let mut clock = Instant::now();
+        let mut lap = |slot: &mut Duration| {
+            let now = Instant::now();
+            *slot += now - clock;
+            clock = now;
+        };
         self.refresh_layout();
         if self.lists_stale {
             self.rebuild_lists();
         }
+        lap(&mut self.stage_times.broad_phase);
         let dt = self.params.dt;
-        let worst = max_ratio(self.pair_forces(), self.wall_forces());
+        let pairs = self.pair_forces();
+        lap(&mut self.stage_times.pair_law);
+        let walls = self.wall_forces();
+        lap(&mut self.stage_times.wall_law);
+        let worst = max_ratio(pairs, walls);
         if worst.0 > self.params.max_overlap_fraction {
             return Err(self.unstable(format!(
                 "overlap {:.3} of the smaller radius at {} (limit {})",
@@ -368,13 +419,26 @@ impl World {
         for w in &mut self.walls {
             w.position += w.velocity * dt;
         }
+        lap(&mut self.stage_times.integrate);
         self.update_spheres();
+        lap(&mut self.stage_times.poses);
         self.step += 1;
         self.time += dt;
+        self.stage_times.steps += 1;
         if self.step.is_multiple_of(self.params.check_interval.max(1)) {
             self.check_energy()?;
         }
+        lap(&mut self.stage_times.checks);
         Ok(())
+    }
+
+    /// Wall time spent in each stage of the step since the last reset.
+    pub fn stage_times(&self) -> &StageTimes {
+        &self.stage_times
+    }
+
+    pub fn reset_stage_times(&mut self) {
+        self.stage_times = StageTimes::default();
     }
 
     fn unstable(&self, reason: String) -> Unstable {
