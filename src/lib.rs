@@ -3,4 +3,6 @@ pub mod bench;
 pub mod cli;
 pub mod dem;
 pub mod measure;
+pub mod run;
+pub mod scene;
 pub mod verify;

@@ -3,6 +3,7 @@
 mod bench;
 pub mod measure;
 mod shape;
+pub mod simulate;
 mod verify;
 
 use clap::{Parser, Subcommand};
@@ -27,6 +28,8 @@ enum Command {
     Shape(shape::ShapeArgs),
     /// Re-measure a saved state (JSON snapshot) with chosen method settings; prints JSON.
     Measure(measure::MeasureArgs),
+    /// Run one complete simulation (generation, collapse, repose, measurements).
+    Simulate(simulate::SimulateArgs),
     /// Benchmarks (sphere-steps per second).
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -46,6 +49,7 @@ pub fn main() -> ExitCode {
         Command::Shape(a) => shape::run(a),
         Command::Bench(c) => bench::run(c),
         Command::Measure(a) => measure::run(a).map(|()| ExitCode::SUCCESS),
+        Command::Simulate(a) => simulate::run(a),
     };
     match result {
         Ok(code) => code,

@@ -1,0 +1,389 @@
+//! The job: one JSON object that says everything about a run, the same shape everywhere
+//! (`simulate --job`, campaign expansion, the store). Defaults fill what a job leaves out;
+//! the stored job is the filled one.
+
+use crate::dem::{ContactModel, DampingRecipe, Distribution, SurfacePair};
+use crate::measure::MeasureSettings;
+use crate::scene::walls::Release;
+use crate::scene::{DeviceGeometry, DeviceKind, Geometry, StopRules};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// The shape model of the grains.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Model {
+    /// The four-sphere clump of method.md §1.
+    #[default]
+    Clump,
+}
+
+/// The moving wall's speed-up factor `V / V_ref`, or an instant release.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WallSpeedFactor {
+    Factor(f64),
+    Instant,
+}
+
+impl Default for WallSpeedFactor {
+    fn default() -> Self {
+        Self::Factor(1.0)
+    }
+}
+
+impl std::fmt::Display for WallSpeedFactor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Factor(v) => write!(f, "{v}"),
+            Self::Instant => f.write_str("instant"),
+        }
+    }
+}
+
+impl std::str::FromStr for WallSpeedFactor {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s == "instant" {
+            return Ok(Self::Instant);
+        }
+        s.parse::<f64>()
+            .map(Self::Factor)
+            .map_err(|_| format!("wall_speed_factor must be a number or \"instant\", got \"{s}\""))
+    }
+}
+
+impl Serialize for WallSpeedFactor {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Self::Factor(v) => s.serialize_f64(*v),
+            Self::Instant => s.serialize_str("instant"),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for WallSpeedFactor {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            Number(f64),
+            Text(String),
+        }
+        match Raw::deserialize(d).map_err(|_| {
+            serde::de::Error::custom("wall_speed_factor must be a number or \"instant\"")
+        })? {
+            Raw::Number(v) => Ok(Self::Factor(v)),
+            Raw::Text(t) => t.parse().map_err(serde::de::Error::custom),
+        }
+    }
+}
+
+/// The contact block: stiffness, and friction and restitution as distributions.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContactSpec {
+    /// Normal stiffness of one contact, N/m.
+    pub kn: f64,
+    pub ks_over_kn: f64,
+    /// Particle–particle friction angle, degrees.
+    pub phi_pp: Distribution,
+    /// Particle–wall friction angle, degrees.
+    pub phi_pw: Distribution,
+    pub e_n_pp: Distribution,
+    pub e_n_pw: Distribution,
+    pub damping: DampingRecipe,
+}
+
+impl Default for ContactSpec {
+    /// The study's "measured" set (contact-distributions.md), until real histograms exist.
+    fn default() -> Self {
+        let m = ContactModel::study_default();
+        Self {
+            kn: m.kn,
+            ks_over_kn: m.ks_over_kn,
+            phi_pp: m.particle_particle.friction_deg,
+            phi_pw: m.particle_wall.friction_deg,
+            e_n_pp: m.particle_particle.restitution,
+            e_n_pw: m.particle_wall.restitution,
+            damping: m.damping,
+        }
+    }
+}
+
+impl ContactSpec {
+    pub fn model(&self) -> ContactModel {
+        ContactModel {
+            kn: self.kn,
+            ks_over_kn: self.ks_over_kn,
+            damping: self.damping,
+            particle_particle: SurfacePair {
+                friction_deg: self.phi_pp.clone(),
+                restitution: self.e_n_pp.clone(),
+            },
+            particle_wall: SurfacePair {
+                friction_deg: self.phi_pw.clone(),
+                restitution: self.e_n_pw.clone(),
+            },
+            friction_override_deg: None,
+        }
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        if !(self.kn.is_finite() && self.kn > 0.0) {
+            return Err(format!("contact.kn must be positive, got {}", self.kn));
+        }
+        if !(self.ks_over_kn.is_finite() && self.ks_over_kn >= 0.0) {
+            return Err(format!(
+                "contact.ks_over_kn must be >= 0, got {}",
+                self.ks_over_kn
+            ));
+        }
+        for (name, d, lo, hi, what) in [
+            (
+                "phi_pp",
+                &self.phi_pp,
+                0.0,
+                90.0,
+                "friction angles in [0, 90) degrees",
+            ),
+            (
+                "phi_pw",
+                &self.phi_pw,
+                0.0,
+                90.0,
+                "friction angles in [0, 90) degrees",
+            ),
+            ("e_n_pp", &self.e_n_pp, 0.0, 1.0, "restitution in (0, 1]"),
+            ("e_n_pw", &self.e_n_pw, 0.0, 1.0, "restitution in (0, 1]"),
+        ] {
+            d.validate().map_err(|e| format!("contact.{name}: {e}"))?;
+            let friction = name.starts_with("phi");
+            let bad_lo = if friction {
+                d.min() < lo
+            } else {
+                d.min() <= lo
+            };
+            let bad_hi = if friction {
+                d.max() >= hi
+            } else {
+                d.max() > hi
+            };
+            if bad_lo || bad_hi {
+                return Err(format!(
+                    "contact.{name} must give {what}, its draws span [{}, {}]",
+                    d.min(),
+                    d.max()
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One run. Key names are the ones the store, campaigns and reports use.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Job {
+    pub device: DeviceKind,
+    #[serde(default)]
+    pub model: Model,
+    /// Grains placed by the generation; default: the device's reference count.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub n_part: Option<usize>,
+    #[serde(default)]
+    pub seed: u64,
+    /// Grain density, kg/m^3 (physical: 1111; many series use 10,000 to allow a larger dt).
+    #[serde(default = "default_rho")]
+    pub rho: f64,
+    #[serde(default)]
+    pub wall_speed_factor: WallSpeedFactor,
+    /// Absolute time step, s (exclusive with `dt_fraction`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
+    /// Time step as a fraction of `t_ref = sqrt(m_min / K_n)` (default 0.3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt_fraction: Option<f64>,
+    /// Generation friction angle, degrees; default: the mean of `contact.phi_pp`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi_gen: Option<f64>,
+    #[serde(default)]
+    pub contact: ContactSpec,
+    #[serde(default)]
+    pub geometry: Geometry,
+    #[serde(default)]
+    pub stop: StopRules,
+    #[serde(default)]
+    pub measure: MeasureSettings,
+}
+
+fn default_rho() -> f64 {
+    1111.0
+}
+
+pub const DEFAULT_DT_FRACTION: f64 = 0.3;
+
+/// Above this factor the axisymmetric AOR drops (method.md §3): warned, not refused.
+pub const AXISYMMETRIC_FACTOR_LIMIT: f64 = 10.0;
+
+impl Job {
+    /// A job with every default for `device`.
+    pub fn new(device: DeviceKind) -> Self {
+        Self {
+            device,
+            model: Model::Clump,
+            n_part: None,
+            seed: 0,
+            rho: default_rho(),
+            wall_speed_factor: WallSpeedFactor::default(),
+            dt: None,
+            dt_fraction: None,
+            phi_gen: None,
+            contact: ContactSpec::default(),
+            geometry: Geometry::default(),
+            stop: StopRules::default(),
+            measure: MeasureSettings::default(),
+        }
+    }
+
+    /// Parses a job from JSON; the error names the bad key.
+    pub fn from_json(text: &str) -> Result<Self, String> {
+        serde_json::from_str(text).map_err(|e| format!("invalid job: {e}"))
+    }
+
+    /// The job with every default filled in and checked; also the warnings it deserves.
+    pub fn filled(&self) -> Result<(Job, Vec<String>), String> {
+        let mut warnings = Vec::new();
+        let mut job = self.clone();
+        let n_part = job.n_part.unwrap_or(job.device.reference_count());
+        if n_part == 0 {
+            return Err("n_part must be at least 1, got 0".into());
+        }
+        job.n_part = Some(n_part);
+        if !(job.rho.is_finite() && job.rho > 0.0) {
+            return Err(format!("rho must be positive, got {}", job.rho));
+        }
+        match job.wall_speed_factor {
+            WallSpeedFactor::Factor(f) if !(f.is_finite() && f > 0.0) => {
+                return Err(format!(
+                    "wall_speed_factor must be positive or \"instant\", got {f}"
+                ));
+            }
+            WallSpeedFactor::Factor(f)
+                if job.device == DeviceKind::Axisymmetric && f > AXISYMMETRIC_FACTOR_LIMIT =>
+            {
+                warnings.push(format!(
+                    "wall_speed_factor {f} is above {AXISYMMETRIC_FACTOR_LIMIT}: the study found the axisymmetric AOR dropping sharply between 10 and 100"
+                ));
+            }
+            _ => {}
+        }
+        match (job.dt, job.dt_fraction) {
+            (Some(_), Some(_)) => {
+                return Err("give dt or dt_fraction, not both".into());
+            }
+            (Some(dt), None) if !(dt.is_finite() && dt > 0.0) => {
+                return Err(format!("dt must be positive, got {dt}"));
+            }
+            (None, Some(f)) if !(f.is_finite() && f > 0.0) => {
+                return Err(format!("dt_fraction must be positive, got {f}"));
+            }
+            (None, None) => job.dt_fraction = Some(DEFAULT_DT_FRACTION),
+            _ => {}
+        }
+        if let Some(f) = job.dt_fraction.filter(|&f| f > 1.0) {
+            warnings.push(format!(
+                "dt_fraction {f} is above 1: expect the kernel to stop the run as unstable"
+            ));
+        }
+        job.contact.validate()?;
+        let phi_gen = job.phi_gen.unwrap_or(job.contact.phi_pp.mean());
+        if !(phi_gen.is_finite() && (0.0..90.0).contains(&phi_gen)) {
+            return Err(format!(
+                "phi_gen must lie in [0, 90) degrees, got {phi_gen}"
+            ));
+        }
+        job.phi_gen = Some(phi_gen);
+        let geometry = DeviceGeometry::resolve(job.device, n_part, &job.geometry);
+        validate_geometry(&geometry)?;
+        job.geometry = geometry.as_overrides();
+        job.stop.validate()?;
+        validate_measure(&job.measure)?;
+        Ok((job, warnings))
+    }
+
+    /// The resolved device lengths (of a filled job, its `geometry` as given).
+    pub fn device_geometry(&self) -> DeviceGeometry {
+        DeviceGeometry::resolve(self.device, self.n_part(), &self.geometry)
+    }
+
+    pub fn n_part(&self) -> usize {
+        self.n_part.unwrap_or(self.device.reference_count())
+    }
+
+    /// The moving wall's release: its speed in m/s, or instant.
+    pub fn release(&self) -> Release {
+        match self.wall_speed_factor {
+            WallSpeedFactor::Factor(f) => Release::Speed(f * self.device.reference_wall_speed()),
+            WallSpeedFactor::Instant => Release::Instant,
+        }
+    }
+}
+
+fn validate_geometry(g: &DeviceGeometry) -> Result<(), String> {
+    for (name, v) in g.named_lengths() {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(format!(
+                "geometry.{name} must be a positive length, got {v}"
+            ));
+        }
+    }
+    match *g {
+        DeviceGeometry::PlaneStrain {
+            h_par,
+            ridge_height,
+            ..
+        } if ridge_height >= h_par => {
+            return Err(format!(
+                "geometry.ridge_height ({ridge_height}) must be below geometry.h_par ({h_par})"
+            ));
+        }
+        DeviceGeometry::Axisymmetric {
+            h_cyl, rim_height, ..
+        } if rim_height >= h_cyl => {
+            return Err(format!(
+                "geometry.rim_height ({rim_height}) must be below geometry.h_cyl ({h_cyl})"
+            ));
+        }
+        _ => {}
+    }
+    if let Some(t) = g.wall_travel().filter(|t| !(t.is_finite() && *t >= 0.0)) {
+        return Err(format!(
+            "geometry.wall_travel must be a length >= 0, got {t}"
+        ));
+    }
+    let c = g.cloud_fraction();
+    if !(c > 0.0 && c <= 0.35) {
+        return Err(format!(
+            "geometry.cloud_fraction must lie in (0, 0.35] (random placement jams near 0.38), got {c}"
+        ));
+    }
+    Ok(())
+}
+
+fn validate_measure(m: &MeasureSettings) -> Result<(), String> {
+    if !(m.subvolume_c > 0.5 && m.subvolume_c <= 1.0) {
+        return Err(format!(
+            "measure.subvolume_c must lie in (0.5, 1], got {}",
+            m.subvolume_c
+        ));
+    }
+    if !(m.x_max_frac.is_finite() && m.x_max_frac > 0.0) {
+        return Err(format!(
+            "measure.x_max_frac must be positive, got {}",
+            m.x_max_frac
+        ));
+    }
+    if m.n_mc == 0 || m.tet_n_mc == 0 {
+        return Err("measure.n_mc and measure.tet_n_mc must be at least 1".into());
+    }
+    Ok(())
+}

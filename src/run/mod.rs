@@ -1,0 +1,295 @@
+//! One job end to end: the sample from the cache or a fresh generation, the collapse and
+//! repose, the measurements of the initial sample and of the heap, each phase timed.
+
+pub mod job;
+pub mod progress;
+pub mod result;
+pub mod snapshot;
+pub mod vtk;
+
+pub use job::{ContactSpec, Job, Model, WallSpeedFactor};
+pub use result::{Diagnostics, RunResult};
+pub use snapshot::snapshot_of;
+
+use crate::dem::{ClumpTemplate, Params};
+use crate::measure::{Measurements, StateKind, measure_heap};
+use crate::scene::generation::GenerationError;
+use crate::scene::walls::Release;
+use crate::scene::{
+    DeviceGeometry, DeviceKind, GenerationSpec, RunStatus, Sample, cache, collapse, generate,
+    generation_height, run_world,
+};
+use progress::RunObserver;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// How a run is carried out; none of it changes the result.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// Directory of the sample cache; `None` generates every time and stores nothing.
+    pub cache_dir: Option<PathBuf>,
+    /// Progress bars on stderr (they hide themselves when stderr is not a terminal).
+    pub progress: bool,
+    /// Directory for VTK frames, and the simulated time between two frames, s.
+    pub vtk: Option<(PathBuf, f64)>,
+    /// Where to write the end state as a JSON snapshot (`aor-campaign measure` reads it).
+    pub save_state: Option<PathBuf>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{0}")]
+    InvalidJob(String),
+    #[error("sample generation: {0}")]
+    Generation(GenerationError),
+    #[error("{what}: {source}")]
+    Io {
+        what: String,
+        source: std::io::Error,
+    },
+}
+
+/// Everything that determines a generated sample: the sample cache's key.
+#[derive(Serialize)]
+struct GenerationKey<'a> {
+    format: u32,
+    device: DeviceKind,
+    model: Model,
+    geometry: &'a DeviceGeometry,
+    n_part: usize,
+    rho: f64,
+    dt: f64,
+    contact: &'a ContactSpec,
+    phi_gen: f64,
+    seed: u64,
+    check_interval_steps: u64,
+    damping: f64,
+    min_time_s: f64,
+    ke_ratio: f64,
+    unbalanced: f64,
+    ke_ratio_unbalanced: f64,
+    max_time_s: f64,
+}
+
+/// The cache key of a filled job's sample, as canonical JSON.
+pub fn generation_key(job: &Job, dt: f64) -> String {
+    let s = &job.stop;
+    let key = GenerationKey {
+        format: cache::FORMAT_VERSION,
+        device: job.device,
+        model: job.model,
+        geometry: &job.device_geometry(),
+        n_part: job.n_part(),
+        rho: job.rho,
+        dt,
+        contact: &job.contact,
+        phi_gen: job.phi_gen.expect("filled job"),
+        seed: job.seed,
+        check_interval_steps: s.check_interval_steps,
+        damping: s.generation_damping,
+        min_time_s: s.generation_min_time_s,
+        ke_ratio: s.generation_ke_ratio,
+        unbalanced: s.generation_unbalanced,
+        ke_ratio_unbalanced: s.generation_ke_ratio_unbalanced,
+        max_time_s: s.generation_max_time_s,
+    };
+    serde_json::to_string(&key).expect("plain data")
+}
+
+/// Runs one job.
+pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
+    let (job, warnings) = job.filled().map_err(RunError::InvalidJob)?;
+    for w in &warnings {
+        tracing::warn!("{w}");
+    }
+    let geom = job.device_geometry();
+    let template = ClumpTemplate::jgs_tetra();
+    let r_clump = crate::scene::circumscribed_radius(&template);
+    let t_ref = (job.rho * template.volume / job.contact.kn).sqrt();
+    let dt = job
+        .dt
+        .unwrap_or_else(|| job.dt_fraction.expect("filled") * t_ref);
+    let n_part = job.n_part();
+    let mut r = RunResult {
+        status: RunStatus::Unstable,
+        device: job.device,
+        n_part,
+        seed: job.seed,
+        dt,
+        dt_fraction: dt / t_ref,
+        t_ref_s: t_ref,
+        rho: job.rho,
+        wall_speed_m_s: match job.release() {
+            Release::Speed(v) => Some(v),
+            Release::Instant => None,
+        },
+        steps_generation: 0,
+        steps_collapse: 0,
+        sim_time_generation_s: 0.0,
+        sim_time_s: 0.0,
+        wall_s_generation: 0.0,
+        wall_s_collapse: 0.0,
+        wall_s_measure: 0.0,
+        steps_per_s: 0.0,
+        cundall_number: 0.0,
+        initial_particles: 0,
+        lost_particles: 0,
+        remaining_particles: 0,
+        heap_formed: false,
+        sample_from_cache: false,
+        sample_file: None,
+        diagnostics: Diagnostics {
+            phase: "generation".into(),
+            ..Diagnostics::default()
+        },
+        notes: Vec::new(),
+        warnings,
+        measurements: Measurements::default(),
+        job: job.clone(),
+    };
+    let mut observer = RunObserver::new(opts.progress, opts.vtk.clone());
+
+    // Generation, or the cache.
+    let started = Instant::now();
+    let key = generation_key(&job, dt);
+    let cached = opts.cache_dir.as_ref().and_then(|d| cache::load(d, &key));
+    r.sample_from_cache = cached.is_some();
+    let sample: Sample = match cached {
+        Some(s) => s,
+        None => {
+            let spec = GenerationSpec {
+                geometry: geom.clone(),
+                n_part,
+                rho: job.rho,
+                dt,
+                contact: job.contact.model(),
+                phi_gen: job.phi_gen.expect("filled"),
+                seed: job.seed,
+                stop: job.stop.clone(),
+            };
+            match generate(&spec, &mut observer) {
+                Ok(s) => s,
+                Err(GenerationError::NotSettled {
+                    ke_ratio,
+                    unbalanced,
+                    steps,
+                    ..
+                }) => {
+                    r.status = RunStatus::NotSettled;
+                    r.steps_generation = steps;
+                    r.diagnostics.generation_ke_ratio = Some(ke_ratio);
+                    r.diagnostics.generation_unbalanced = Some(unbalanced);
+                    r.notes
+                        .push("the sample did not settle: no collapse was run".into());
+                    r.wall_s_generation = started.elapsed().as_secs_f64();
+                    return Ok(r);
+                }
+                Err(GenerationError::Unstable(u)) => {
+                    r.status = RunStatus::Unstable;
+                    r.diagnostics.unstable_step = Some(u.step);
+                    r.diagnostics.unstable_reason = Some(u.reason);
+                    r.wall_s_generation = started.elapsed().as_secs_f64();
+                    return Ok(r);
+                }
+                Err(e) => return Err(RunError::Generation(e)),
+            }
+        }
+    };
+    if let Some(dir) = &opts.cache_dir {
+        let path = cache::path_for(dir, &key);
+        if !r.sample_from_cache {
+            cache::store(dir, &key, &sample).map_err(|source| RunError::Io {
+                what: format!("writing the sample cache file {}", path.display()),
+                source,
+            })?;
+        }
+        r.sample_file = Some(path.display().to_string());
+    }
+    r.wall_s_generation = started.elapsed().as_secs_f64();
+    r.steps_generation = sample.settle.steps;
+    r.sim_time_generation_s = sample.settle.sim_time_s;
+    r.diagnostics.generation_ke_ratio = Some(sample.settle.ke_ratio);
+    r.diagnostics.generation_unbalanced = Some(sample.settle.unbalanced);
+    r.initial_particles = sample.bodies.len();
+
+    // Collapse and repose.
+    let started = Instant::now();
+    r.diagnostics.phase = "collapse".into();
+    let params = Params {
+        dt,
+        seed: job.seed,
+        contact: job.contact.model(),
+        local_damping: 0.0,
+        ..Params::default()
+    };
+    let height = generation_height(&geom, n_part, r_clump);
+    let mut world = run_world(&sample, job.rho, params, &geom, height);
+    // One step with the walls at rest: the sample's contacts exist for the initial measurement.
+    if let Err(u) = world.step() {
+        r.diagnostics.unstable_step = Some(u.step);
+        r.diagnostics.unstable_reason = Some(u.reason);
+        return Ok(r);
+    }
+    let initial = snapshot_of(&mut world, geom.measure_device());
+    let outcome = collapse(&mut world, &geom, job.release(), &job.stop, &mut observer);
+    if let Some(e) = observer.finish(&mut world) {
+        r.warnings.push(format!("VTK output: {e}"));
+    }
+    r.wall_s_collapse = started.elapsed().as_secs_f64();
+    r.status = outcome.status;
+    r.steps_collapse = world.step_count();
+    r.sim_time_s = outcome.sim_time_s;
+    r.steps_per_s = r.steps_collapse as f64 / r.wall_s_collapse.max(1e-9);
+    r.cundall_number = r.initial_particles as f64 * r.steps_per_s;
+    r.lost_particles = outcome.lost;
+    r.remaining_particles = outcome.remaining;
+    r.heap_formed = outcome.wall_opened && outcome.lost > 0;
+    let d = &mut r.diagnostics;
+    d.wall_finished_at_s = outcome.wall_finished_at_s;
+    d.wall_travel_m = Some(outcome.wall_travel_m);
+    d.wall_removed = outcome.wall_removed;
+    d.kinetic_end_j = Some(outcome.kinetic_end);
+    d.kinetic_peak_j = Some(outcome.kinetic_peak);
+    d.ke_ratio = Some(outcome.ke_ratio);
+    d.unbalanced = outcome.unbalanced.is_finite().then_some(outcome.unbalanced);
+    if let Some(u) = &outcome.unstable {
+        d.unstable_step = Some(u.step);
+        d.unstable_reason = Some(u.reason.clone());
+    }
+
+    // Measurements: the initial sample always; the heap only at rest.
+    let started = Instant::now();
+    let initial_m = measure_heap(&initial, &job.measure, StateKind::Initial);
+    let end = snapshot_of(&mut world, geom.measure_device());
+    r.measurements = if r.status == RunStatus::Settled {
+        measure_heap(&end, &job.measure, StateKind::Final).merged(initial_m)
+    } else {
+        r.notes.push(format!(
+            "the run ended {}: the heap was not measured",
+            match r.status {
+                RunStatus::NotSettled => "not settled",
+                _ => "unstable",
+            }
+        ));
+        initial_m
+    };
+    r.wall_s_measure = started.elapsed().as_secs_f64();
+    if !outcome.wall_opened {
+        r.notes.push(
+            "the moving wall never opened (geometry.wall_travel = 0): the sample stayed in its closed container, no heap formed, and aor_deg is the slope of the sample's flat top, not an angle of repose"
+                .into(),
+        );
+    } else if outcome.lost == 0 {
+        r.notes
+            .push("no grain left the container: the heap may not have formed".into());
+    }
+    if let Some(path) = &opts.save_state {
+        let text = serde_json::to_string(&end).expect("plain data");
+        std::fs::write(path, text).map_err(|source| RunError::Io {
+            what: format!("writing the end state {}", path.display()),
+            source,
+        })?;
+    }
+    Ok(r)
+}

@@ -1,0 +1,74 @@
+//! The result of one run, as `simulate --json` prints it and the store keeps it.
+
+use super::job::Job;
+use crate::measure::Measurements;
+use crate::scene::{DeviceKind, RunStatus};
+use serde::{Deserialize, Serialize};
+
+/// One run. The measurements of issue 4 (`aor_deg`, `aor_std_deg`, `aor_jgs_deg`,
+/// `void_ratio_initial`, ..., with their `errors` and per-method `wall_time_s`) are
+/// flattened into the top level.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    pub status: RunStatus,
+    pub device: DeviceKind,
+    /// Grains asked for (placed by the generation).
+    pub n_part: usize,
+    pub seed: u64,
+    /// Time step, s, and the same as a fraction of `t_ref = sqrt(m_min / K_n)`.
+    pub dt: f64,
+    pub dt_fraction: f64,
+    pub t_ref_s: f64,
+    pub rho: f64,
+    /// Speed of the moving wall, m/s (`None` for an instant release).
+    pub wall_speed_m_s: Option<f64>,
+    pub steps_generation: u64,
+    pub steps_collapse: u64,
+    /// Simulated time of the generation and of the collapse with the repose, s.
+    pub sim_time_generation_s: f64,
+    pub sim_time_s: f64,
+    /// Wall-clock time of each phase, s (generation: the cache read on a hit).
+    pub wall_s_generation: f64,
+    pub wall_s_collapse: f64,
+    pub wall_s_measure: f64,
+    /// Steps per second of the collapse phase.
+    pub steps_per_s: f64,
+    /// `N_C = N_part S` (method.md §5.4) with the grains at the collapse's start and `S`
+    /// the collapse's steps per second.
+    pub cundall_number: f64,
+    /// Grains in the real container at the start of the collapse.
+    pub initial_particles: usize,
+    pub lost_particles: usize,
+    pub remaining_particles: usize,
+    /// Whether the moving wall opened and the grains could flow out to form a heap.
+    pub heap_formed: bool,
+    pub sample_from_cache: bool,
+    pub sample_file: Option<String>,
+    pub diagnostics: Diagnostics,
+    /// Plain statements about this result (e.g. why it has no angle).
+    pub notes: Vec<String>,
+    pub warnings: Vec<String>,
+    #[serde(flatten)]
+    pub measurements: Measurements,
+    /// The filled job.
+    pub job: Job,
+}
+
+/// How each phase ended: enough to see why a run is `not_settled` or `unstable`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostics {
+    /// The phase the run ended in: `generation` or `collapse`.
+    pub phase: String,
+    pub generation_ke_ratio: Option<f64>,
+    pub generation_unbalanced: Option<f64>,
+    /// When the moving wall finished (collapse time), s.
+    pub wall_finished_at_s: Option<f64>,
+    pub wall_travel_m: Option<f64>,
+    pub wall_removed: bool,
+    pub kinetic_end_j: Option<f64>,
+    pub kinetic_peak_j: Option<f64>,
+    pub ke_ratio: Option<f64>,
+    pub unbalanced: Option<f64>,
+    pub unstable_step: Option<u64>,
+    pub unstable_reason: Option<String>,
+}

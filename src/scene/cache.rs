@@ -1,0 +1,188 @@
+//! The sample cache: one versioned binary file per generation key, named by the SHA-256 of
+//! the key's canonical JSON. The file repeats the key, so a stale or colliding file is
+//! recognised and regenerated; floats are stored as their exact bits, so a hit rebuilds the
+//! very state a fresh generation hands to the collapse.
+
+use super::sample::{Sample, SampleBody, SettleReport};
+use nalgebra::Vector3;
+use sha2::{Digest, Sha256};
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+/// Bump when the layout below or anything that changes a generated sample changes.
+pub const FORMAT_VERSION: u32 = 1;
+const MAGIC: &[u8; 8] = b"AORSMPL\0";
+
+/// Hex SHA-256 of the key (with the format version mixed in).
+pub fn key_hash(key_json: &str) -> String {
+    let mut h = Sha256::new();
+    h.update(FORMAT_VERSION.to_le_bytes());
+    h.update(key_json.as_bytes());
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The file a key is stored in.
+pub fn path_for(dir: &Path, key_json: &str) -> PathBuf {
+    dir.join(format!("sample-{}.bin", &key_hash(key_json)[..32]))
+}
+
+/// The cached sample of `key_json`, or `None` when absent or stale (the reason is logged).
+pub fn load(dir: &Path, key_json: &str) -> Option<Sample> {
+    let path = path_for(dir, key_json);
+    let bytes = std::fs::read(&path).ok()?;
+    match decode(&bytes, key_json) {
+        Ok(s) => Some(s),
+        Err(why) => {
+            tracing::warn!("ignoring the sample cache file {}: {why}", path.display());
+            None
+        }
+    }
+}
+
+/// Writes the sample (temporary file, then rename: readers never see half a file).
+pub fn store(dir: &Path, key_json: &str, sample: &Sample) -> io::Result<PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    let path = path_for(dir, key_json);
+    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(&encode(key_json, sample))?;
+        f.sync_all()?;
+    }
+    std::fs::rename(&tmp, &path)?;
+    Ok(path)
+}
+
+fn encode(key_json: &str, s: &Sample) -> Vec<u8> {
+    let mut b = Vec::with_capacity(64 + key_json.len() + s.bodies.len() * 132);
+    b.extend_from_slice(MAGIC);
+    b.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    b.extend_from_slice(&(key_json.len() as u64).to_le_bytes());
+    b.extend_from_slice(key_json.as_bytes());
+    let r = &s.settle;
+    b.extend_from_slice(&r.steps.to_le_bytes());
+    for v in [r.sim_time_s, r.ke_ratio, r.unbalanced] {
+        b.extend_from_slice(&v.to_bits().to_le_bytes());
+    }
+    b.extend_from_slice(&(r.generated as u64).to_le_bytes());
+    b.extend_from_slice(&(s.bodies.len() as u64).to_le_bytes());
+    for body in &s.bodies {
+        b.extend_from_slice(&body.template.to_le_bytes());
+        let floats = body
+            .position
+            .iter()
+            .chain(&body.orientation)
+            .chain(body.velocity.iter())
+            .chain(body.angular_velocity.iter());
+        for v in floats {
+            b.extend_from_slice(&v.to_bits().to_le_bytes());
+        }
+    }
+    b
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], String> {
+        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len());
+        let end = end.ok_or("the file is truncated")?;
+        let s = &self.bytes[self.at..end];
+        self.at = end;
+        Ok(s)
+    }
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(
+            self.take(4)?.try_into().expect("4 bytes"),
+        ))
+    }
+    fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(
+            self.take(8)?.try_into().expect("8 bytes"),
+        ))
+    }
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_bits(self.u64()?))
+    }
+    fn vec3(&mut self) -> Result<Vector3<f64>, String> {
+        Ok(Vector3::new(self.f64()?, self.f64()?, self.f64()?))
+    }
+}
+
+fn decode(bytes: &[u8], key_json: &str) -> Result<Sample, String> {
+    let mut r = Reader { bytes, at: 0 };
+    if r.take(8)? != MAGIC {
+        return Err("not a sample file".into());
+    }
+    let version = r.u32()?;
+    if version != FORMAT_VERSION {
+        return Err(format!(
+            "format version {version}, this program writes {FORMAT_VERSION}"
+        ));
+    }
+    let key_len = r.u64()? as usize;
+    if r.take(key_len)? != key_json.as_bytes() {
+        return Err("it holds another generation key".into());
+    }
+    let steps = r.u64()?;
+    let (sim_time_s, ke_ratio, unbalanced) = (r.f64()?, r.f64()?, r.f64()?);
+    let generated = r.u64()? as usize;
+    let n = r.u64()? as usize;
+    let mut bodies = Vec::with_capacity(n.min(bytes.len() / 132));
+    for _ in 0..n {
+        bodies.push(SampleBody {
+            template: r.u32()?,
+            position: r.vec3()?,
+            orientation: [r.f64()?, r.f64()?, r.f64()?, r.f64()?],
+            velocity: r.vec3()?,
+            angular_velocity: r.vec3()?,
+        });
+    }
+    if r.at != bytes.len() {
+        return Err("trailing bytes after the last grain".into());
+    }
+    Ok(Sample {
+        bodies,
+        settle: SettleReport {
+            steps,
+            sim_time_s,
+            ke_ratio,
+            unbalanced,
+            generated,
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_keeps_exact_bits_and_rejects_another_key() {
+        let sample = Sample {
+            bodies: vec![SampleBody {
+                template: 0,
+                position: Vector3::new(0.1, 1.0 / 3.0, -2e-300),
+                orientation: [0.5, -0.5, 0.5, 0.5],
+                velocity: Vector3::new(f64::MIN_POSITIVE, 1e-17, -0.0),
+                angular_velocity: Vector3::new(std::f64::consts::PI, 0.0, 7.0),
+            }],
+            settle: SettleReport {
+                steps: 12_000,
+                sim_time_s: 0.86,
+                ke_ratio: 9.9e-7,
+                unbalanced: 0.004,
+                generated: 3,
+            },
+        };
+        let bytes = encode("{\"k\":1}", &sample);
+        let back = decode(&bytes, "{\"k\":1}").unwrap();
+        assert_eq!(back, sample);
+        assert_eq!(back.bodies[0].velocity.z.to_bits(), (-0.0f64).to_bits());
+        assert!(decode(&bytes, "{\"k\":2}").unwrap_err().contains("another"));
+        assert!(decode(&bytes[..bytes.len() - 1], "{\"k\":1}").is_err());
+    }
+}

@@ -1,0 +1,245 @@
+//! Sample generation (method.md §4, step 1): a loose random cloud of non-overlapping clumps
+//! with random orientations in a tall version of the container, settled under gravity with
+//! local damping and the generation friction `phi_gen`; then the grains inside the real
+//! container are kept.
+//!
+//! Settling rule (logged when it fires): checked every `check_interval_steps`, after at
+//! least `generation_min_time_s`, the kinetic energy is below `generation_ke_ratio` of its
+//! peak, or the unbalanced-force ratio is below `generation_unbalanced` with the kinetic
+//! energy below `generation_ke_ratio_unbalanced` of its peak.
+
+use super::device::DeviceGeometry;
+use super::observer::{Observer, Phase, Progress, kinetic_energy};
+use super::sample::{Sample, SettleReport};
+use super::stop::{StopRules, at_rest};
+use super::walls::{Stage, device_walls};
+use crate::dem::{ClumpTemplate, ContactModel, Params, Unstable, World};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
+
+/// Everything that determines a generated sample.
+#[derive(Clone, Debug)]
+pub struct GenerationSpec {
+    pub geometry: DeviceGeometry,
+    pub n_part: usize,
+    pub rho: f64,
+    pub dt: f64,
+    /// The run's contact model; generation replaces every friction angle by `phi_gen`.
+    pub contact: ContactModel,
+    pub phi_gen: f64,
+    pub seed: u64,
+    pub stop: StopRules,
+}
+
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum GenerationError {
+    #[error(
+        "cannot place {n} grains without overlap in the generation container \
+         (placed {placed}); lower geometry.cloud_fraction"
+    )]
+    Crowded { n: usize, placed: usize },
+    #[error(
+        "the sample did not settle within {max_time_s} s: kinetic energy {ke_ratio:.3e} of its peak, unbalanced force {unbalanced:.3e}"
+    )]
+    NotSettled {
+        max_time_s: f64,
+        ke_ratio: f64,
+        unbalanced: f64,
+        steps: u64,
+    },
+    #[error("generation: {0}")]
+    Unstable(Unstable),
+}
+
+/// Height of the generation container: the cloud at `cloud_fraction` over the base, and at
+/// least the real container.
+pub fn generation_height(geom: &DeviceGeometry, n_part: usize, r_clump: f64) -> f64 {
+    let v_circ = 4.0 / 3.0 * std::f64::consts::PI * r_clump.powi(3);
+    let h = n_part as f64 * v_circ / (geom.cloud_fraction() * geom.base_area());
+    h.max(geom.container_height()) + 2.0 * r_clump
+}
+
+/// Generates and settles the sample.
+pub fn generate(
+    spec: &GenerationSpec,
+    observer: &mut dyn Observer,
+) -> Result<Sample, GenerationError> {
+    let template = ClumpTemplate::jgs_tetra();
+    let r_clump = crate::scene::circumscribed_radius(&template);
+    let height = generation_height(&spec.geometry, spec.n_part, r_clump);
+    let mut contact = spec.contact.clone();
+    contact.friction_override_deg = Some(spec.phi_gen);
+    let params = Params {
+        dt: spec.dt,
+        seed: spec.seed,
+        contact,
+        local_damping: spec.stop.generation_damping,
+        ..Params::default()
+    };
+    let mut world = World::new(params, vec![template]);
+    for wall in device_walls(&spec.geometry, height, Stage::Generation) {
+        world.add_wall(wall);
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed ^ 0x0c10_0d5e_ed00_0001);
+    let centres = random_cloud(&spec.geometry, spec.n_part, r_clump, height, &mut rng)?;
+    for c in centres {
+        let q = random_orientation(&mut rng);
+        world.add_body(0, spec.rho, c, q, Vector3::zeros(), Vector3::zeros());
+    }
+    let report = settle(&mut world, spec, observer)?;
+    // Keep what lies inside the real container: the whole grain below its top.
+    let top = spec.geometry.container_height();
+    let keep: Vec<bool> = world
+        .bodies()
+        .position
+        .iter()
+        .map(|p| p.z + r_clump <= top)
+        .collect();
+    Ok(Sample::from_world(&world, &keep, report))
+}
+
+fn settle(
+    world: &mut World,
+    spec: &GenerationSpec,
+    observer: &mut dyn Observer,
+) -> Result<SettleReport, GenerationError> {
+    let stop = &spec.stop;
+    let mut peak = 0.0f64;
+    let progress = |world: &World, ke: f64| Progress {
+        phase: Phase::Generation,
+        sim_time_s: world.time(),
+        steps: world.step_count(),
+        grains: world.bodies().len(),
+        lost: 0,
+        kinetic: ke,
+        earliest_end_s: Some(stop.generation_min_time_s),
+        latest_end_s: stop.generation_max_time_s,
+    };
+    observer.observe(world, &progress(world, 0.0));
+    loop {
+        for _ in 0..stop.check_interval_steps {
+            world.step().map_err(GenerationError::Unstable)?;
+            peak = peak.max(kinetic_energy(world.bodies()));
+        }
+        let ke = kinetic_energy(world.bodies());
+        observer.observe(world, &progress(world, ke));
+        let t = world.time();
+        let ratio = if peak > 0.0 { ke / peak } else { 0.0 };
+        if t >= stop.generation_min_time_s {
+            let unbalanced = world.unbalanced_force();
+            if at_rest(
+                ke,
+                peak,
+                unbalanced,
+                stop.generation_ke_ratio,
+                stop.generation_unbalanced,
+                stop.generation_ke_ratio_unbalanced,
+            ) {
+                tracing::info!(
+                    "generation settled at t = {t:.3} s ({} steps): kinetic energy {ratio:.3e} of its peak, unbalanced force {unbalanced:.3e} (rule: ke < {:e} peak, or unbalanced < {} with ke < {:e} peak, after {} s)",
+                    world.step_count(),
+                    stop.generation_ke_ratio,
+                    stop.generation_unbalanced,
+                    stop.generation_ke_ratio_unbalanced,
+                    stop.generation_min_time_s
+                );
+                return Ok(SettleReport {
+                    steps: world.step_count(),
+                    sim_time_s: t,
+                    ke_ratio: ratio,
+                    unbalanced,
+                    generated: spec.n_part,
+                });
+            }
+            if t >= stop.generation_max_time_s {
+                return Err(GenerationError::NotSettled {
+                    max_time_s: stop.generation_max_time_s,
+                    ke_ratio: ratio,
+                    unbalanced,
+                    steps: world.step_count(),
+                });
+            }
+        }
+    }
+}
+
+/// Uniformly random rotation (Shoemake 1992).
+fn random_orientation(rng: &mut ChaCha8Rng) -> UnitQuaternion<f64> {
+    let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+    let tau = std::f64::consts::TAU;
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    UnitQuaternion::from_quaternion(Quaternion::new(
+        b * (tau * u3).cos(),
+        a * (tau * u2).sin(),
+        a * (tau * u2).cos(),
+        b * (tau * u3).sin(),
+    ))
+}
+
+/// Random sequential placement of `n` circumscribed spheres of radius `r`, none closer than
+/// `2r` to another and none through a wall, in the container of height `height`.
+fn random_cloud(
+    geom: &DeviceGeometry,
+    n: usize,
+    r: f64,
+    height: f64,
+    rng: &mut ChaCha8Rng,
+) -> Result<Vec<Vector3<f64>>, GenerationError> {
+    const TRIES_PER_GRAIN: usize = 20_000;
+    let cell = 2.0 * r;
+    let key = |p: &Vector3<f64>| {
+        (
+            (p.x / cell).floor() as i64,
+            (p.y / cell).floor() as i64,
+            (p.z / cell).floor() as i64,
+        )
+    };
+    let mut grid: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
+    let mut placed: Vec<Vector3<f64>> = Vec::with_capacity(n);
+    let draw = |rng: &mut ChaCha8Rng| -> Vector3<f64> {
+        let z = rng.random_range(r..height - r);
+        match *geom {
+            DeviceGeometry::PlaneStrain { l_par, w_par, .. } => Vector3::new(
+                rng.random_range(r..l_par - r),
+                rng.random_range(r..w_par - r),
+                z,
+            ),
+            DeviceGeometry::Axisymmetric { r_cyl, .. } => {
+                // Uniform over the disc of radius R - r.
+                let rho = (r_cyl - r) * rng.random::<f64>().sqrt();
+                let theta = rng.random_range(0.0..std::f64::consts::TAU);
+                Vector3::new(rho * theta.cos(), rho * theta.sin(), z)
+            }
+        }
+    };
+    for _ in 0..n {
+        let mut ok = None;
+        for _ in 0..TRIES_PER_GRAIN {
+            let p = draw(rng);
+            let (i, j, k) = key(&p);
+            let free = (-1..=1).all(|di| {
+                (-1..=1).all(|dj| {
+                    (-1..=1).all(|dk| {
+                        grid.get(&(i + di, j + dj, k + dk)).is_none_or(|v| {
+                            v.iter()
+                                .all(|&q| (placed[q] - p).norm_squared() >= cell * cell)
+                        })
+                    })
+                })
+            });
+            if free {
+                ok = Some(p);
+                break;
+            }
+        }
+        let p = ok.ok_or(GenerationError::Crowded {
+            n,
+            placed: placed.len(),
+        })?;
+        grid.entry(key(&p)).or_default().push(placed.len());
+        placed.push(p);
+    }
+    Ok(placed)
+}

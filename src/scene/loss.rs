@@ -1,0 +1,24 @@
+//! Where grains are lost (devices.md): counted and deleted from the simulation.
+
+use super::device::DeviceGeometry;
+use nalgebra::Vector3;
+
+/// Whether a grain of centre `p` and circumscribed radius `r_clump` has left the device:
+/// past the ridge (`x > L_par + r`) or the rim (`r_xy > R_cyl + r`), or below the floor.
+pub fn is_lost(geom: &DeviceGeometry, p: &Vector3<f64>, r_clump: f64) -> bool {
+    if p.z < -r_clump {
+        return true;
+    }
+    match *geom {
+        DeviceGeometry::PlaneStrain { l_par, .. } => p.x > l_par + r_clump,
+        DeviceGeometry::Axisymmetric { r_cyl, .. } => p.x.hypot(p.y) > r_cyl + r_clump,
+    }
+}
+
+/// One flag per body: lost or not.
+pub fn lost_mask(geom: &DeviceGeometry, positions: &[Vector3<f64>], r_clump: f64) -> Vec<bool> {
+    positions
+        .iter()
+        .map(|p| is_lost(geom, p, r_clump))
+        .collect()
+}

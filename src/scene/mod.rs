@@ -1,0 +1,28 @@
+//! The two devices of the study, sample generation and its cache, and the phases of a run
+//! with their stopping rules (devices.md, method.md §3–4). Knows the kernel, not the store.
+
+pub mod cache;
+pub mod collapse;
+pub mod device;
+pub mod generation;
+pub mod loss;
+pub mod observer;
+pub mod sample;
+pub mod stop;
+pub mod walls;
+
+pub use collapse::{CollapseOutcome, RunStatus, collapse, run_world};
+pub use device::{DeviceGeometry, DeviceKind, Geometry};
+pub use generation::{GenerationError, GenerationSpec, generate, generation_height};
+pub use observer::{Observer, Phase, Progress, Silent};
+pub use sample::{Sample, SampleBody, SettleReport};
+pub use stop::StopRules;
+pub use walls::{Release, Stage, WallDrive, device_walls};
+
+/// Radius of the sphere about the centre of mass that holds the whole grain (`r_clump`).
+pub fn circumscribed_radius(t: &crate::dem::ClumpTemplate) -> f64 {
+    t.members
+        .iter()
+        .map(|m| m.offset.norm() + m.radius)
+        .fold(0.0, f64::max)
+}

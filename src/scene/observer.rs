@@ -1,0 +1,57 @@
+//! What a phase reports at each check, for progress bars and VTK output.
+
+use crate::dem::{Bodies, World};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Generation,
+    Collapse,
+}
+
+impl Phase {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Generation => "generation",
+            Self::Collapse => "collapse",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    pub phase: Phase,
+    pub sim_time_s: f64,
+    /// Steps of this phase so far.
+    pub steps: u64,
+    pub grains: usize,
+    pub lost: usize,
+    /// Kinetic energy, J.
+    pub kinetic: f64,
+    /// Simulated time at which the phase can end at the earliest, when known.
+    pub earliest_end_s: Option<f64>,
+    /// Simulated time at which the phase ends at the latest.
+    pub latest_end_s: f64,
+}
+
+/// Called at the start, at every check and at the end of a phase.
+pub trait Observer {
+    fn observe(&mut self, world: &mut World, progress: &Progress);
+}
+
+/// Observes nothing.
+pub struct Silent;
+
+impl Observer for Silent {
+    fn observe(&mut self, _: &mut World, _: &Progress) {}
+}
+
+/// Kinetic energy of the bodies (translation and rotation), J: a cheap sum, fine to take
+/// every step for the peak.
+pub fn kinetic_energy(b: &Bodies) -> f64 {
+    (0..b.len())
+        .map(|k| {
+            0.5 * b.mass[k] * b.velocity[k].norm_squared()
+                + 0.5 * b.angular_velocity[k].dot(&b.angular_momentum[k])
+        })
+        .sum()
+}
