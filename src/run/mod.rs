@@ -274,16 +274,17 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         ));
         initial_m
     };
-    r.wall_s_measure = started.elapsed().as_secs_f64();
     if !outcome.wall_opened {
+        without_heap_quantities(&mut r.measurements);
         r.notes.push(
-            "the moving wall never opened (geometry.wall_travel = 0): the sample stayed in its closed container, no heap formed, and aor_deg is the slope of the sample's flat top, not an angle of repose"
+            "the moving wall never opened (geometry.wall_travel = 0): the sample stayed in its closed container and no heap formed, so no angle of repose (nor heap-shaped void ratio) was measured"
                 .into(),
         );
     } else if outcome.lost == 0 {
         r.notes
             .push("no grain left the container: the heap may not have formed".into());
     }
+    r.wall_s_measure = started.elapsed().as_secs_f64();
     if let Some(path) = &opts.save_state {
         let text = serde_json::to_string(&end).expect("plain data");
         std::fs::write(path, text).map_err(|source| RunError::Io {
@@ -292,4 +293,19 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         })?;
     }
     Ok(r)
+}
+
+/// Clears what only a heap has (its slope, its heap-shaped sub-volume), saying why.
+fn without_heap_quantities(m: &mut Measurements) {
+    let why = "no heap: the moving wall never opened";
+    m.aor_deg = None;
+    m.aor_std_deg = None;
+    m.aor_linear = None;
+    m.aor_quad = None;
+    m.aor_scan.clear();
+    m.aor_jgs_deg = None;
+    m.void_ratio_final = None;
+    for key in ["final.aor", "final.void_ratio_subvolume"] {
+        m.errors.insert(key.into(), why.into());
+    }
 }

@@ -1,0 +1,251 @@
+//! Complete small runs of both devices: generation, collapse, repose, measurements.
+//! Reduced boxes (150 grains) keep each run to a few seconds in `cargo test --release`.
+
+use aor_campaign::measure::{MeasureSettings, StateKind, measure_heap, read_state};
+use aor_campaign::run::{Job, RunOptions, RunResult, WallSpeedFactor, run_job};
+use aor_campaign::scene::{DeviceKind, RunStatus};
+use serde_json::Value;
+use std::path::PathBuf;
+
+fn small_job(device: DeviceKind, factor: f64) -> Job {
+    let mut job = Job::new(device);
+    job.n_part = Some(150);
+    job.seed = 1;
+    job.rho = 10_000.0;
+    job.wall_speed_factor = WallSpeedFactor::Factor(factor);
+    job
+}
+
+fn run(job: &Job) -> RunResult {
+    run_job(job, &RunOptions::default()).expect("the job runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("aor-scene-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// The result without what legitimately differs between two runs of one job (wall-clock
+/// times and where the sample came from).
+fn physics_of(r: &RunResult) -> Value {
+    let mut v = serde_json::to_value(r).unwrap();
+    let o = v.as_object_mut().unwrap();
+    for k in [
+        "wall_s_generation",
+        "wall_s_collapse",
+        "wall_s_measure",
+        "steps_per_s",
+        "cundall_number",
+        "wall_time_s",
+        "sample_from_cache",
+        "sample_file",
+    ] {
+        o.remove(k);
+    }
+    v
+}
+
+fn assert_heap(r: &RunResult) {
+    assert_eq!(r.status, RunStatus::Settled, "{:?}", r.diagnostics);
+    assert_eq!(
+        r.initial_particles,
+        r.remaining_particles + r.lost_particles
+    );
+    assert!(r.lost_particles > 0, "no grain was lost");
+    assert!(r.remaining_particles > 0, "every grain was lost");
+    assert!(r.heap_formed);
+    let aor = r.measurements.aor_deg.expect("an angle");
+    // A heap of these grains stands between the generation friction's small angles and
+    // the steepest JGS values (the study: about 30-40 degrees).
+    assert!(aor > 10.0 && aor < 60.0, "aor {aor}");
+    assert!(r.measurements.aor_jgs_deg.unwrap() > 10.0);
+    assert!(r.measurements.void_ratio_initial.unwrap() > 0.3);
+    assert!(r.steps_generation > 0 && r.steps_collapse > 0);
+    assert!(r.cundall_number > 0.0);
+}
+
+#[test]
+fn small_plane_strain_run_settles_into_a_heap() {
+    let r = run(&small_job(DeviceKind::PlaneStrain, 1e4));
+    assert_heap(&r);
+    // The plate was lifted clear of every grain and removed.
+    assert!(r.diagnostics.wall_removed);
+    assert_eq!(
+        r.initial_particles, 150,
+        "the whole settled cloud fits the box"
+    );
+}
+
+#[test]
+fn small_axisymmetric_run_settles_into_a_heap() {
+    let r = run(&small_job(DeviceKind::Axisymmetric, 10.0));
+    assert_heap(&r);
+    // The cylinder went down to the 1 cm rim and stopped there.
+    let g = r.job.geometry.clone();
+    let travel = g.h_cyl.unwrap() - g.rim_height.unwrap();
+    assert!((r.diagnostics.wall_travel_m.unwrap() - travel).abs() < 1e-9);
+    assert!(!r.diagnostics.wall_removed);
+    // The wall took travel / (10 V_cyl) of simulated time.
+    let t_wall = travel / (10.0 * 6.67e-4);
+    let finished = r.diagnostics.wall_finished_at_s.unwrap();
+    assert!(
+        (finished - t_wall).abs() < 2.0 * r.dt,
+        "{finished} vs {t_wall}"
+    );
+}
+
+#[test]
+fn a_cache_hit_gives_the_fresh_run_identically() {
+    let dir = temp_dir("cache");
+    let job = small_job(DeviceKind::PlaneStrain, 1e4);
+    let options = RunOptions {
+        cache_dir: Some(dir.clone()),
+        ..RunOptions::default()
+    };
+    let fresh = run_job(&job, &options).unwrap();
+    let hit = run_job(&job, &options).unwrap();
+    assert!(!fresh.sample_from_cache);
+    assert!(hit.sample_from_cache);
+    assert_eq!(fresh.sample_file, hit.sample_file);
+    assert!(std::path::Path::new(fresh.sample_file.as_ref().unwrap()).exists());
+    assert_eq!(physics_of(&fresh), physics_of(&hit));
+    // Without a cache at all the run is the same too.
+    assert_eq!(physics_of(&fresh), physics_of(&run(&job)));
+    // Another seed is another key: a second file.
+    let mut other = job.clone();
+    other.seed = 2;
+    let r2 = run_job(&other, &options).unwrap();
+    assert!(!r2.sample_from_cache);
+    assert_ne!(r2.sample_file, fresh.sample_file);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_wall_that_never_opens_keeps_the_box() {
+    let mut job = small_job(DeviceKind::PlaneStrain, 1e4);
+    job.geometry.wall_travel = Some(0.0);
+    let r = run(&job);
+    assert_eq!(r.status, RunStatus::Settled);
+    assert_eq!(r.lost_particles, 0);
+    assert_eq!(r.remaining_particles, r.initial_particles);
+    assert!(!r.heap_formed);
+    assert_eq!(r.diagnostics.wall_travel_m, Some(0.0));
+    assert!(
+        r.notes.iter().any(|n| n.contains("never opened")),
+        "{:?}",
+        r.notes
+    );
+    // No heap, no angle: said in the result, and the measurements that do apply are there.
+    let m = &r.measurements;
+    assert_eq!(m.aor_deg, None);
+    assert_eq!(m.aor_jgs_deg, None);
+    assert!(m.errors["final.aor"].contains("never opened"));
+    assert!(m.coordination_final.unwrap() > 2.0);
+    assert!(m.void_ratio_initial.is_some());
+}
+
+#[test]
+fn the_result_does_not_depend_on_the_thread_count() {
+    let job = small_job(DeviceKind::PlaneStrain, 1e4);
+    let in_pool = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| physics_of(&run(&job)))
+    };
+    assert_eq!(in_pool(1), in_pool(2));
+}
+
+#[test]
+fn a_too_large_time_step_ends_unstable_and_unmeasured() {
+    let mut job = small_job(DeviceKind::PlaneStrain, 1e4);
+    job.dt_fraction = Some(5.0);
+    let r = run(&job);
+    assert_eq!(r.status, RunStatus::Unstable);
+    assert!(r.diagnostics.unstable_reason.is_some());
+    assert!(r.measurements.aor_deg.is_none());
+    assert!(r.warnings.iter().any(|w| w.contains("dt_fraction")));
+}
+
+#[test]
+fn a_heap_still_moving_at_the_time_limit_is_not_settled() {
+    let mut job = small_job(DeviceKind::PlaneStrain, 1e4);
+    job.stop.repose_min_time_s = 0.0;
+    job.stop.repose_max_time_s = 0.0;
+    let r = run(&job);
+    assert_eq!(r.status, RunStatus::NotSettled);
+    assert!(
+        r.measurements.aor_deg.is_none(),
+        "no angle for a moving heap"
+    );
+    assert!(r.diagnostics.ke_ratio.unwrap() > job.stop.repose_ke_ratio);
+    assert!(r.notes.iter().any(|n| n.contains("not settled")));
+}
+
+#[test]
+fn the_saved_end_state_re_measures_to_the_same_angle_and_vtk_frames_exist() {
+    let dir = temp_dir("state");
+    let state = dir.join("end.json");
+    let vtk = dir.join("vtk");
+    std::fs::create_dir_all(&dir).unwrap();
+    let job = small_job(DeviceKind::PlaneStrain, 1e4);
+    let r = run_job(
+        &job,
+        &RunOptions {
+            save_state: Some(state.clone()),
+            vtk: Some((vtk.clone(), 0.2)),
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    let snap = read_state(&state).unwrap();
+    assert_eq!(snap.bodies.len(), r.remaining_particles);
+    let m = measure_heap(&snap, &MeasureSettings::default(), StateKind::Final);
+    assert_eq!(m.aor_deg, r.measurements.aor_deg);
+    let mut names: Vec<String> = std::fs::read_dir(&vtk)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    // Start of each phase, every 0.2 s, and the end.
+    assert!(names.len() >= 8, "{names:?}");
+    assert!(names.contains(&"particles_00000.vtk".to_string()));
+    let first = std::fs::read_to_string(vtk.join("particles_00000.vtk")).unwrap();
+    assert!(first.starts_with("# vtk DataFile Version 3.0"));
+    assert!(first.contains(&format!("POINTS {} double", 4 * 150)));
+    assert!(first.contains("SCALARS body_id int 1"));
+    let walls = std::fs::read_to_string(vtk.join("walls_00000.vtk")).unwrap();
+    assert!(
+        walls.contains("POLYGONS 6 "),
+        "six walls of the plane-strain box"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The default runs of the issue (minutes each):
+/// `cargo test --release --test scene_runs -- --ignored --nocapture`
+#[test]
+#[ignore]
+fn default_plane_strain_run() {
+    let mut job = Job::new(DeviceKind::PlaneStrain);
+    job.seed = 1;
+    job.rho = 10_000.0;
+    job.wall_speed_factor = WallSpeedFactor::Factor(1e4);
+    let r = run(&job);
+    println!("{}", serde_json::to_string(&physics_of(&r)).unwrap());
+    assert_heap(&r);
+}
+
+#[test]
+#[ignore]
+fn default_axisymmetric_run() {
+    let mut job = Job::new(DeviceKind::Axisymmetric);
+    job.seed = 1;
+    job.rho = 10_000.0;
+    job.wall_speed_factor = WallSpeedFactor::Factor(10.0);
+    let r = run(&job);
+    println!("{}", serde_json::to_string(&physics_of(&r)).unwrap());
+    assert_heap(&r);
+}
