@@ -136,6 +136,10 @@ fn validation_messages_name_the_field() {
             r#"{"device": "plane-strain", "stop": {"check": 3}}"#,
             "unknown field `check`",
         ),
+        (
+            r#"{"device": "plane-strain", "geometry": {"r_cyl": 0.05}}"#,
+            "geometry.r_cyl is not a length of the plane-strain device",
+        ),
         (r#"{"device": "sideways"}"#, "unknown variant `sideways`"),
         (r#"{"seed": 1}"#, "missing field `device`"),
     ];

@@ -302,6 +302,7 @@ impl Job {
             ));
         }
         job.phi_gen = Some(phi_gen);
+        reject_other_device_lengths(job.device, &job.geometry)?;
         let geometry = DeviceGeometry::resolve(job.device, n_part, &job.geometry);
         validate_geometry(&geometry)?;
         job.geometry = geometry.as_overrides();
@@ -325,6 +326,30 @@ impl Job {
             WallSpeedFactor::Factor(f) => Release::Speed(f * self.device.reference_wall_speed()),
             WallSpeedFactor::Instant => Release::Instant,
         }
+    }
+}
+
+/// A length of the other device is a mistake in the job, not something to ignore.
+fn reject_other_device_lengths(device: DeviceKind, g: &Geometry) -> Result<(), String> {
+    let foreign: &[(&str, Option<f64>)] = match device {
+        DeviceKind::PlaneStrain => &[
+            ("r_cyl", g.r_cyl),
+            ("h_cyl", g.h_cyl),
+            ("rim_height", g.rim_height),
+        ],
+        DeviceKind::Axisymmetric => &[
+            ("l_par", g.l_par),
+            ("w_par", g.w_par),
+            ("h_par", g.h_par),
+            ("ridge_height", g.ridge_height),
+        ],
+    };
+    match foreign.iter().find(|(_, v)| v.is_some()) {
+        Some((name, _)) => Err(format!(
+            "geometry.{name} is not a length of the {} device",
+            device.name()
+        )),
+        None => Ok(()),
     }
 }
 
