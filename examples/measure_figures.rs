@@ -2,7 +2,10 @@
 //! packed sample (mean and spread over Monte Carlo seeds), and the tetrahedra method's
 //! speed-up on 1 and 2 threads.
 //!
-//!     cargo run --release --example measure_figures
+//!     cargo run --release --example measure_figures [STATE.json]
+//!
+//! With a state file (e.g. a settled box from `aor-campaign simulate --wall-travel 0
+//! --save-state box.json`), its grains are the sample; without, a synthetic FCC packing.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -21,8 +24,15 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
 }
 
 fn main() {
-    // 6 FCC cells of tetra clumps, 9.5 mm apart, random orientations: about 860 grains.
-    let bodies = common::packed_clumps(6, 0.0095, 1);
+    let bodies = match std::env::args().nth(1) {
+        Some(path) => {
+            aor_campaign::measure::read_state(std::path::Path::new(&path))
+                .expect("a readable state file")
+                .bodies
+        }
+        // 6 FCC cells of tetra clumps, 9.5 mm apart, random orientations: about 860 grains.
+        None => common::packed_clumps(6, 0.0095, 1),
+    };
     println!(
         "sample: {} tetra clumps, reference e = {:.4}",
         bodies.len(),

@@ -1,6 +1,8 @@
 //! Kernel benchmarks: dense settled packings of the study's grain, timed in sphere-steps per
 //! second. Used by `aor-campaign bench kernel` and `cargo bench`.
 
+pub mod compare;
+
 use crate::dem::{ClumpTemplate, ContactModel, Params, Unstable, World, walls::open_box};
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};

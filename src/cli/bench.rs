@@ -8,6 +8,8 @@ use std::process::ExitCode;
 pub enum BenchCommand {
     /// Dense settled packings of the study's grain, 1 and 2 threads.
     Kernel(KernelArgs),
+    /// Ours against LAMMPS (dense packing) and YADE (plane-strain run), alternately, 1 thread.
+    Compare(super::bench_compare::CompareArgs),
 }
 
 #[derive(clap::Args)]
@@ -27,7 +29,13 @@ pub struct KernelArgs {
 }
 
 pub fn run(cmd: &BenchCommand) -> anyhow::Result<ExitCode> {
-    let BenchCommand::Kernel(a) = cmd;
+    match cmd {
+        BenchCommand::Kernel(a) => kernel(a),
+        BenchCommand::Compare(a) => super::bench_compare::run(a),
+    }
+}
+
+fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
     println!(
         "grains  spheres  contacts/sphere  candidates/sphere  threads  sphere-steps/s (median of {})",
         a.repeat

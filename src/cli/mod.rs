@@ -1,6 +1,7 @@
 //! The command line: one file per subcommand, each parsing its flags and calling the library.
 
 mod bench;
+mod bench_compare;
 pub mod measure;
 mod shape;
 pub mod simulate;

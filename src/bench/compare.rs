@@ -1,0 +1,184 @@
+//! Side-by-side speed against the reference codes on the same scene (`bench compare`):
+//! LAMMPS on the dense packing of 2,150 clumps (`../shared/bench/lammps/in.clumps`), YADE
+//! on the study's plane-strain test (`../shared/bench/yade/plane_strain.py`), and ours on
+//! both, alternately, so that the ratios come from one run on one machine.
+
+use crate::dem::{
+    ClumpTemplate, ContactModel, DampingRecipe, Distribution, Params, Unstable, World,
+    walls::open_box,
+};
+use crate::run::{Job, RunOptions, RunResult, WallSpeedFactor, run_job};
+use crate::scene::DeviceKind;
+use nalgebra::{UnitQuaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+use std::path::Path;
+use std::process::Command;
+use std::time::Instant;
+
+/// Spheres in the reference packing (2,150 clumps of 4).
+pub const REFERENCE_SPHERES: f64 = 8600.0;
+/// LAMMPS's time step in `in.clumps`, s.
+const LAMMPS_DT: f64 = 7.3e-5;
+
+/// The LAMMPS packing rebuilt in our kernel: 2,150 grains on a simple-cubic lattice of
+/// 10.5 mm in a 0.1 x 0.1 m box, fixed friction 35.5° / 27.2°, e_n 0.8 by the damping ratio
+/// (LAMMPS's `damping mass_velocity`), dt 7.3e-5 s, a 1 mm skin; settled with local damping,
+/// which is then switched off as LAMMPS's temporary viscous damping is.
+pub fn lammps_packing(seed: u64) -> Result<World, Unstable> {
+    let mut contact = ContactModel::fixed(58_250.0, 0.37, 35.5, 27.2, 0.8);
+    contact.damping = DampingRecipe::Ratio;
+    let template = ClumpTemplate::jgs_tetra();
+    let r_min = template.min_radius();
+    let params = Params {
+        dt: LAMMPS_DT,
+        seed,
+        contact,
+        local_damping: 0.4,
+        skin_fraction: 1e-3 / r_min,
+        ..Params::default()
+    };
+    let mut w = World::new(params, vec![template]);
+    for wall in open_box(0.1) {
+        w.add_wall(wall);
+    }
+    let spacing = 0.0105;
+    let per_side = 9;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    for k in 0..2150 {
+        let (i, j, h) = (
+            k % per_side,
+            (k / per_side) % per_side,
+            k / (per_side * per_side),
+        );
+        let p = Vector3::new(
+            (i as f64 + 0.5) * spacing,
+            (j as f64 + 0.5) * spacing,
+            (h as f64 + 0.5) * spacing,
+        );
+        let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let q = UnitQuaternion::from_scaled_axis(axis * 3.0);
+        w.add_body(0, 10_000.0, p, q, Vector3::zeros(), Vector3::zeros());
+    }
+    let mut peak: f64 = 0.0;
+    while w.time() < 3.0 {
+        w.run(500)?;
+        let ke = w.energy().kinetic();
+        peak = peak.max(ke);
+        if w.time() > 0.3 && ke < 1e-7 * peak {
+            break;
+        }
+    }
+    w.params.local_damping = 0.0;
+    Ok(w)
+}
+
+/// Sphere-steps per second of `steps` steps of `world` on one thread.
+pub fn ours_static(world: &mut World, steps: u64) -> Result<f64, Unstable> {
+    super::time_steps(world, steps, 1)
+}
+
+/// LAMMPS on `in.clumps` (one timed run of 2,000 steps): sphere-steps per second.
+pub fn lammps_static(lammps_dir: &Path, work: &Path) -> anyhow::Result<f64> {
+    for f in ["in.clumps", "tetra4.mol"] {
+        std::fs::copy(lammps_dir.join(f), work.join(f))?;
+    }
+    let out = Command::new("lmp")
+        .current_dir(work)
+        .env("OMP_NUM_THREADS", "1")
+        .args([
+            "-in",
+            "in.clumps",
+            "-var",
+            "PAIR",
+            "granular",
+            "-var",
+            "NREP",
+            "1",
+        ])
+        .args(["-var", "DIAG", "0", "-log", "log.clumps"])
+        .output()
+        .map_err(|e| anyhow::anyhow!("cannot run `lmp` (apt-get install lammps): {e}"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let timed = text
+        .split("TIMING RUN")
+        .nth(1)
+        .ok_or_else(|| anyhow::anyhow!("LAMMPS printed no TIMING RUN (exit {})", out.status))?;
+    // "Loop time of 4.17 on 1 procs for 2000 steps with 8600 atoms"
+    let line = timed
+        .lines()
+        .find(|l| l.starts_with("Loop time of"))
+        .ok_or_else(|| anyhow::anyhow!("no `Loop time` line after TIMING RUN"))?;
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let seconds: f64 = words[3].parse()?;
+    let steps: f64 = words[8].parse()?;
+    let atoms: f64 = words[11].parse()?;
+    Ok(atoms * steps / seconds)
+}
+
+/// YADE's plane-strain script (instant release): its `RESULT` object.
+pub fn yade_run(yade_dir: &Path, work: &Path, seed: u64) -> anyhow::Result<serde_json::Value> {
+    let out = Command::new("yade")
+        .current_dir(work)
+        .envs([
+            ("N", "2150"),
+            ("MODE", "instant"),
+            ("RHO", "10000"),
+            ("DEPTH", "0.10"),
+            ("CHECK", "1000"),
+        ])
+        .env("SEED", seed.to_string())
+        .args(["-j1", "-n", "-x"])
+        .arg(yade_dir.join("plane_strain.py"))
+        .output()
+        .map_err(|e| anyhow::anyhow!("cannot run `yade` (apt-get install yade): {e}"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text
+        .lines()
+        .find_map(|l| l.strip_prefix("RESULT "))
+        .ok_or_else(|| anyhow::anyhow!("YADE printed no RESULT line (exit {})", out.status))?;
+    Ok(serde_json::from_str(line)?)
+}
+
+/// Our plane-strain run set as the YADE script is (its README): fixed contact properties,
+/// `c_n` by the damping ratio, dt `0.5 sqrt(m_sphere/K_n)` = 0.306 t_ref, instant release,
+/// deposition with the run's friction and local damping 0.2, checks every 1,000 steps.
+pub fn yade_like_job(seed: u64) -> Job {
+    let mut job = Job::new(DeviceKind::PlaneStrain);
+    job.seed = seed;
+    job.rho = 10_000.0;
+    job.n_part = Some(2150);
+    job.wall_speed_factor = WallSpeedFactor::Instant;
+    job.dt_fraction = Some(0.306);
+    job.contact.phi_pp = Distribution::Fixed(35.5);
+    job.contact.phi_pw = Distribution::Fixed(27.2);
+    job.contact.e_n_pp = Distribution::Fixed(0.8);
+    job.contact.e_n_pw = Distribution::Fixed(0.8);
+    job.contact.damping = DampingRecipe::Ratio;
+    job.stop.generation_damping = 0.2;
+    job.stop.check_interval_steps = 1000;
+    job
+}
+
+/// One full run of ours with fresh generation (no cache), on one thread.
+pub fn ours_run(seed: u64) -> anyhow::Result<(RunResult, f64)> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let job = yade_like_job(seed);
+    let t0 = Instant::now();
+    let result = pool.install(|| run_job(&job, &RunOptions::default()))?;
+    Ok((result, t0.elapsed().as_secs_f64()))
+}
+
+/// Median of a sample (NaN when empty).
+pub fn median(v: &[f64]) -> f64 {
+    let mut v: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
