@@ -1,8 +1,10 @@
 //! aor-campaign: angle-of-repose DEM campaigns (see ARCHITECTURE.md).
 pub mod bench;
+pub mod campaign;
 pub mod cli;
 pub mod dem;
 pub mod measure;
 pub mod run;
 pub mod scene;
+pub mod store;
 pub mod verify;

@@ -1,0 +1,287 @@
+//! Expansion: the cartesian product of the axes (in file order, the first axis outermost)
+//! times the seeds, each job filled with its defaults and checked. Deterministic: the same
+//! file gives the same jobs, keys and seeds, and editing one value only changes its jobs.
+
+use super::canonical::{canonical_json, sha256_hex};
+use super::error::CampaignError;
+use super::json_path;
+use super::spec::{Axis, CampaignSpec, Choice, Choices, parse};
+use crate::run::Job;
+use crate::scene::DeviceKind;
+use serde_json::{Map, Value};
+use std::collections::{BTreeMap, BTreeSet};
+
+/// One job of a campaign.
+#[derive(Clone, Debug)]
+pub struct ExpandedJob {
+    /// SHA-256 of the filled job's canonical JSON.
+    pub key: String,
+    /// Jobs that would generate the same sample share it (they must not generate it at the
+    /// same time in one process).
+    pub sample_key: String,
+    /// Place in the expansion order.
+    pub position: usize,
+    pub replicate: usize,
+    pub seed: u64,
+    /// The varied parameters' values, by path.
+    pub params: BTreeMap<String, Value>,
+    /// The filled job and its canonical JSON.
+    pub job: Job,
+    pub job_json: String,
+}
+
+/// A campaign file, expanded.
+#[derive(Clone, Debug)]
+pub struct Campaign {
+    pub name: String,
+    pub description: String,
+    /// SHA-256 of the file's text, and the text.
+    pub file_hash: String,
+    pub content: String,
+    pub varying: Vec<String>,
+    pub jobs: Vec<ExpandedJob>,
+    /// The jobs' warnings, each once.
+    pub warnings: Vec<String>,
+}
+
+/// Reads and expands a campaign file.
+pub fn load(path: &std::path::Path) -> Result<Campaign, CampaignError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| CampaignError {
+        file: file.clone(),
+        path: String::new(),
+        message: format!("cannot read the campaign file: {e}"),
+    })?;
+    expand(&file, &text)
+}
+
+/// Expands the text of campaign file `file`.
+pub fn expand(file: &str, text: &str) -> Result<Campaign, CampaignError> {
+    let spec = parse(file, text)?;
+    let err = |path: &str, message: String| CampaignError {
+        file: file.to_string(),
+        path: path.to_string(),
+        message,
+    };
+    check_base(&spec.base).map_err(|m| err("base", m))?;
+    let mut combos = Vec::new();
+    product(
+        &spec,
+        0,
+        Value::Object(spec.base.clone()),
+        Vec::new(),
+        &mut combos,
+    )
+    .map_err(|(p, m)| err(&p, m))?;
+    let mut jobs = Vec::new();
+    let mut warnings = BTreeSet::new();
+    for (mut value, picked) in combos {
+        let device = device_of(&value).expect("product() resolved the device");
+        blame_values(&picked, device).map_err(|(p, m)| err(&p, m))?;
+        if let Some(overrides) = spec.device_overrides.get(&device) {
+            for (path, v) in overrides {
+                let at = format!("device_overrides.{}.{path}", device.name());
+                json_path::set(&mut value, path, v.clone()).map_err(|m| err(&at, m))?;
+                probe(device, &[(path.clone(), v.clone())]).map_err(|m| err(&at, m))?;
+            }
+        }
+        let mut params: BTreeMap<String, Value> = picked
+            .iter()
+            .flat_map(|(_, assigned)| assigned.iter().cloned())
+            .collect();
+        params.insert("device".into(), Value::String(device.name().into()));
+        for (replicate, seed) in spec.seeds.seeds().into_iter().enumerate() {
+            let mut v = value.clone();
+            json_path::set(&mut v, "seed", Value::from(seed)).expect("an object");
+            let describe = || {
+                let list: Vec<String> = params.iter().map(|(k, v)| format!("{k}={v}")).collect();
+                format!("the job {} seed={seed}", list.join(" "))
+            };
+            let (job, job_warnings) = serde_json::from_value::<Job>(v)
+                .map_err(|e| e.to_string())
+                .and_then(|j| j.filled())
+                .map_err(|m| err("vary", format!("{}: {m}", describe())))?;
+            warnings.extend(job_warnings);
+            let canonical = canonical_json(&serde_json::to_value(&job).expect("plain data"));
+            jobs.push(ExpandedJob {
+                key: sha256_hex(&canonical),
+                sample_key: sample_key(&job),
+                position: jobs.len(),
+                replicate,
+                seed,
+                params: params.clone(),
+                job,
+                job_json: canonical,
+            });
+        }
+    }
+    let mut keys = BTreeSet::new();
+    if let Some(dup) = jobs.iter().find(|j| !keys.insert(j.key.clone())) {
+        return Err(err(
+            "vary",
+            format!(
+                "two values give the same job ({:?}): list each value once",
+                dup.params
+            ),
+        ));
+    }
+    Ok(Campaign {
+        name: spec.name.clone(),
+        description: spec.description.clone(),
+        file_hash: sha256_hex(text),
+        content: text.to_string(),
+        varying: spec.varying(),
+        jobs,
+        warnings: warnings.into_iter().collect(),
+    })
+}
+
+/// The values picked so far: (where in the file, the (path, value) pairs it set).
+type Picked = Vec<(String, Vec<(String, Value)>)>;
+type Combo = (Value, Picked);
+
+fn product(
+    spec: &CampaignSpec,
+    axis_index: usize,
+    job: Value,
+    picked: Picked,
+    out: &mut Vec<Combo>,
+) -> Result<(), (String, String)> {
+    let Some(axis) = spec.axes.get(axis_index) else {
+        if device_of(&job).is_none() {
+            return Err((
+                "base.device".into(),
+                "no device: set base.device or vary \"device\"".into(),
+            ));
+        }
+        out.push((job, picked));
+        return Ok(());
+    };
+    for choice in choices_for(axis, &job)? {
+        let mut next = job.clone();
+        let mut assigned = Vec::new();
+        for (path, value) in axis.params.iter().zip(&choice.values) {
+            json_path::set(&mut next, path, value.clone())
+                .map_err(|m| (choice.source.clone(), m))?;
+            assigned.push((path.clone(), value.clone()));
+        }
+        if axis.params.iter().any(|p| p == "device") && device_of(&next).is_none() {
+            return Err((
+                choice.source.clone(),
+                format!(
+                    "device must be {}, got {}",
+                    EXPECTED_DEVICE,
+                    json_path::get(&next, "device").unwrap_or(&Value::Null)
+                ),
+            ));
+        }
+        let mut picked = picked.clone();
+        picked.push((choice.source.clone(), assigned));
+        product(spec, axis_index + 1, next, picked, out)?;
+    }
+    Ok(())
+}
+
+fn choices_for<'a>(axis: &'a Axis, job: &Value) -> Result<&'a [Choice], (String, String)> {
+    match &axis.choices {
+        Choices::Same(list) => Ok(list),
+        Choices::PerDevice(map) => {
+            let device = device_of(job).ok_or_else(|| {
+                (
+                    format!("{}.per_device", axis.source),
+                    "the device is not known yet: set base.device or vary \"device\" in an earlier block".into(),
+                )
+            })?;
+            map.get(&device).map(Vec::as_slice).ok_or_else(|| {
+                (
+                    format!("{}.per_device", axis.source),
+                    format!("no values for the {} device", device.name()),
+                )
+            })
+        }
+    }
+}
+
+const EXPECTED_DEVICE: &str = "\"plane-strain\" or \"axisymmetric\"";
+
+fn device_of(job: &Value) -> Option<DeviceKind> {
+    serde_json::from_value(json_path::get(job, "device")?.clone()).ok()
+}
+
+/// The base alone must be a valid job (with a stand-in device when it leaves it out).
+fn check_base(base: &Map<String, Value>) -> Result<(), String> {
+    let mut v = Value::Object(base.clone());
+    if !base.contains_key("device") {
+        v["device"] = Value::String("plane-strain".into());
+    }
+    serde_json::from_value::<Job>(v)
+        .map_err(|e| e.to_string())?
+        .filled()
+        .map(drop)
+}
+
+/// Each picked value on its own, in a default job of the device: the error then names the
+/// value's place in the file, not the job.
+fn blame_values(picked: &Picked, device: DeviceKind) -> Result<(), (String, String)> {
+    for (source, assigned) in picked {
+        probe(device, assigned).map_err(|m| (source.clone(), m))?;
+    }
+    Ok(())
+}
+
+fn probe(device: DeviceKind, assigned: &[(String, Value)]) -> Result<(), String> {
+    let mut v = serde_json::to_value(Job::new(device)).expect("plain data");
+    for (path, value) in assigned {
+        json_path::set(&mut v, path, value.clone())?;
+    }
+    let result = serde_json::from_value::<Job>(v)
+        .map_err(|e| e.to_string())
+        .and_then(|j| j.filled().map(drop));
+    result.map_err(|detail| {
+        let (path, value) = assigned
+            .iter()
+            .find(|(p, _)| detail.contains(p.rsplit('.').next().unwrap_or(p)))
+            .unwrap_or(&assigned[0]);
+        match expectation(path) {
+            Some(expected) if assigned.len() == 1 || detail.contains(path.as_str()) => {
+                format!("{path} must be {expected}, got {value}")
+            }
+            _ => format!("{path} = {value}: {detail}"),
+        }
+    })
+}
+
+/// What a parameter takes, for error messages.
+fn expectation(path: &str) -> Option<&'static str> {
+    Some(match path {
+        "n_part" => "a positive integer",
+        "rho" => "a positive density in kg/m^3",
+        "wall_speed_factor" => "a positive number or \"instant\"",
+        "device" => EXPECTED_DEVICE,
+        "dt" => "a positive time step in s",
+        "dt_fraction" => "a positive fraction of t_ref",
+        "phi_gen" => "an angle in [0, 90) degrees",
+        "model" => "\"clump\"",
+        "contact.kn" => "a positive stiffness in N/m",
+        "contact.ks_over_kn" => "a ratio >= 0",
+        _ => return None,
+    })
+}
+
+/// What determines the generated sample, conservatively (a superset of the sample
+/// cache's key, so jobs with equal sample keys may share a sample, others never do).
+fn sample_key(job: &Job) -> String {
+    let v = serde_json::json!({
+        "device": job.device,
+        "model": job.model,
+        "n_part": job.n_part,
+        "seed": job.seed,
+        "rho": job.rho,
+        "dt": job.dt,
+        "dt_fraction": job.dt_fraction,
+        "phi_gen": job.phi_gen,
+        "contact": job.contact,
+        "geometry": job.geometry,
+    });
+    sha256_hex(&canonical_json(&v))[..16].to_string()
+}

@@ -1,0 +1,101 @@
+//! The SQLite store: schema from `migrations/*.sql`, campaigns and their jobs, job states
+//! and leases, results. Every change that must not be seen half done is one transaction.
+
+pub mod columns;
+pub mod lease;
+pub mod owner;
+pub mod query;
+pub mod register;
+
+pub use lease::{Claim, ClaimedJob, Reclaimed};
+pub use owner::Owner;
+pub use query::{CampaignRow, JobRow, StateCounts};
+pub use register::Registered;
+
+use rusqlite::Connection;
+use rusqlite_migration::{M, Migrations};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
+
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    #[error("database {path}: {source}")]
+    Sqlite {
+        path: String,
+        source: rusqlite::Error,
+    },
+    #[error("database {path}: applying the schema migrations: {source}")]
+    Migration {
+        path: String,
+        source: rusqlite_migration::Error,
+    },
+}
+
+pub type Result<T> = std::result::Result<T, StoreError>;
+
+const MIGRATIONS: &[M<'static>] = &[M::up(include_str!("../../migrations/0001_init.sql"))];
+
+/// A connection to the database file. One per thread or process; SQLite's WAL lets
+/// readers (`status`, `report`) work while a campaign writes.
+pub struct Store {
+    conn: Connection,
+    path: PathBuf,
+}
+
+impl Store {
+    /// Opens (creating if needed) the database and brings its schema up to date.
+    pub fn open(path: &Path) -> Result<Self> {
+        let name = path.display().to_string();
+        let sql = |source| StoreError::Sqlite {
+            path: name.clone(),
+            source,
+        };
+        let mut conn = Connection::open(path).map_err(sql)?;
+        // Writers of other processes hold the lock for milliseconds: wait rather than fail.
+        conn.busy_timeout(Duration::from_secs(30)).map_err(sql)?;
+        conn.pragma_update(None, "journal_mode", "WAL")
+            .map_err(sql)?;
+        conn.pragma_update(None, "synchronous", "NORMAL")
+            .map_err(sql)?;
+        conn.pragma_update(None, "foreign_keys", "ON")
+            .map_err(sql)?;
+        Migrations::from_slice(MIGRATIONS)
+            .to_latest(&mut conn)
+            .map_err(|source| StoreError::Migration {
+                path: name.clone(),
+                source,
+            })?;
+        Ok(Self {
+            conn,
+            path: path.to_path_buf(),
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn err(&self, source: rusqlite::Error) -> StoreError {
+        StoreError::Sqlite {
+            path: self.path.display().to_string(),
+            source,
+        }
+    }
+}
+
+/// Unix time, s.
+pub fn now() -> f64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0.0, |d| d.as_secs_f64())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn migrations_are_valid() {
+        rusqlite_migration::Migrations::from_slice(super::MIGRATIONS)
+            .validate()
+            .unwrap();
+    }
+}

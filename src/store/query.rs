@@ -1,0 +1,180 @@
+//! Reading the store: campaigns, job counts by state, and one row per job with its result
+//! columns (what `status`, `report` and `export` show).
+
+use super::{Result, Store};
+use rusqlite::types::ValueRef;
+use serde::Serialize;
+use serde_json::{Map, Value};
+
+#[derive(Clone, Debug, Serialize)]
+pub struct CampaignRow {
+    pub name: String,
+    pub description: String,
+    pub file_path: String,
+    pub varying: Vec<String>,
+}
+
+/// Jobs of a campaign by state (current jobs only), and timing for throughput.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct StateCounts {
+    pub pending: usize,
+    pub running: usize,
+    pub done: usize,
+    pub failed: usize,
+    /// Earliest start and latest finish among finished jobs, unix s.
+    pub first_started_at: Option<f64>,
+    pub last_finished_at: Option<f64>,
+    /// Mean wall time of a finished job, s.
+    pub mean_job_s: Option<f64>,
+}
+
+/// One job with its result's columns (empty without a result).
+#[derive(Clone, Debug, Serialize)]
+pub struct JobRow {
+    pub id: i64,
+    pub campaign: String,
+    pub key: String,
+    pub state: String,
+    pub attempts: i64,
+    pub seed: u64,
+    pub replicate: i64,
+    pub params: Map<String, Value>,
+    pub job: Value,
+    pub error: Option<String>,
+    pub result: Map<String, Value>,
+}
+
+impl Store {
+    pub fn campaigns(&self) -> Result<Vec<CampaignRow>> {
+        let mut stmt = self
+            .conn
+            .prepare("SELECT name, description, file_path, varying FROM campaigns ORDER BY created_at, name")
+            .map_err(|e| self.err(e))?;
+        let rows = stmt
+            .query_map([], |r| {
+                Ok(CampaignRow {
+                    name: r.get(0)?,
+                    description: r.get(1)?,
+                    file_path: r.get(2)?,
+                    varying: serde_json::from_str(&r.get::<_, String>(3)?).unwrap_or_default(),
+                })
+            })
+            .map_err(|e| self.err(e))?
+            .collect::<rusqlite::Result<_>>()
+            .map_err(|e| self.err(e));
+        rows
+    }
+
+    pub fn counts(&self, campaign: &str) -> Result<StateCounts> {
+        let mut out = StateCounts::default();
+        let mut stmt = self
+            .conn
+            .prepare("SELECT state, count(*) FROM jobs WHERE campaign = ?1 AND current = 1 GROUP BY state")
+            .map_err(|e| self.err(e))?;
+        let states = stmt
+            .query_map([campaign], |r| {
+                Ok((r.get::<_, String>(0)?, r.get::<_, i64>(1)?))
+            })
+            .map_err(|e| self.err(e))?
+            .collect::<rusqlite::Result<Vec<_>>>()
+            .map_err(|e| self.err(e))?;
+        for (state, n) in states {
+            let n = n as usize;
+            match state.as_str() {
+                "pending" => out.pending = n,
+                "running" => out.running = n,
+                "done" => out.done = n,
+                _ => out.failed = n,
+            }
+        }
+        (out.first_started_at, out.last_finished_at, out.mean_job_s) = self
+            .conn
+            .query_row(
+                "SELECT min(started_at), max(finished_at), avg(finished_at - started_at) FROM jobs
+                 WHERE campaign = ?1 AND current = 1 AND state IN ('done', 'failed')",
+                [campaign],
+                |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)),
+            )
+            .map_err(|e| self.err(e))?;
+        Ok(out)
+    }
+
+    /// Every current job of `campaign` (or of all campaigns), in expansion order.
+    pub fn job_rows(&self, campaign: Option<&str>) -> Result<Vec<JobRow>> {
+        let mut stmt = self
+            .conn
+            .prepare(
+                "SELECT j.id, j.campaign, j.key, j.state, j.attempts, j.seed, j.replicate, j.params, j.job, j.error, r.*
+                 FROM jobs j LEFT JOIN results r ON r.job_id = j.id
+                 WHERE j.current = 1 AND (?1 IS NULL OR j.campaign = ?1)
+                 ORDER BY j.campaign, j.position",
+            )
+            .map_err(|e| self.err(e))?;
+        let names: Vec<String> = stmt.column_names().map(|s| s.to_string()).collect();
+        let rows = stmt
+            .query_map([campaign], |r| {
+                let mut result = Map::new();
+                let has_result = !matches!(r.get_ref(10)?, ValueRef::Null);
+                if has_result {
+                    for (i, name) in names.iter().enumerate().skip(11) {
+                        if name == "result_json" {
+                            continue;
+                        }
+                        result.insert(name.clone(), json_of(r.get_ref(i)?));
+                    }
+                }
+                let text = |i: usize| -> rusqlite::Result<Value> {
+                    Ok(serde_json::from_str(&r.get::<_, String>(i)?).unwrap_or_default())
+                };
+                Ok(JobRow {
+                    id: r.get(0)?,
+                    campaign: r.get(1)?,
+                    key: r.get(2)?,
+                    state: r.get(3)?,
+                    attempts: r.get(4)?,
+                    seed: r.get::<_, i64>(5)? as u64,
+                    replicate: r.get(6)?,
+                    params: match text(7)? {
+                        Value::Object(m) => m,
+                        _ => Map::new(),
+                    },
+                    job: text(8)?,
+                    error: r.get(9)?,
+                    result,
+                })
+            })
+            .map_err(|e| self.err(e))?
+            .collect::<rusqlite::Result<_>>()
+            .map_err(|e| self.err(e));
+        rows
+    }
+
+    /// Jobs and results rows, for checks: (jobs, results, results whose job is not done).
+    pub fn consistency(&self) -> Result<(i64, i64, i64)> {
+        self.conn
+            .query_row(
+                "SELECT (SELECT count(*) FROM jobs), (SELECT count(*) FROM results),
+                        (SELECT count(*) FROM results r JOIN jobs j ON j.id = r.job_id WHERE j.state != 'done')",
+                [],
+                |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)),
+            )
+            .map_err(|e| self.err(e))
+    }
+}
+
+fn json_of(v: ValueRef<'_>) -> Value {
+    match v {
+        ValueRef::Null => Value::Null,
+        ValueRef::Integer(i) => Value::from(i),
+        ValueRef::Real(f) => serde_json::Number::from_f64(f).map_or(Value::Null, Value::Number),
+        ValueRef::Text(t) => {
+            let s = String::from_utf8_lossy(t).to_string();
+            // The structured columns hold JSON: give it back as JSON.
+            match s.chars().next() {
+                Some('{' | '[') => serde_json::from_str(&s).unwrap_or(Value::String(s)),
+                _ => Value::String(s),
+            }
+        }
+        ValueRef::Blob(_) => Value::Null,
+    }
+}
