@@ -4,6 +4,7 @@ pub mod campaign;
 pub mod cli;
 pub mod dem;
 pub mod measure;
+pub mod report;
 pub mod run;
 pub mod scene;
 pub mod store;

@@ -1,9 +1,15 @@
 //! The command line: one file per subcommand, each parsing its flags and calling the library.
 
 mod bench;
+mod db_args;
+mod export;
 pub mod measure;
+mod report;
+mod resume;
 mod shape;
 pub mod simulate;
+mod status;
+mod submit;
 mod verify;
 
 use clap::{Parser, Subcommand};
@@ -30,6 +36,16 @@ enum Command {
     Measure(measure::MeasureArgs),
     /// Run one complete simulation (generation, collapse, repose, measurements).
     Simulate(simulate::SimulateArgs),
+    /// Register a campaign file (idempotent) and run its jobs.
+    Submit(submit::SubmitArgs),
+    /// Run the pending jobs, and those of a stopped worker.
+    Resume(resume::ResumeArgs),
+    /// Jobs by state, throughput and time left, per campaign.
+    Status(status::StatusArgs),
+    /// Mean, standard deviation, min and max per group of runs.
+    Report(report::ReportArgs),
+    /// One row per run with its parameters and results (CSV or JSON).
+    Export(export::ExportArgs),
     /// Benchmarks (sphere-steps per second).
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -50,6 +66,11 @@ pub fn main() -> ExitCode {
         Command::Bench(c) => bench::run(c),
         Command::Measure(a) => measure::run(a).map(|()| ExitCode::SUCCESS),
         Command::Simulate(a) => simulate::run(a),
+        Command::Submit(a) => submit::run(a),
+        Command::Resume(a) => resume::run(a),
+        Command::Status(a) => status::run(a),
+        Command::Report(a) => report::run(a),
+        Command::Export(a) => export::run(a),
     };
     match result {
         Ok(code) => code,

@@ -1,0 +1,25 @@
+//! Flags shared by the campaign commands: the database, the worker count.
+
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct DbArgs {
+    /// The SQLite database (created if missing); the sample cache is `.aor-cache/` beside it.
+    #[arg(long, default_value = "aor.sqlite")]
+    pub db: PathBuf,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct WorkerArgs {
+    /// Jobs run side by side, each on one thread (default: the number of cores).
+    #[arg(long)]
+    pub workers: Option<usize>,
+}
+
+impl WorkerArgs {
+    pub fn count(&self) -> usize {
+        self.workers
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            .max(1)
+    }
+}

@@ -1,0 +1,73 @@
+//! Reports: statistics per group of runs, as a table, Markdown, CSV or JSON.
+
+pub mod format;
+pub mod group;
+pub mod stats;
+
+pub use format::{Format, render};
+pub use group::{DEFAULT_METRICS, Group, check_metrics, group_rows};
+pub use stats::{Summary, summarize};
+
+use serde::Serialize;
+
+/// One campaign's report.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    pub campaign: String,
+    pub by: Vec<String>,
+    pub metrics: Vec<String>,
+    pub groups: Vec<Group>,
+}
+
+pub mod export;
+
+use crate::store::Store;
+
+/// Builds the reports of `campaign` (or of every campaign). `by` defaults to the
+/// campaign's varying parameters plus `device`; `metrics` to [`DEFAULT_METRICS`].
+pub fn build(
+    store: &Store,
+    campaign: Option<&str>,
+    by: Option<&[String]>,
+    metrics: Option<&[String]>,
+) -> anyhow::Result<Vec<Report>> {
+    let metrics: Vec<String> = match metrics {
+        Some(m) => m.to_vec(),
+        None => DEFAULT_METRICS.iter().map(|s| s.to_string()).collect(),
+    };
+    check_metrics(&metrics).map_err(anyhow::Error::msg)?;
+    let campaigns = store.campaigns()?;
+    let chosen: Vec<_> = campaigns
+        .iter()
+        .filter(|c| campaign.is_none_or(|n| n == c.name))
+        .collect();
+    if let (Some(name), true) = (campaign, chosen.is_empty()) {
+        let known: Vec<&str> = campaigns.iter().map(|c| c.name.as_str()).collect();
+        anyhow::bail!(
+            "no campaign \"{name}\" in {}: known campaigns are {}",
+            store.path().display(),
+            if known.is_empty() { "none (submit one first)".into() } else { known.join(", ") }
+        );
+    }
+    let mut out = Vec::new();
+    for c in chosen {
+        let by: Vec<String> = match by {
+            Some(b) => b.to_vec(),
+            None => {
+                let mut b = c.varying.clone();
+                if !b.iter().any(|p| p == "device") {
+                    b.insert(0, "device".into());
+                }
+                b
+            }
+        };
+        let rows = store.job_rows(Some(&c.name))?;
+        out.push(Report {
+            campaign: c.name.clone(),
+            groups: group_rows(&rows, &by, &metrics),
+            by,
+            metrics: metrics.clone(),
+        });
+    }
+    Ok(out)
+}
