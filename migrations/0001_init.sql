@@ -86,7 +86,14 @@ CREATE TABLE results (
     rattlers_final        INTEGER,
     mean_stress_pa        REAL,
     phi_mob_deg           REAL,
-    -- The structured fields, as JSON.
+    -- The structured fields, as JSON text.
+    aor_linear            TEXT NOT NULL,
+    aor_quad              TEXT NOT NULL,
+    aor_window            TEXT NOT NULL,
+    aor_scan              TEXT NOT NULL,
+    stress_tensor_pa      TEXT NOT NULL,
+    principal_stresses_pa TEXT NOT NULL,
+    wall_time_s           TEXT NOT NULL,
     diagnostics           TEXT NOT NULL,
     notes                 TEXT NOT NULL,
     warnings              TEXT NOT NULL,

@@ -24,7 +24,10 @@ pub struct ExportArgs {
 
 pub fn run(args: &ExportArgs) -> anyhow::Result<ExitCode> {
     if !args.db.db.exists() {
-        anyhow::bail!("no database at {}: submit a campaign first", args.db.db.display());
+        anyhow::bail!(
+            "no database at {}: submit a campaign first",
+            args.db.db.display()
+        );
     }
     let rows = Store::open(&args.db.db)?.job_rows(args.campaign.as_deref())?;
     print!(

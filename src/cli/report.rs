@@ -25,7 +25,10 @@ pub struct ReportArgs {
 
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     if !args.db.db.exists() {
-        anyhow::bail!("no database at {}: submit a campaign first", args.db.db.display());
+        anyhow::bail!(
+            "no database at {}: submit a campaign first",
+            args.db.db.display()
+        );
     }
     let store = Store::open(&args.db.db)?;
     let reports = build(

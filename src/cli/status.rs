@@ -28,7 +28,10 @@ struct CampaignStatus {
 
 pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
     if !args.db.db.exists() {
-        anyhow::bail!("no database at {}: submit a campaign first", args.db.db.display());
+        anyhow::bail!(
+            "no database at {}: submit a campaign first",
+            args.db.db.display()
+        );
     }
     let store = Store::open(&args.db.db)?;
     let mut list = Vec::new();
@@ -37,7 +40,11 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
         let finished = counts.done + counts.failed;
         let left = counts.pending + counts.running;
         // While jobs run, the pace is measured up to now; afterwards, up to the last one.
-        let end = if counts.running > 0 { Some(now()) } else { counts.last_finished_at };
+        let end = if counts.running > 0 {
+            Some(now())
+        } else {
+            counts.last_finished_at
+        };
         let jobs_per_hour = match (counts.first_started_at, end) {
             (Some(a), Some(b)) if b > a && finished > 0 => Some(finished as f64 * 3600.0 / (b - a)),
             _ => None,
@@ -67,7 +74,8 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
             c.running,
             c.pending,
             c.failed,
-            s.jobs_per_hour.map_or("no job finished yet".into(), |r| format!("{r:.1} jobs/h")),
+            s.jobs_per_hour
+                .map_or("no job finished yet".into(), |r| format!("{r:.1} jobs/h")),
             match s.time_left_s {
                 _ if c.pending + c.running == 0 => "complete".to_string(),
                 Some(t) => format!("about {} left", human(t)),

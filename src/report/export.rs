@@ -14,7 +14,11 @@ pub fn csv(rows: &[JobRow]) -> String {
             params.push(p.clone());
         }
     }
-    let columns: Vec<&str> = SCALAR_COLUMNS.iter().copied().chain(["wall_s_total"]).collect();
+    let columns: Vec<&str> = SCALAR_COLUMNS
+        .iter()
+        .copied()
+        .chain(["wall_s_total"])
+        .collect();
     let mut header: Vec<String> = ["campaign", "key", "state", "attempts", "seed", "replicate"]
         .iter()
         .map(|s| s.to_string())
@@ -32,7 +36,11 @@ pub fn csv(rows: &[JobRow]) -> String {
             r.seed.to_string(),
             r.replicate.to_string(),
         ];
-        row.extend(params.iter().map(|p| csv_cell(&r.params.get(p).map(plain).unwrap_or_default())));
+        row.extend(
+            params
+                .iter()
+                .map(|p| csv_cell(&r.params.get(p).map(plain).unwrap_or_default())),
+        );
         row.push(csv_cell(r.error.as_deref().unwrap_or("")));
         row.extend(columns.iter().map(|c| match r.result.get(*c) {
             None | Some(Value::Null) => String::new(),

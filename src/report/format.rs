@@ -59,7 +59,11 @@ fn text(r: &Report, markdown: bool) -> String {
     let title = if markdown {
         format!("## {}\n\n", r.campaign)
     } else {
-        format!("campaign {} (grouped by {})\n\n", r.campaign, r.by.join(", "))
+        format!(
+            "campaign {} (grouped by {})\n\n",
+            r.campaign,
+            r.by.join(", ")
+        )
     };
     format!(
         "{title}{}\n{}",
@@ -130,7 +134,10 @@ fn csv(reports: &[Report]) -> String {
             for (metric, s) in r.metrics.iter().zip(&g.stats) {
                 let mut row = vec![csv_cell(&r.campaign)];
                 for p in &params {
-                    let v = r.by.iter().position(|b| b == p).map(|i| plain(&g.values[i]));
+                    let v =
+                        r.by.iter()
+                            .position(|b| b == p)
+                            .map(|i| plain(&g.values[i]));
                     row.push(csv_cell(&v.unwrap_or_default()));
                 }
                 row.push(csv_cell(metric));

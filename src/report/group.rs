@@ -85,7 +85,10 @@ fn summarize_group(values: Vec<Value>, rows: &[&JobRow], metrics: &[String]) -> 
     };
     let mut settled = Vec::new();
     for row in rows {
-        match (row.state.as_str(), row.result.get("status").and_then(Value::as_str)) {
+        match (
+            row.state.as_str(),
+            row.result.get("status").and_then(Value::as_str),
+        ) {
             ("done", Some("settled")) => {
                 g.settled += 1;
                 settled.push(*row);

@@ -46,7 +46,11 @@ pub fn build(
         anyhow::bail!(
             "no campaign \"{name}\" in {}: known campaigns are {}",
             store.path().display(),
-            if known.is_empty() { "none (submit one first)".into() } else { known.join(", ") }
+            if known.is_empty() {
+                "none (submit one first)".into()
+            } else {
+                known.join(", ")
+            }
         );
     }
     let mut out = Vec::new();

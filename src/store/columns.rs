@@ -53,7 +53,19 @@ pub const SCALAR_COLUMNS: &[&str] = &[
 ];
 
 /// Structured fields, stored as JSON text in a column of the same name.
-pub const JSON_COLUMNS: &[&str] = &["diagnostics", "notes", "warnings", "errors"];
+pub const JSON_COLUMNS: &[&str] = &[
+    "aor_linear",
+    "aor_quad",
+    "aor_window",
+    "aor_scan",
+    "stress_tensor_pa",
+    "principal_stresses_pa",
+    "wall_time_s",
+    "diagnostics",
+    "notes",
+    "warnings",
+    "errors",
+];
 
 /// Numeric columns a report can average: the scalar ones that are numbers, and
 /// `wall_s_total` (a generated column: the three phases' wall times).

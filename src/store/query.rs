@@ -171,6 +171,7 @@ fn json_of(v: ValueRef<'_>) -> Value {
             let s = String::from_utf8_lossy(t).to_string();
             // The structured columns hold JSON: give it back as JSON.
             match s.chars().next() {
+                _ if s == "null" => Value::Null,
                 Some('{' | '[') => serde_json::from_str(&s).unwrap_or(Value::String(s)),
                 _ => Value::String(s),
             }

@@ -1,0 +1,143 @@
+//! The store: submitting twice adds no job; leases of a dead or silent worker are
+//! reclaimed; only the lease holder records a result, and a result comes with `done`.
+
+mod campaign_support;
+
+use aor_campaign::campaign::expand;
+use aor_campaign::store::{Claim, ClaimedJob, Owner, Store};
+use campaign_support::{TINY, temp_dir};
+
+fn claimed(store: &mut Store, owner: &Owner) -> ClaimedJob {
+    match store.claim(owner, Some("tiny"), &[]).unwrap() {
+        Claim::Job(j) => *j,
+        other => panic!("expected a job, got {other:?}"),
+    }
+}
+
+/// An owner on this host whose process has exited.
+fn dead_owner() -> Owner {
+    let mut child = std::process::Command::new("true").spawn().unwrap();
+    let pid = child.id();
+    child.wait().unwrap();
+    Owner {
+        pid,
+        ..Owner::this_process()
+    }
+}
+
+#[test]
+fn submitting_twice_adds_no_job_and_an_edit_adds_only_its_jobs() {
+    let dir = temp_dir("store-twice");
+    let mut store = Store::open(&dir.join("aor.sqlite")).unwrap();
+    let campaign = expand("tiny.json", TINY).unwrap();
+    let first = store.register(&campaign, "tiny.json").unwrap();
+    assert_eq!((first.added, first.kept), (8, 0));
+    let second = store.register(&campaign, "tiny.json").unwrap();
+    assert_eq!((second.added, second.kept, second.retired), (0, 8, 0));
+    assert_eq!(store.consistency().unwrap().0, 8);
+    // One n_part value changed: its 4 jobs are added, the old 4 retired (kept, not run).
+    let edited = expand("tiny.json", &TINY.replace("[30, 40]", "[30, 45]")).unwrap();
+    let third = store.register(&edited, "tiny.json").unwrap();
+    assert_eq!((third.added, third.kept, third.retired), (4, 4, 4));
+    let c = store.counts("tiny").unwrap();
+    assert_eq!(c.pending, 8, "only the current jobs count");
+    assert_eq!(store.consistency().unwrap().0, 12);
+}
+
+#[test]
+fn a_dead_workers_lease_is_reclaimed_at_once_and_a_silent_ones_when_it_expires() {
+    let dir = temp_dir("store-lease");
+    let db = dir.join("aor.sqlite");
+    let mut store = Store::open(&db).unwrap();
+    store
+        .register(&expand("tiny.json", TINY).unwrap(), "tiny.json")
+        .unwrap();
+    let dead = dead_owner();
+    let me = Owner::this_process();
+    let elsewhere = Owner {
+        host: "another-host".into(),
+        pid: 1,
+        start: 1,
+    };
+    let a = claimed(&mut store, &dead);
+    let b = claimed(&mut store, &me);
+    let c = claimed(&mut store, &elsewhere);
+    assert_ne!(a.id, b.id);
+    assert_eq!(store.counts("tiny").unwrap().running, 3);
+    // The dead process's job comes back at once; the live one's and the other host's stay.
+    let r = store.reclaim(None).unwrap();
+    assert_eq!((r.expired, r.dead_owner), (0, 1));
+    assert_eq!(store.counts("tiny").unwrap().running, 2);
+    // The other host's worker went silent: once its lease expires, it is reclaimed too.
+    let raw = rusqlite::Connection::open(&db).unwrap();
+    raw.execute("UPDATE jobs SET lease_expires_at = 0 WHERE id = ?1", [c.id])
+        .unwrap();
+    let r = store.reclaim(None).unwrap();
+    assert_eq!((r.expired, r.dead_owner), (1, 0));
+    assert_eq!(store.counts("tiny").unwrap().running, 1);
+    // A heartbeat renews only the holder's lease.
+    assert_eq!(store.heartbeat(&me).unwrap(), 1);
+    assert_eq!(store.heartbeat(&dead).unwrap(), 0);
+    // The reclaimed job is claimed again, with a second attempt.
+    let again = claimed(&mut store, &me);
+    assert_eq!(again.id, a.id, "the first pending job in campaign order");
+    let attempts: i64 = raw
+        .query_row("SELECT attempts FROM jobs WHERE id = ?1", [a.id], |r| {
+            r.get(0)
+        })
+        .unwrap();
+    assert_eq!(attempts, 2);
+}
+
+#[test]
+fn only_the_lease_holder_records_and_the_result_comes_with_done() {
+    let dir = temp_dir("store-complete");
+    let mut store = Store::open(&dir.join("aor.sqlite")).unwrap();
+    store
+        .register(&expand("tiny.json", TINY).unwrap(), "tiny.json")
+        .unwrap();
+    let me = Owner::this_process();
+    let job = claimed(&mut store, &me);
+    let parsed = aor_campaign::run::Job::from_json(&job.job_json).unwrap();
+    let result = aor_campaign::run::run_job(&parsed, &Default::default()).unwrap();
+    let other = dead_owner();
+    assert!(
+        !store.complete(job.id, &other, &result).unwrap(),
+        "not its lease"
+    );
+    assert_eq!(store.consistency().unwrap(), (8, 0, 0));
+    assert!(store.complete(job.id, &me, &result).unwrap());
+    assert!(!store.complete(job.id, &me, &result).unwrap(), "done once");
+    assert_eq!(store.consistency().unwrap(), (8, 1, 0));
+    let rows = store.job_rows(Some("tiny")).unwrap();
+    let row = rows.iter().find(|r| r.id == job.id).unwrap();
+    assert_eq!(row.state, "done");
+    // Every scalar field of the result has its column, with the result's value.
+    let json = serde_json::to_value(&result).unwrap();
+    for c in aor_campaign::store::columns::SCALAR_COLUMNS {
+        let expected = &json[*c];
+        let got = &row.result[*c];
+        let same = match (expected, got) {
+            (serde_json::Value::Bool(b), g) => g.as_i64() == Some(i64::from(*b)),
+            (e, g) if e.is_number() => e.as_f64() == g.as_f64(),
+            (e, g) => e == g,
+        };
+        assert!(same, "{c}: {expected} vs {got}");
+    }
+    // Every field of a run result has its column (the job is in the jobs table).
+    use aor_campaign::store::columns::{JSON_COLUMNS, SCALAR_COLUMNS};
+    for k in json.as_object().unwrap().keys().filter(|k| *k != "job") {
+        let k = k.as_str();
+        assert!(
+            SCALAR_COLUMNS.contains(&k) || JSON_COLUMNS.contains(&k),
+            "no column for {k}"
+        );
+    }
+    assert_eq!(row.result["diagnostics"], json["diagnostics"]);
+    // A job that could not run is failed with its error, and retried on demand.
+    let second = claimed(&mut store, &me);
+    assert!(store.fail(second.id, &me, "disk full").unwrap());
+    assert_eq!(store.counts("tiny").unwrap().failed, 1);
+    assert_eq!(store.retry_failed(Some("tiny")).unwrap(), 1);
+    assert_eq!(store.counts("tiny").unwrap().failed, 0);
+}
