@@ -60,9 +60,9 @@ impl Store {
                 })
             })
             .map_err(|e| self.err(e))?
-            .collect::<rusqlite::Result<_>>()
-            .map_err(|e| self.err(e));
-        rows
+            .collect::<rusqlite::Result<Vec<_>>>()
+            .map_err(|e| self.err(e))?;
+        Ok(rows)
     }
 
     pub fn counts(&self, campaign: &str) -> Result<StateCounts> {
@@ -144,9 +144,9 @@ impl Store {
                 })
             })
             .map_err(|e| self.err(e))?
-            .collect::<rusqlite::Result<_>>()
-            .map_err(|e| self.err(e));
-        rows
+            .collect::<rusqlite::Result<Vec<_>>>()
+            .map_err(|e| self.err(e))?;
+        Ok(rows)
     }
 
     /// Jobs and results rows, for checks: (jobs, results, results whose job is not done).
