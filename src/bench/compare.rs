@@ -135,7 +135,15 @@ pub fn yade_run(yade_dir: &Path, work: &Path, seed: u64) -> anyhow::Result<serde
     let line = text
         .lines()
         .find_map(|l| l.strip_prefix("RESULT "))
-        .ok_or_else(|| anyhow::anyhow!("YADE printed no RESULT line (exit {})", out.status))?;
+        .ok_or_else(|| {
+            let err = String::from_utf8_lossy(&out.stderr);
+            let tail: Vec<&str> = err.lines().rev().take(5).collect();
+            anyhow::anyhow!(
+                "YADE printed no RESULT line (exit {}): {}",
+                out.status,
+                tail.join(" | ")
+            )
+        })?;
     Ok(serde_json::from_str(line)?)
 }
 

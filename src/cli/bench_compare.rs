@@ -31,6 +31,13 @@ struct Figure {
 }
 
 pub fn run(a: &CompareArgs) -> anyhow::Result<ExitCode> {
+    // The reference codes run in a scratch folder: make the reference path absolute.
+    let reference = std::fs::canonicalize(&a.reference).map_err(|e| {
+        anyhow::anyhow!(
+            "reference scenes not found at {}: {e}",
+            a.reference.display()
+        )
+    })?;
     let work = std::env::temp_dir().join(format!("aor-bench-compare-{}", std::process::id()));
     std::fs::create_dir_all(&work)?;
     eprintln!("settling our copy of the LAMMPS packing (2,150 clumps) ...");
@@ -50,10 +57,10 @@ pub fn run(a: &CompareArgs) -> anyhow::Result<ExitCode> {
         if !a.skip_lammps {
             figs[0]
                 .lammps
-                .push(lammps_static(&a.reference.join("lammps"), &work)?);
+                .push(lammps_static(&reference.join("lammps"), &work)?);
         }
         if !a.skip_yade {
-            let y = yade_run(&a.reference.join("yade"), &work, round as u64)?;
+            let y = yade_run(&reference.join("yade"), &work, round as u64)?;
             let f = |k: &str| y[k].as_f64().unwrap_or(f64::NAN);
             let spheres = f("n_spheres");
             figs[0].yade.push(f("iter_per_s_static") * spheres);

@@ -43,7 +43,10 @@ pub fn load(dir: &Path, key_json: &str) -> Option<Sample> {
 pub fn store(dir: &Path, key_json: &str, sample: &Sample) -> io::Result<PathBuf> {
     std::fs::create_dir_all(dir)?;
     let path = path_for(dir, key_json);
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    // Unique per process and per writer: two workers of one pool may write the same sample.
+    static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = path.with_extension(format!("tmp{}-{n}", std::process::id()));
     {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(&encode(key_json, sample))?;
