@@ -114,3 +114,30 @@ fn expansion_is_deterministic_and_an_edit_changes_only_its_jobs() {
         assert_eq!(again, j.job);
     }
 }
+
+#[test]
+fn every_shipped_campaign_file_loads() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("campaigns/") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let c = load(&path).unwrap_or_else(|e| panic!("{e}"));
+            assert!(!c.jobs.is_empty(), "{}", path.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 8, "only {n} campaign files");
+}
+
+#[test]
+fn the_yade_comparison_campaign_is_set_as_the_yade_script() {
+    let c = shipped("yade-compare.json");
+    assert_eq!(c.jobs.len(), 10);
+    for j in &c.jobs {
+        assert_eq!(j.job.n_part, Some(2150));
+        assert_eq!(j.job.wall_speed_factor, WallSpeedFactor::Instant);
+        assert_eq!(j.job.dt_fraction, Some(0.306));
+        assert_eq!(j.job.contact.damping, aor_campaign::dem::DampingRecipe::Ratio);
+    }
+}

@@ -217,8 +217,8 @@ impl Store {
 
 fn sql_error(store: &Store) -> impl Fn(rusqlite::Error) -> StoreError + use<> {
     let path = store.path.display().to_string();
-    move |source| StoreError::Sqlite {
+    move |cause| StoreError::Sqlite {
         path: path.clone(),
-        source,
+        cause,
     }
 }

@@ -19,15 +19,17 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 #[derive(Debug, thiserror::Error)]
 pub enum StoreError {
-    #[error("database {path}: {source}")]
+    // The cause is in the message and deliberately not a `source`: printed as a chain it
+    // would appear twice.
+    #[error("database {path}: {cause}")]
     Sqlite {
         path: String,
-        source: rusqlite::Error,
+        cause: rusqlite::Error,
     },
-    #[error("database {path}: applying the schema migrations: {source}")]
+    #[error("database {path}: applying the schema migrations: {cause}")]
     Migration {
         path: String,
-        source: rusqlite_migration::Error,
+        cause: rusqlite_migration::Error,
     },
 }
 
@@ -46,10 +48,16 @@ impl Store {
     /// Opens (creating if needed) the database and brings its schema up to date.
     pub fn open(path: &Path) -> Result<Self> {
         let name = path.display().to_string();
-        let sql = |source| StoreError::Sqlite {
+        let sql = |cause| StoreError::Sqlite {
             path: name.clone(),
-            source,
+            cause,
         };
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|e| StoreError::Sqlite {
+                path: name.clone(),
+                cause: rusqlite::Error::ToSqlConversionFailure(Box::new(e)),
+            })?;
+        }
         let mut conn = Connection::open(path).map_err(sql)?;
         // Writers of other processes hold the lock for milliseconds: wait rather than fail.
         conn.busy_timeout(Duration::from_secs(30)).map_err(sql)?;
@@ -61,9 +69,9 @@ impl Store {
             .map_err(sql)?;
         Migrations::from_slice(MIGRATIONS)
             .to_latest(&mut conn)
-            .map_err(|source| StoreError::Migration {
+            .map_err(|cause| StoreError::Migration {
                 path: name.clone(),
-                source,
+                cause,
             })?;
         Ok(Self {
             conn,
@@ -75,10 +83,10 @@ impl Store {
         &self.path
     }
 
-    fn err(&self, source: rusqlite::Error) -> StoreError {
+    fn err(&self, cause: rusqlite::Error) -> StoreError {
         StoreError::Sqlite {
             path: self.path.display().to_string(),
-            source,
+            cause,
         }
     }
 }

@@ -20,9 +20,9 @@ impl Store {
     pub fn register(&mut self, campaign: &Campaign, file_path: &str) -> Result<Registered> {
         let t = now();
         let path = self.path.display().to_string();
-        let sql = |source| super::StoreError::Sqlite {
+        let sql = |cause| super::StoreError::Sqlite {
             path: path.clone(),
-            source,
+            cause,
         };
         let tx = self.conn.transaction().map_err(sql)?;
         let known: Option<String> = tx
