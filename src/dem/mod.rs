@@ -8,6 +8,7 @@ pub mod energy;
 pub mod error;
 pub mod material;
 pub mod neighbors;
+pub mod potential;
 pub mod shape;
 pub mod shape_metrics;
 pub mod walls;

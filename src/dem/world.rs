@@ -11,6 +11,7 @@ use super::energy::{EnergyReport, Ledger};
 use super::error::Unstable;
 use super::material::{ContactModel, pair_identity, wall_identity};
 use super::neighbors::candidate_pairs;
+use super::potential::{DetectionStats, PotentialGrain, PotentialSet};
 use super::shape::ClumpTemplate;
 use super::walls::Wall;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -146,6 +147,8 @@ pub struct World {
     rebuilds: u64,
     ledger: Ledger,
     stage_times: StageTimes,
+    /// Potential-particle contacts; `None` for a clump world (see `potential::set`).
+    potential: Option<Box<PotentialSet>>,
 }
 
 /// Wall time per stage of the step (as rapier's counters): where a step's time goes.
@@ -209,7 +212,22 @@ impl World {
             rebuilds: 0,
             ledger: Ledger::default(),
             stage_times: StageTimes::default(),
+            potential: None,
         }
+    }
+
+    /// A world of potential particles: template `t` is `grains[t]`'s tracking template, and
+    /// its bodies meet through the potential-particle contact set instead of sphere pairs.
+    pub fn potential(params: Params, grains: Vec<PotentialGrain>) -> Self {
+        let templates = grains.iter().map(|g| g.template.clone()).collect();
+        let mut world = Self::new(params, templates);
+        world.potential = Some(Box::new(PotentialSet::new(grains)));
+        world
+    }
+
+    /// Detection counters of a potential-particle world (`None` for clumps).
+    pub fn potential_stats(&self) -> Option<DetectionStats> {
+        self.potential.as_ref().map(|p| p.stats())
     }
 
     pub fn templates(&self) -> &[ClumpTemplate] {
@@ -327,6 +345,9 @@ impl World {
         for w in &mut self.wall_slots {
             w.state.has_props = false;
         }
+        if let Some(pp) = &mut self.potential {
+            pp.redraw_properties();
+        }
     }
 
     /// Removes the bodies marked in `remove`; their energy is booked as removed.
@@ -399,6 +420,18 @@ impl World {
         let walls = self.wall_forces();
         lap(&mut self.stage_times.wall_law);
         let worst = max_ratio(pairs, walls);
+        if let Some(pp) = &mut self.potential {
+            let skin = self.params.skin_fraction * pp.grains()[0].shape.r;
+            let worst = pp.forces(&self.bodies, &self.walls, &self.params, skin);
+            lap(&mut self.stage_times.pair_law);
+            if worst.0 > self.params.max_overlap_fraction {
+                let at = pp.describe(worst.1, &self.bodies, &self.walls);
+                return Err(self.unstable(format!(
+                    "overlap {:.3} of the smaller rounding radius at {at} (limit {})",
+                    worst.0, self.params.max_overlap_fraction
+                )));
+            }
+        }
         if worst.0 > self.params.max_overlap_fraction {
             return Err(self.unstable(format!(
                 "overlap {:.3} of the smaller radius at {} (limit {})",
@@ -544,10 +577,20 @@ impl World {
     /// Broad phase and wall candidates; contact state is carried over by key.
     fn rebuild_lists(&mut self) {
         let skin = self.skin();
+        // Potential particles meet through their own set; their tracking spheres never touch.
+        if let Some(pp) = &mut self.potential {
+            pp.rebuild(
+                &self.bodies,
+                &self.walls,
+                self.params.skin_fraction * pp.grains()[0].shape.r,
+            );
+        }
+        let spheres_interact = self.potential.is_none();
         let s = &self.spheres;
         let mut candidates: Vec<(u64, u64, u32, u32)> =
             candidate_pairs(&s.position, &s.radius, &s.body, skin)
                 .into_iter()
+                .filter(|_| spheres_interact)
                 .map(|(i, j)| {
                     let (ki, kj) = (s.key[i as usize], s.key[j as usize]);
                     if ki < kj {
@@ -597,7 +640,7 @@ impl World {
 
         let mut wall_candidates: Vec<(u32, u64, u32)> = Vec::new();
         for (w, wall) in self.walls.iter().enumerate() {
-            if !wall.active {
+            if !wall.active || !spheres_interact {
                 continue;
             }
             for i in 0..s.len() {
@@ -768,6 +811,7 @@ impl World {
         let (dt, g, lambda) = (p.dt, p.gravity, p.local_damping);
         let (pairs, walls) = (&self.pair_out, &self.wall_out);
         let (adj_p, adj_w) = (&self.body_pairs, &self.body_walls);
+        let pp = self.potential.as_deref();
         let b = &mut self.bodies;
         let (mass, inertia) = (&b.mass, &b.inertia);
         (
@@ -796,6 +840,11 @@ impl World {
                     let out = &walls[e as usize];
                     f += out.force;
                     t += (out.point - *x).cross(&out.force);
+                }
+                if let Some(pp) = pp {
+                    let (fp, tp) = pp.gathered(k, x);
+                    f += fp;
+                    t += tp;
                 }
                 let m = mass[k];
                 f += g * m;
@@ -873,6 +922,9 @@ impl World {
             r.dissipated_friction += slot.state.dissipated_friction;
             r.wall_work += slot.work;
         }
+        if let Some(pp) = &self.potential {
+            pp.add_energy(&mut r);
+        }
         self.ledger.complete(&mut r);
         r
     }
@@ -929,12 +981,14 @@ impl World {
                 overlap: w.state.overlap,
                 normal_force: out.force.dot(&w.state.normal),
             });
-        pairs.chain(walls)
+        pairs
+            .chain(walls)
+            .chain(self.potential.iter().flat_map(|pp| pp.views()))
     }
 
     /// Number of candidate pairs in the broad-phase list (for the benchmark's statistics).
     pub fn candidate_pair_count(&self) -> usize {
-        self.pairs.len()
+        self.pairs.len() + self.potential.as_ref().map_or(0, |pp| pp.candidate_count())
     }
 }
 

@@ -1,0 +1,181 @@
+//! The contact point of two convex potentials: the `x` that minimises `max(f_A(x), f_B(x))`,
+//! written as `min t` subject to `f_A(x) <= t`, `f_B(x) <= t`, and solved by a primal-dual
+//! interior-point method (Boyd & Vandenberghe, §11.7) with a backtracking line search on the
+//! residual norm. The optimum `t*` is negative exactly when the two regions overlap.
+//!
+//! The problem is posed in scaled coordinates `x = origin + L xi` so that `f` values, `xi`
+//! and the Newton system are all of order one whatever the particle size.
+
+use super::shape::Eval;
+use nalgebra::{SMatrix, SVector, Vector3};
+
+/// A convex function of a world point: value, gradient and Hessian.
+pub trait Potential {
+    fn eval(&self, x: &Vector3<f64>) -> Eval;
+    fn value(&self, x: &Vector3<f64>) -> f64;
+}
+
+impl Potential for super::shape::Posed<'_> {
+    fn eval(&self, x: &Vector3<f64>) -> Eval {
+        super::shape::Posed::eval(self, x)
+    }
+    fn value(&self, x: &Vector3<f64>) -> f64 {
+        super::shape::Posed::value(self, x)
+    }
+}
+
+/// The optimum and how it was reached.
+#[derive(Clone, Copy, Debug)]
+pub struct Minimax {
+    pub point: Vector3<f64>,
+    /// `max(f_A, f_B)` at `point` (`t*`).
+    pub value: f64,
+    /// Multiplier of `f_A`'s constraint (that of `f_B` is `1 - lambda_a` at the optimum).
+    pub lambda_a: f64,
+    pub iterations: u32,
+}
+
+/// The solver did not meet its tolerances: counted and handled by the caller.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NotConverged {
+    pub iterations: u32,
+    pub gap: f64,
+    pub dual_residual: f64,
+}
+
+/// Start of the iteration: a point and (for a warm start) the previous multiplier.
+#[derive(Clone, Copy, Debug)]
+pub struct Start {
+    pub point: Vector3<f64>,
+    pub lambda_a: Option<f64>,
+}
+
+/// Tolerances: surrogate duality gap (f units, so `|x - x*| <~ L sqrt(gap / m)` for a
+/// strong-convexity modulus `m` in scaled units) and dual residual.
+const GAP_TOL: f64 = 1e-12;
+const DUAL_TOL: f64 = 1e-10;
+const MAX_ITER: u32 = 100;
+/// Barrier parameter growth per iteration (Boyd's `mu`).
+const MU: f64 = 10.0;
+
+/// Minimises `max(a, b)` from `start`; `scale` is the length `L` of the scaled coordinates.
+pub fn minimise_max(
+    a: &impl Potential,
+    b: &impl Potential,
+    start: Start,
+    scale: f64,
+) -> Result<Minimax, NotConverged> {
+    let origin = start.point;
+    let at = |xi: &Vector3<f64>| origin + xi * scale;
+    // Scaled evaluations: gradient times L, Hessian times L^2.
+    let eval = |p: &dyn Fn(&Vector3<f64>) -> Eval, xi: &Vector3<f64>| {
+        let e = p(&at(xi));
+        Eval {
+            f: e.f,
+            grad: e.grad * scale,
+            hess: e.hess * (scale * scale),
+        }
+    };
+    let ea = |xi: &Vector3<f64>| eval(&|x| a.eval(x), xi);
+    let eb = |xi: &Vector3<f64>| eval(&|x| b.eval(x), xi);
+
+    let mut xi = Vector3::zeros();
+    let (mut fa, mut fb) = (ea(&xi), eb(&xi));
+    let warm = start.lambda_a.is_some();
+    // Strictly feasible start: a small slack on a warm start (near the old optimum), a
+    // generous one cold.
+    let slack = if warm { 1e-3 } else { 1.0 };
+    let mut t = fa.f.max(fb.f) + slack;
+    let la0 = start.lambda_a.unwrap_or(0.5).clamp(0.05, 0.95);
+    let mut lam = [la0, 1.0 - la0];
+    let mut last = NotConverged {
+        iterations: 0,
+        gap: f64::INFINITY,
+        dual_residual: f64::INFINITY,
+    };
+    for it in 0..MAX_ITER {
+        let g = [fa.f - t, fb.f - t];
+        let gap = -(g[0] * lam[0] + g[1] * lam[1]);
+        let tau = MU * 2.0 / gap;
+        let r = residual(&fa, &fb, &lam, &g, tau);
+        let dual = r.fixed_rows::<4>(0).norm();
+        last = NotConverged {
+            iterations: it,
+            gap,
+            dual_residual: dual,
+        };
+        if gap <= GAP_TOL && dual <= DUAL_TOL {
+            return Ok(Minimax {
+                point: at(&xi),
+                value: fa.f.max(fb.f),
+                lambda_a: lam[0],
+                iterations: it,
+            });
+        }
+        // Newton system in (dx, dt, dlambda_a, dlambda_b).
+        let mut m = SMatrix::<f64, 6, 6>::zeros();
+        let h = fa.hess * lam[0] + fb.hess * lam[1];
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&h);
+        for (c, (e, l, gi)) in [(&fa, lam[0], g[0]), (&fb, lam[1], g[1])]
+            .into_iter()
+            .enumerate()
+        {
+            // Column of Dg^T and row of -diag(lambda) Dg; Dg_i = (grad f_i, -1).
+            m.fixed_view_mut::<3, 1>(0, 4 + c).copy_from(&e.grad);
+            m[(3, 4 + c)] = -1.0;
+            m.fixed_view_mut::<1, 3>(4 + c, 0)
+                .copy_from(&(-e.grad.transpose() * l));
+            m[(4 + c, 3)] = l;
+            m[(4 + c, 4 + c)] = -gi;
+        }
+        let Some(step) = m.lu().solve(&(-r)) else {
+            return Err(last);
+        };
+        let (dx, dt) = (step.fixed_rows::<3>(0).into_owned(), step[3]);
+        let dl = [step[4], step[5]];
+        // Largest step keeping lambda > 0, then backtrack to strict feasibility and a
+        // sufficient decrease of the residual.
+        let mut s: f64 = 1.0;
+        for i in 0..2 {
+            if dl[i] < 0.0 {
+                s = s.min(-lam[i] / dl[i]);
+            }
+        }
+        s *= 0.99;
+        let r_norm = r.norm();
+        let mut accepted = false;
+        for _ in 0..60 {
+            let xi_n = xi + dx * s;
+            let t_n = t + dt * s;
+            let (fa_n, fb_n) = (ea(&xi_n), eb(&xi_n));
+            let g_n = [fa_n.f - t_n, fb_n.f - t_n];
+            if g_n[0] < 0.0 && g_n[1] < 0.0 {
+                let lam_n = [lam[0] + dl[0] * s, lam[1] + dl[1] * s];
+                let r_n = residual(&fa_n, &fb_n, &lam_n, &g_n, tau);
+                if r_n.norm() <= (1.0 - 0.01 * s) * r_norm {
+                    (xi, t, fa, fb, lam) = (xi_n, t_n, fa_n, fb_n, lam_n);
+                    accepted = true;
+                    break;
+                }
+            }
+            s *= 0.5;
+        }
+        if !accepted {
+            return Err(last);
+        }
+    }
+    Err(last)
+}
+
+/// `[grad t + sum lambda_i grad g_i; -lambda_i g_i - 1/tau]`.
+fn residual(fa: &Eval, fb: &Eval, lam: &[f64; 2], g: &[f64; 2], tau: f64) -> SVector<f64, 6> {
+    let gx = fa.grad * lam[0] + fb.grad * lam[1];
+    SVector::<f64, 6>::from_column_slice(&[
+        gx.x,
+        gx.y,
+        gx.z,
+        1.0 - lam[0] - lam[1],
+        -lam[0] * g[0] - 1.0 / tau,
+        -lam[1] * g[1] - 1.0 / tau,
+    ])
+}

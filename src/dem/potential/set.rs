@@ -1,0 +1,690 @@
+//! The potential-particle contact set: the one seam between `World` and this model.
+//!
+//! `World` keeps doing what it does for every body (poses, gather, integration, walls'
+//! motion, energy checks); when its bodies are potential particles it holds one of these
+//! instead of building sphere pairs, and
+//!
+//! 1. calls [`PotentialSet::rebuild`] whenever it rebuilds its own lists, and
+//!    [`PotentialSet::forces`] once per step (which rebuilds by itself when a body's surface
+//!    may have moved half the skin since the last build);
+//! 2. adds [`PotentialSet::gathered`] to each body's force and torque in its gather, in slot
+//!    order (deterministic, as the sphere pairs);
+//! 3. adds the set's energy books and contact views to its own.
+//!
+//! A clump world holds no set: its step does no extra work but one `Option` test per body.
+
+use super::contact::{PairGeometry, detect};
+use super::grain::PotentialGrain;
+use super::minimax::{Minimax, NotConverged, Start};
+use super::shape::Posed;
+use super::wall_contact::detect_wall;
+use crate::dem::bodies::{Bodies, Spheres};
+use crate::dem::contact_law::ContactState;
+use crate::dem::energy::EnergyReport;
+use crate::dem::material::{pair_identity, wall_identity};
+use crate::dem::neighbors::candidate_pairs;
+use crate::dem::walls::Wall;
+use crate::dem::world::{ContactView, Params, Partner};
+use nalgebra::{UnitQuaternion, Vector3};
+use rayon::prelude::*;
+
+/// Counters of the contact detection since the world was built.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct DetectionStats {
+    /// Minimax solves (particle pairs and faces).
+    pub detections: u64,
+    /// Interior-point iterations over all solves.
+    pub iterations: u64,
+    /// Solves that did not converge from their start (each was retried cold).
+    pub failures: u64,
+    /// Solves that failed cold as well: the contact kept its previous force for that step.
+    pub unresolved: u64,
+}
+
+impl DetectionStats {
+    fn add(self, o: Self) -> Self {
+        Self {
+            detections: self.detections + o.detections,
+            iterations: self.iterations + o.iterations,
+            failures: self.failures + o.failures,
+            unresolved: self.unresolved + o.unresolved,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct SlotOut {
+    /// Force on the second partner (the body, for a wall), N.
+    force: Vector3<f64>,
+    point: Vector3<f64>,
+}
+
+/// Warm start: the last minimax point in the first body's frame, and its multiplier.
+#[derive(Clone, Copy, Debug)]
+struct Warm {
+    local: Vector3<f64>,
+    lambda_a: f64,
+}
+
+#[derive(Clone, Debug)]
+struct PairSlot {
+    a: u32,
+    b: u32,
+    key: (u32, u32),
+    state: ContactState,
+    warm: Option<Warm>,
+}
+
+#[derive(Clone, Debug)]
+struct WallSlot {
+    body: u32,
+    wall: u32,
+    key: (u32, u32),
+    state: ContactState,
+    warm: Option<Warm>,
+    work: f64,
+}
+
+/// Energy of slots dropped from the lists.
+#[derive(Clone, Copy, Debug, Default)]
+struct Closed {
+    normal: f64,
+    friction: f64,
+    wall_work: f64,
+    elastic: f64,
+}
+
+impl Closed {
+    fn book(&mut self, s: &ContactState, work: f64) {
+        self.normal += s.dissipated_normal;
+        self.friction += s.dissipated_friction;
+        self.wall_work += work;
+        self.elastic += s.elastic_energy();
+    }
+}
+
+pub struct PotentialSet {
+    /// One grain per template of the world.
+    grains: Vec<PotentialGrain>,
+    pairs: Vec<PairSlot>,
+    pair_out: Vec<SlotOut>,
+    walls: Vec<WallSlot>,
+    wall_out: Vec<SlotOut>,
+    /// For body `k`: pair entries `(slot << 1) | (1 if k is the second partner)`.
+    body_pairs: (Vec<u32>, Vec<u32>),
+    body_walls: (Vec<u32>, Vec<u32>),
+    built: Vec<(Vector3<f64>, UnitQuaternion<f64>)>,
+    built_walls: Vec<Vector3<f64>>,
+    skin: f64,
+    stale: bool,
+    stats: DetectionStats,
+    closed: Closed,
+}
+
+/// `u64::MAX / 2 + k` codes wall slot `k` in the overlap report.
+const WALL_CODE: u64 = u64::MAX / 2;
+
+impl PotentialSet {
+    pub fn new(grains: Vec<PotentialGrain>) -> Self {
+        Self {
+            grains,
+            pairs: Vec::new(),
+            pair_out: Vec::new(),
+            walls: Vec::new(),
+            wall_out: Vec::new(),
+            body_pairs: (vec![0], Vec::new()),
+            body_walls: (vec![0], Vec::new()),
+            built: Vec::new(),
+            built_walls: Vec::new(),
+            skin: 0.0,
+            stale: true,
+            stats: DetectionStats::default(),
+            closed: Closed::default(),
+        }
+    }
+
+    pub fn grains(&self) -> &[PotentialGrain] {
+        &self.grains
+    }
+
+    pub fn stats(&self) -> DetectionStats {
+        self.stats
+    }
+
+    /// Contact properties are drawn again at next touch (a new contact model).
+    pub fn redraw_properties(&mut self) {
+        for s in &mut self.pairs {
+            s.state.has_props = false;
+        }
+        for s in &mut self.walls {
+            s.state.has_props = false;
+        }
+    }
+
+    fn bound(&self, bodies: &Bodies, k: usize) -> f64 {
+        self.grains[bodies.template[k] as usize]
+            .mass
+            .bounding_radius
+    }
+
+    fn posed<'a>(&'a self, bodies: &Bodies, k: usize) -> Posed<'a> {
+        Posed {
+            shape: &self.grains[bodies.template[k] as usize].shape,
+            center: bodies.position[k],
+            orientation: bodies.orientation[k],
+        }
+    }
+
+    /// Largest displacement of any surface point since the last build (translation plus
+    /// the bounding radius times the rotation angle).
+    fn moved(&self, bodies: &Bodies) -> f64 {
+        (0..bodies.len())
+            .map(|k| {
+                let (x0, q0) = self.built[k];
+                let turn = (bodies.orientation[k] * q0.inverse()).angle();
+                (bodies.position[k] - x0).norm() + turn * self.bound(bodies, k)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    fn needs_rebuild(&self, bodies: &Bodies, walls: &[Wall]) -> bool {
+        if self.stale || self.built.len() != bodies.len() || self.built_walls.len() != walls.len() {
+            return true;
+        }
+        let moved = self.moved(bodies);
+        let wall_shift = walls
+            .iter()
+            .zip(&self.built_walls)
+            .map(|(w, p0)| w.support_shift(&(w.position - p0)))
+            .fold(0.0, f64::max);
+        2.0 * moved >= self.skin || moved + wall_shift >= self.skin
+    }
+
+    /// Rebuilds the candidate lists (bounding spheres within `skin`), keeping each persisting
+    /// pair's state by its key (body uids).
+    pub fn rebuild(&mut self, bodies: &Bodies, walls: &[Wall], skin: f64) {
+        self.skin = skin;
+        let n = bodies.len();
+        let radius: Vec<f64> = (0..n).map(|k| self.bound(bodies, k)).collect();
+        let ids: Vec<u32> = (0..n as u32).collect();
+        let mut cand: Vec<((u32, u32), u32, u32)> =
+            candidate_pairs(&bodies.position, &radius, &ids, skin)
+                .into_iter()
+                .map(|(i, j)| {
+                    let (ui, uj) = (bodies.uid[i as usize], bodies.uid[j as usize]);
+                    if ui < uj {
+                        ((ui, uj), i, j)
+                    } else {
+                        ((uj, ui), j, i)
+                    }
+                })
+                .collect();
+        cand.sort_unstable_by_key(|c| c.0);
+        let (pairs, out) = merge(
+            std::mem::take(&mut self.pairs),
+            std::mem::take(&mut self.pair_out),
+            &cand,
+            |s| s.key,
+            |key, a, b, old| PairSlot {
+                a,
+                b,
+                key,
+                state: old.map_or_else(ContactState::default, |o| o.state),
+                warm: old.and_then(|o| o.warm),
+            },
+            |s, closed| closed.book(&s.state, 0.0),
+            &mut self.closed,
+        );
+        self.pairs = pairs;
+        self.pair_out = out;
+
+        let mut wall_cand = Vec::new();
+        for (w, wall) in walls.iter().enumerate() {
+            if !wall.active {
+                continue;
+            }
+            for k in 0..n {
+                if wall.support_distance(&bodies.position[k]) < radius[k] + skin {
+                    wall_cand.push(((w as u32, bodies.uid[k]), k as u32, w as u32));
+                }
+            }
+        }
+        wall_cand.sort_unstable_by_key(|c| c.0);
+        let (slots, out) = merge(
+            std::mem::take(&mut self.walls),
+            std::mem::take(&mut self.wall_out),
+            &wall_cand,
+            |s| s.key,
+            |key, body, wall, old| WallSlot {
+                body,
+                wall,
+                key,
+                state: old.map_or_else(ContactState::default, |o| o.state),
+                warm: old.and_then(|o| o.warm),
+                work: old.map_or(0.0, |o| o.work),
+            },
+            |s, closed| closed.book(&s.state, s.work),
+            &mut self.closed,
+        );
+        self.walls = slots;
+        self.wall_out = out;
+
+        self.body_pairs = adjacency(
+            n,
+            self.pairs
+                .iter()
+                .enumerate()
+                .flat_map(|(s, p)| [(p.a, (s as u32) << 1), (p.b, ((s as u32) << 1) | 1)]),
+        );
+        self.body_walls = adjacency(
+            n,
+            self.walls
+                .iter()
+                .enumerate()
+                .map(|(s, w)| (w.body, s as u32)),
+        );
+        self.built = (0..n)
+            .map(|k| (bodies.position[k], bodies.orientation[k]))
+            .collect();
+        self.built_walls = walls.iter().map(|w| w.position).collect();
+        self.stale = false;
+    }
+
+    /// Detection and contact law over every candidate; returns the largest overlap over the
+    /// smaller rounding radius and its code (for [`Self::describe`]).
+    pub fn forces(
+        &mut self,
+        bodies: &Bodies,
+        walls: &[Wall],
+        params: &Params,
+        skin: f64,
+    ) -> (f64, u64) {
+        if self.needs_rebuild(bodies, walls) {
+            self.rebuild(bodies, walls, skin);
+        }
+        let dt = params.dt;
+        let mut pairs = std::mem::take(&mut self.pairs);
+        let mut pair_out = std::mem::take(&mut self.pair_out);
+        let mut wall_slots = std::mem::take(&mut self.walls);
+        let mut wall_out = std::mem::take(&mut self.wall_out);
+        let this = &*self;
+        let (worst_p, stats_p) = pairs
+            .par_iter_mut()
+            .zip(pair_out.par_iter_mut())
+            .enumerate()
+            .with_min_len(64)
+            .map(|(s, (slot, out))| {
+                let r = this.pair_force(bodies, params, slot, out, dt);
+                ((r.0, s as u64), r.1)
+            })
+            .reduce(
+                || ((0.0, 0), DetectionStats::default()),
+                |a, b| (max_ratio(a.0, b.0), a.1.add(b.1)),
+            );
+        let (worst_w, stats_w) = wall_slots
+            .par_iter_mut()
+            .zip(wall_out.par_iter_mut())
+            .enumerate()
+            .with_min_len(64)
+            .map(|(s, (slot, out))| {
+                let r = this.wall_force(bodies, walls, params, slot, out, dt);
+                ((r.0, WALL_CODE + s as u64), r.1)
+            })
+            .reduce(
+                || ((0.0, WALL_CODE), DetectionStats::default()),
+                |a, b| (max_ratio(a.0, b.0), a.1.add(b.1)),
+            );
+        self.pairs = pairs;
+        self.pair_out = pair_out;
+        self.walls = wall_slots;
+        self.wall_out = wall_out;
+        self.stats = self.stats.add(stats_p).add(stats_w);
+        max_ratio(worst_p, worst_w)
+    }
+
+    fn pair_force(
+        &self,
+        b: &Bodies,
+        p: &Params,
+        slot: &mut PairSlot,
+        out: &mut SlotOut,
+        dt: f64,
+    ) -> (f64, DetectionStats) {
+        let (ka, kb) = (slot.a as usize, slot.b as usize);
+        let (pa, pb) = (self.posed(b, ka), self.posed(b, kb));
+        let mut stats = DetectionStats::default();
+        let reach = self.bound(b, ka) + self.bound(b, kb);
+        let touch = if (pb.center - pa.center).norm() >= reach {
+            Ok(None)
+        } else {
+            let cold = Start {
+                point: pa.center + (pb.center - pa.center) * (self.bound(b, ka) / reach),
+                lambda_a: None,
+            };
+            let warm = slot.warm.map(|w| Start {
+                point: pa.center + pa.orientation * w.local,
+                lambda_a: Some(w.lambda_a),
+            });
+            solve(&mut stats, warm, cold, |s| {
+                detect(&pa, &pb, s).map(|d| (d, d.minimax))
+            })
+            .map(|(d, m)| {
+                slot.warm = Some(Warm {
+                    local: pa.local(&m.point),
+                    lambda_a: m.lambda_a,
+                });
+                d.touch
+            })
+        };
+        let geometry = match touch {
+            Ok(Some(g)) => g,
+            Ok(None) => {
+                if slot.state.touching {
+                    slot.state.separate(dt);
+                    *out = SlotOut::default();
+                }
+                return (0.0, stats);
+            }
+            // Unresolved (counted): the previous step's force stands for this one.
+            Err(()) => return (0.0, stats),
+        };
+        if !slot.state.has_props {
+            let m_eff = b.mass[ka] * b.mass[kb] / (b.mass[ka] + b.mass[kb]);
+            let (kya, kyb) = (
+                Spheres::key_of(slot.key.0, 0),
+                Spheres::key_of(slot.key.1, 0),
+            );
+            slot.state.props = p
+                .contact
+                .draw(p.seed, pair_identity(kya, kyb), false, m_eff);
+            slot.state.has_props = true;
+        }
+        let PairGeometry {
+            normal: n,
+            overlap,
+            point,
+        } = geometry;
+        let (wa, wb) = (b.angular_velocity[ka], b.angular_velocity[kb]);
+        let va = b.velocity[ka] + wa.cross(&(point - b.position[ka]));
+        let vb = b.velocity[kb] + wb.cross(&(point - b.position[kb]));
+        let spin = 0.5 * (wa + wb).dot(&n);
+        let law = slot.state.evaluate(n, overlap, vb - va, spin, dt);
+        *out = SlotOut {
+            force: law.force,
+            point,
+        };
+        let r_min = pa.shape.r.min(pb.shape.r);
+        (overlap / r_min, stats)
+    }
+
+    fn wall_force(
+        &self,
+        b: &Bodies,
+        walls: &[Wall],
+        p: &Params,
+        slot: &mut WallSlot,
+        out: &mut SlotOut,
+        dt: f64,
+    ) -> (f64, DetectionStats) {
+        let k = slot.body as usize;
+        let wall = &walls[slot.wall as usize];
+        let posed = self.posed(b, k);
+        let bound = self.bound(b, k);
+        let mut stats = DetectionStats::default();
+        let warm = slot.warm.map(|w| Start {
+            point: posed.center + posed.orientation * w.local,
+            lambda_a: Some(w.lambda_a),
+        });
+        let cold = Start {
+            point: posed.center,
+            lambda_a: None,
+        };
+        let touch = solve(&mut stats, warm, cold, |s| {
+            // A cold start lets the face choose its own start point.
+            let start = s.lambda_a.is_some().then_some(s);
+            detect_wall(&posed, bound, wall, start).map(|d| (d.touch, d.minimax))
+        })
+        .map(|(touch, m): (Option<PairGeometry>, Option<Minimax>)| {
+            slot.warm = m.map(|m| Warm {
+                local: posed.local(&m.point),
+                lambda_a: m.lambda_a,
+            });
+            touch
+        });
+        let g = match touch {
+            Ok(Some(g)) => g,
+            Ok(None) => {
+                if slot.state.touching {
+                    slot.state.separate(dt);
+                    *out = SlotOut::default();
+                }
+                return (0.0, stats);
+            }
+            Err(()) => return (0.0, stats),
+        };
+        if !slot.state.has_props {
+            let key = Spheres::key_of(slot.key.1, 0);
+            slot.state.props =
+                p.contact
+                    .draw(p.seed, wall_identity(key, slot.wall), true, b.mass[k]);
+            slot.state.has_props = true;
+        }
+        let w = b.angular_velocity[k];
+        let v = b.velocity[k] + w.cross(&(g.point - b.position[k]));
+        let law = slot.state.evaluate(
+            g.normal,
+            g.overlap,
+            v - wall.velocity,
+            w.dot(&g.normal) * 0.5,
+            dt,
+        );
+        slot.work += law.force.dot(&wall.velocity) * dt;
+        *out = SlotOut {
+            force: law.force,
+            point: g.point,
+        };
+        (g.overlap / posed.shape.r, stats)
+    }
+
+    /// Contact force and torque (about `x`) on body `k`, summed in slot order.
+    #[inline]
+    pub fn gathered(&self, k: usize, x: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let (mut f, mut t) = (Vector3::zeros(), Vector3::zeros());
+        let (start, entries) = &self.body_pairs;
+        for &e in &entries[start[k] as usize..start[k + 1] as usize] {
+            let out = &self.pair_out[(e >> 1) as usize];
+            let fc = if e & 1 == 1 { out.force } else { -out.force };
+            f += fc;
+            t += (out.point - x).cross(&fc);
+        }
+        let (start, entries) = &self.body_walls;
+        for &e in &entries[start[k] as usize..start[k + 1] as usize] {
+            let out = &self.wall_out[e as usize];
+            f += out.force;
+            t += (out.point - x).cross(&out.force);
+        }
+        (f, t)
+    }
+
+    /// Adds the live and closed contacts' energy to `r` (before the world's ledger completes it).
+    pub fn add_energy(&self, r: &mut EnergyReport) {
+        for s in &self.pairs {
+            r.elastic += s.state.elastic_energy();
+            r.dissipated_normal += s.state.dissipated_normal;
+            r.dissipated_friction += s.state.dissipated_friction;
+        }
+        for s in &self.walls {
+            r.elastic += s.state.elastic_energy();
+            r.dissipated_normal += s.state.dissipated_normal;
+            r.dissipated_friction += s.state.dissipated_friction;
+            r.wall_work += s.work;
+        }
+        r.dissipated_normal += self.closed.normal;
+        r.dissipated_friction += self.closed.friction;
+        r.wall_work += self.closed.wall_work;
+        r.removed += self.closed.elastic;
+    }
+
+    /// Touching contacts (pairs, then walls); a potential particle has no members: `member_a`
+    /// and `member` are 0.
+    pub fn views(&self) -> impl Iterator<Item = ContactView> + '_ {
+        let pairs = self
+            .pairs
+            .iter()
+            .zip(&self.pair_out)
+            .filter(|(s, _)| s.state.touching)
+            .map(|(s, out)| ContactView {
+                body_a: s.a as usize,
+                member_a: 0,
+                other: Partner::Body {
+                    index: s.b as usize,
+                    member: 0,
+                },
+                point: out.point,
+                force_on_a: -out.force,
+                overlap: s.state.overlap,
+                normal_force: out.force.dot(&s.state.normal),
+            });
+        let walls = self
+            .walls
+            .iter()
+            .zip(&self.wall_out)
+            .filter(|(s, _)| s.state.touching)
+            .map(|(s, out)| ContactView {
+                body_a: s.body as usize,
+                member_a: 0,
+                other: Partner::Wall(s.wall as usize),
+                point: out.point,
+                force_on_a: out.force,
+                overlap: s.state.overlap,
+                normal_force: out.force.dot(&s.state.normal),
+            });
+        pairs.chain(walls)
+    }
+
+    /// Names the contact of an overlap report's code.
+    pub fn describe(&self, code: u64, bodies: &Bodies, walls: &[Wall]) -> String {
+        if code >= WALL_CODE {
+            let s = &self.walls[(code - WALL_CODE) as usize];
+            format!(
+                "the contact of potential particle uid {} with wall `{}`",
+                bodies.uid[s.body as usize], walls[s.wall as usize].name
+            )
+        } else {
+            let s = &self.pairs[code as usize];
+            format!(
+                "the contact of potential particles uid {} and {}",
+                bodies.uid[s.a as usize], bodies.uid[s.b as usize]
+            )
+        }
+    }
+
+    pub fn candidate_count(&self) -> usize {
+        self.pairs.len()
+    }
+}
+
+/// Runs `detect` from the warm start if any, then cold if that failed; counts both.
+/// `Err(())` when both failed (the caller keeps the previous force).
+fn solve<T>(
+    stats: &mut DetectionStats,
+    warm: Option<Start>,
+    cold: Start,
+    mut detect: impl FnMut(Start) -> Result<T, NotConverged>,
+) -> Result<T, ()>
+where
+    T: Iterations,
+{
+    for start in warm.into_iter().chain(std::iter::once(cold)) {
+        stats.detections += 1;
+        match detect(start) {
+            Ok(v) => {
+                stats.iterations += v.iterations() as u64;
+                return Ok(v);
+            }
+            Err(e) => {
+                stats.failures += 1;
+                stats.iterations += e.iterations as u64;
+            }
+        }
+    }
+    stats.unresolved += 1;
+    Err(())
+}
+
+trait Iterations {
+    fn iterations(&self) -> u32;
+}
+
+impl Iterations for (super::contact::Detection, Minimax) {
+    fn iterations(&self) -> u32 {
+        self.1.iterations
+    }
+}
+
+impl Iterations for (Option<PairGeometry>, Option<Minimax>) {
+    fn iterations(&self) -> u32 {
+        self.1.map_or(0, |m| m.iterations)
+    }
+}
+
+fn max_ratio(a: (f64, u64), b: (f64, u64)) -> (f64, u64) {
+    if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
+        b
+    } else {
+        a
+    }
+}
+
+/// Merges sorted candidates `(key, i, j)` with the old slots (sorted by key), keeping the
+/// state of persisting keys and booking the dropped ones.
+#[allow(clippy::too_many_arguments)]
+fn merge<S, K: Ord + Copy>(
+    old: Vec<S>,
+    old_out: Vec<SlotOut>,
+    cand: &[(K, u32, u32)],
+    key: impl Fn(&S) -> K,
+    make: impl Fn(K, u32, u32, Option<&S>) -> S,
+    close: impl Fn(&S, &mut Closed),
+    closed: &mut Closed,
+) -> (Vec<S>, Vec<SlotOut>) {
+    let mut slots = Vec::with_capacity(cand.len());
+    let mut out = Vec::with_capacity(cand.len());
+    let mut o = 0;
+    for &(k, i, j) in cand {
+        while o < old.len() && key(&old[o]) < k {
+            close(&old[o], closed);
+            o += 1;
+        }
+        if o < old.len() && key(&old[o]) == k {
+            slots.push(make(k, i, j, Some(&old[o])));
+            out.push(old_out[o]);
+            o += 1;
+        } else {
+            slots.push(make(k, i, j, None));
+            out.push(SlotOut::default());
+        }
+    }
+    for s in &old[o..] {
+        close(s, closed);
+    }
+    (slots, out)
+}
+
+/// Compressed adjacency `(start, entries)` from `(owner, entry)`, entries in given order.
+fn adjacency(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<u32>, Vec<u32>) {
+    let mut start = vec![0u32; n + 1];
+    for (owner, _) in items.clone() {
+        start[owner as usize + 1] += 1;
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut fill = start.clone();
+    let mut entries = vec![0u32; start[n] as usize];
+    for (owner, e) in items {
+        entries[fill[owner as usize] as usize] = e;
+        fill[owner as usize] += 1;
+    }
+    (start, entries)
+}
