@@ -42,4 +42,7 @@ cases! {
     energy_balance => "energy-balance",
     determinism => "determinism",
     unstable_step => "unstable-step",
+    pp_sphere_collision => "pp-sphere-collision",
+    pp_minimax_brute_force => "pp-minimax-brute-force",
+    pp_solver_failures => "pp-solver-failures",
 }

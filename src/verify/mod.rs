@@ -5,6 +5,8 @@
 mod collisions;
 mod fixtures;
 mod invariants;
+mod potential_cases;
+pub mod pp_poses;
 mod shape_cases;
 mod static_cases;
 
@@ -63,6 +65,12 @@ pub const CASES: &[(&str, CaseFn)] = &[
     ("energy-balance", invariants::energy_balance),
     ("determinism", invariants::determinism),
     ("unstable-step", invariants::unstable_step),
+    ("pp-sphere-collision", potential_cases::pp_sphere_collision),
+    (
+        "pp-minimax-brute-force",
+        potential_cases::pp_minimax_brute_force,
+    ),
+    ("pp-solver-failures", potential_cases::pp_solver_failures),
 ];
 
 /// Runs the named case.
