@@ -15,6 +15,17 @@ pub enum Model {
     /// The four-sphere clump of method.md §1.
     #[default]
     Clump,
+    /// The potential particle `jgs-tetra-pp` of method.md §7.
+    Potential,
+}
+
+impl Model {
+    pub fn grain_model(self) -> crate::scene::GrainModel {
+        match self {
+            Self::Clump => crate::scene::GrainModel::Clump,
+            Self::Potential => crate::scene::GrainModel::Potential,
+        }
+    }
 }
 
 /// The moving wall's speed-up factor `V / V_ref`, or an instant release.
@@ -295,6 +306,11 @@ impl Job {
             ));
         }
         job.contact.validate()?;
+        if job.model == Model::Potential && job.contact.damping != DampingRecipe::Ratio {
+            warnings.push(
+                "model \"potential\" with contact.damping \"exact\": the study's potential-particle runs use \"ratio\" (method.md §2, recipe 2)".into(),
+            );
+        }
         let phi_gen = job.phi_gen.unwrap_or(job.contact.phi_pp.mean());
         if !(phi_gen.is_finite() && (0.0..90.0).contains(&phi_gen)) {
             return Err(format!(

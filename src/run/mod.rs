@@ -11,7 +11,7 @@ pub use job::{ContactSpec, Job, Model, WallSpeedFactor};
 pub use result::{Diagnostics, RunResult};
 pub use snapshot::snapshot_of;
 
-use crate::dem::{ClumpTemplate, Params};
+use crate::dem::Params;
 use crate::measure::{Measurements, StateKind, measure_heap};
 use crate::scene::generation::GenerationError;
 use crate::scene::walls::Release;
@@ -104,7 +104,8 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         tracing::warn!("{w}");
     }
     let geom = job.device_geometry();
-    let template = ClumpTemplate::jgs_tetra();
+    let model = job.model.grain_model();
+    let template = model.template();
     let r_clump = crate::scene::circumscribed_radius(&template);
     let t_ref = (job.rho * template.volume / job.contact.kn).sqrt();
     let dt = job
@@ -167,6 +168,7 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
                 phi_gen: job.phi_gen.expect("filled"),
                 seed: job.seed,
                 stop: job.stop.clone(),
+                model,
             };
             match generate(&spec, &mut observer) {
                 Ok(s) => s,
@@ -224,7 +226,7 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         ..Params::default()
     };
     let height = generation_height(&geom, n_part, r_clump);
-    let mut world = run_world(&sample, job.rho, params, &geom, height);
+    let mut world = run_world(&sample, job.rho, params, &geom, height, model);
     // One step with the walls at rest: the sample's contacts exist for the initial measurement.
     if let Err(u) = world.step() {
         r.diagnostics.unstable_step = Some(u.step);
@@ -237,6 +239,19 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         r.warnings.push(format!("VTK output: {e}"));
     }
     r.wall_s_collapse = started.elapsed().as_secs_f64();
+    if let Some(s) = world.potential_stats() {
+        // Never silent: every solve that missed its tolerance is in the result.
+        r.notes.push(format!(
+            "potential-particle contact detection in the collapse: {} solves, {} failed from their start and were retried cold, {} unresolved (the previous force held for that step)",
+            s.detections, s.failures, s.unresolved
+        ));
+        if s.unresolved > 0 {
+            r.warnings.push(format!(
+                "{} potential-particle contact solves did not converge",
+                s.unresolved
+            ));
+        }
+    }
     r.status = outcome.status;
     r.steps_collapse = world.step_count();
     r.sim_time_s = outcome.sim_time_s;

@@ -11,7 +11,7 @@ use super::observer::{Observer, Phase, Progress, kinetic_energy};
 use super::sample::Sample;
 use super::stop::{StopRules, at_rest};
 use super::walls::{Release, Stage, WallDrive, device_walls};
-use crate::dem::{ClumpTemplate, Params, Unstable, World};
+use crate::dem::{Params, Unstable, World};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -57,8 +57,9 @@ pub fn run_world(
     params: Params,
     geom: &DeviceGeometry,
     wall_height: f64,
+    model: super::GrainModel,
 ) -> World {
-    let mut world = World::new(params, vec![ClumpTemplate::jgs_tetra()]);
+    let mut world = model.world(params);
     for wall in device_walls(geom, wall_height, Stage::Run) {
         world.add_wall(wall);
     }

@@ -9,11 +9,12 @@
 //! energy below `generation_ke_ratio_unbalanced` of its peak.
 
 use super::device::DeviceGeometry;
+use super::grain_model::GrainModel;
 use super::observer::{Observer, Phase, Progress, kinetic_energy};
 use super::sample::{Sample, SettleReport};
 use super::stop::{StopRules, at_rest};
 use super::walls::{Stage, device_walls};
-use crate::dem::{ClumpTemplate, ContactModel, Params, Unstable, World};
+use crate::dem::{ContactModel, Params, Unstable, World};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -31,6 +32,7 @@ pub struct GenerationSpec {
     pub phi_gen: f64,
     pub seed: u64,
     pub stop: StopRules,
+    pub model: GrainModel,
 }
 
 #[derive(Debug, Clone, thiserror::Error)]
@@ -66,7 +68,7 @@ pub fn generate(
     spec: &GenerationSpec,
     observer: &mut dyn Observer,
 ) -> Result<Sample, GenerationError> {
-    let template = ClumpTemplate::jgs_tetra();
+    let template = spec.model.template();
     let r_clump = crate::scene::circumscribed_radius(&template);
     let height = generation_height(&spec.geometry, spec.n_part, r_clump);
     let mut contact = spec.contact.clone();
@@ -78,7 +80,7 @@ pub fn generate(
         local_damping: spec.stop.generation_damping,
         ..Params::default()
     };
-    let mut world = World::new(params, vec![template]);
+    let mut world = spec.model.world(params);
     for wall in device_walls(&spec.geometry, height, Stage::Generation) {
         world.add_wall(wall);
     }

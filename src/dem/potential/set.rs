@@ -243,8 +243,8 @@ impl PotentialSet {
             if !wall.active {
                 continue;
             }
-            for k in 0..n {
-                if wall.support_distance(&bodies.position[k]) < radius[k] + skin {
+            for (k, r) in radius.iter().enumerate() {
+                if wall.support_distance(&bodies.position[k]) < r + skin {
                     wall_cand.push(((w as u32, bodies.uid[k]), k as u32, w as u32));
                 }
             }

@@ -1,0 +1,31 @@
+//! Which shape model a scene's grains use: the four-sphere clump (method.md §1) or the
+//! potential particle of the same grain (§7). Everything else in a scene is shared.
+
+use crate::dem::potential::PotentialGrain;
+use crate::dem::{ClumpTemplate, Params, World};
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum GrainModel {
+    #[default]
+    Clump,
+    Potential,
+}
+
+impl GrainModel {
+    /// The template of the world's bodies (for a potential particle: its tracking points
+    /// and mass properties).
+    pub fn template(self) -> ClumpTemplate {
+        match self {
+            Self::Clump => ClumpTemplate::jgs_tetra(),
+            Self::Potential => PotentialGrain::jgs_tetra_pp().template,
+        }
+    }
+
+    /// An empty world of this model's grain (template 0).
+    pub fn world(self, params: Params) -> World {
+        match self {
+            Self::Clump => World::new(params, vec![ClumpTemplate::jgs_tetra()]),
+            Self::Potential => World::potential(params, vec![PotentialGrain::jgs_tetra_pp()]),
+        }
+    }
+}
