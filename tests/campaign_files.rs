@@ -127,7 +127,7 @@ fn every_shipped_campaign_file_loads() {
             n += 1;
         }
     }
-    assert!(n >= 8, "only {n} campaign files");
+    assert!(n >= 11, "only {n} campaign files");
 }
 
 #[test]
@@ -138,6 +138,27 @@ fn the_yade_comparison_campaign_is_set_as_the_yade_script() {
         assert_eq!(j.job.n_part, Some(2150));
         assert_eq!(j.job.wall_speed_factor, WallSpeedFactor::Instant);
         assert_eq!(j.job.dt_fraction, Some(0.306));
-        assert_eq!(j.job.contact.damping, aor_campaign::dem::DampingRecipe::Ratio);
+        assert_eq!(
+            j.job.contact.damping,
+            aor_campaign::dem::DampingRecipe::Ratio
+        );
     }
+}
+
+#[test]
+fn the_potential_particle_series_have_their_run_counts() {
+    // method.md §6: PP1 90 runs (sets A, B, C x 30 seeds), PP-CLP 60 (two models x 30);
+    // the potential JGS variant 20 seeds per device.
+    for (file, runs) in [("pp1.json", 90), ("pp-clp.json", 60), ("jgs-pp.json", 40)] {
+        let c = shipped(file);
+        assert_eq!(c.jobs.len(), runs, "{file}");
+        let keys: BTreeSet<_> = c.jobs.iter().map(|j| &j.key).collect();
+        assert_eq!(keys.len(), runs, "{file}: every job has its own key");
+    }
+    let models: BTreeSet<_> = shipped("pp-clp.json")
+        .jobs
+        .iter()
+        .map(|j| format!("{:?}", j.job.model))
+        .collect();
+    assert_eq!(models.len(), 2, "pp-clp compares both shape models");
 }
