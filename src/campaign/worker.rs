@@ -1,9 +1,9 @@
 //! A worker thread: claims a job from the coordinator, runs it alone in a one-thread rayon
 //! pool (so a result never depends on the worker count), reports the outcome, repeats.
 
-use crate::run::{Job, RunOptions, RunResult, run_job};
+use super::run_one::{run_one, single_thread_pool};
+use crate::run::{RunOptions, RunResult};
 use crate::store::{Claim, ClaimedJob};
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use tokio::sync::{mpsc, oneshot};
@@ -25,10 +25,10 @@ pub struct Finished {
 const BLOCKED_WAIT: Duration = Duration::from_millis(500);
 
 pub fn work(requests: mpsc::Sender<Request>, cache_dir: Option<PathBuf>) {
-    let pool = match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
+    let pool = match single_thread_pool() {
         Ok(p) => p,
         Err(e) => {
-            tracing::error!("cannot start a worker's thread pool: {e}");
+            tracing::error!("{e}");
             return;
         }
     };
@@ -50,7 +50,7 @@ pub fn work(requests: mpsc::Sender<Request>, cache_dir: Option<PathBuf>) {
             Ok(Claim::Empty) | Err(_) => return,
         };
         let started = Instant::now();
-        let outcome = pool.install(|| run_claimed(&job, &options));
+        let outcome = run_one(&pool, &job.job_json, &options);
         let finished = Finished {
             job,
             outcome,
@@ -63,21 +63,4 @@ pub fn work(requests: mpsc::Sender<Request>, cache_dir: Option<PathBuf>) {
             return;
         }
     }
-}
-
-fn run_claimed(job: &ClaimedJob, options: &RunOptions) -> Result<RunResult, String> {
-    let parsed = Job::from_json(&job.job_json)?;
-    match catch_unwind(AssertUnwindSafe(|| run_job(&parsed, options))) {
-        Ok(Ok(result)) => Ok(result),
-        Ok(Err(e)) => Err(e.to_string()),
-        Err(panic) => Err(format!("the run panicked: {}", panic_message(&*panic))),
-    }
-}
-
-fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
-    panic
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| panic.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "(no message)".into())
 }

@@ -2,7 +2,9 @@
 
 mod bench;
 mod bench_compare;
+mod collect;
 mod db_args;
+mod executor_args;
 mod export;
 pub mod measure;
 mod report;
@@ -12,6 +14,7 @@ pub mod simulate;
 mod status;
 mod submit;
 mod verify;
+mod worker;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -37,10 +40,14 @@ enum Command {
     Measure(measure::MeasureArgs),
     /// Run one complete simulation (generation, collapse, repose, measurements).
     Simulate(simulate::SimulateArgs),
-    /// Register a campaign file (idempotent) and run its jobs.
+    /// Register a campaign file (idempotent) and run its jobs (here, or as a Slurm job array).
     Submit(submit::SubmitArgs),
     /// Run the pending jobs, and those of a stopped worker.
     Resume(resume::ResumeArgs),
+    /// Bring the result files of Slurm workers into the database.
+    Collect(collect::CollectArgs),
+    /// Run one Slurm array task's jobs (the generated sbatch script calls it).
+    Worker(worker::WorkerArgs),
     /// Jobs by state, throughput and time left, per campaign.
     Status(status::StatusArgs),
     /// Mean, standard deviation, min and max per group of runs.
@@ -70,6 +77,8 @@ pub fn main() -> ExitCode {
         Command::Submit(a) => submit::run(a),
         Command::Resume(a) => resume::run(a),
         Command::Status(a) => status::run(a),
+        Command::Collect(a) => collect::run(a),
+        Command::Worker(a) => worker::run(a),
         Command::Report(a) => report::run(a),
         Command::Export(a) => export::run(a),
     };

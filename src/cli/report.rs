@@ -30,6 +30,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
             args.db.db.display()
         );
     }
+    super::collect::collect_first(&args.db.db, args.campaign.as_deref())?;
     let store = Store::open(&args.db.db)?;
     let reports = build(
         &store,

@@ -1,8 +1,11 @@
-//! `aor-campaign resume`: run what is pending, or whose worker is gone.
+//! `aor-campaign resume`: run what is pending, or whose worker is gone; with
+//! `--executor slurm`, submit again what has no result and is not in Slurm's queue.
 
-use super::db_args::{DbArgs, WorkerArgs};
-use crate::campaign::{PoolOptions, cache_dir_for, run_pool};
+use super::db_args::DbArgs;
+use super::executor_args::ExecutorArgs;
+use crate::campaign::{Executor, Outcome, execute};
 use crate::store::Store;
+use std::path::Path;
 use std::process::ExitCode;
 
 #[derive(Debug, clap::Args)]
@@ -13,13 +16,14 @@ pub struct ResumeArgs {
     #[arg(long)]
     pub campaign: Option<String>,
     #[command(flatten)]
-    pub workers: WorkerArgs,
+    pub executor: ExecutorArgs,
     /// Also rerun the jobs that failed (no result: a panic, an I/O error).
     #[arg(long)]
     pub retry_failed: bool,
 }
 
 pub fn run(args: &ResumeArgs) -> anyhow::Result<ExitCode> {
+    let executor = args.executor.executor()?;
     if !args.db.db.exists() {
         anyhow::bail!(
             "no database at {}: submit a campaign first (aor-campaign submit campaigns/quick.json)",
@@ -37,30 +41,71 @@ pub fn run(args: &ResumeArgs) -> anyhow::Result<ExitCode> {
         eprintln!("{n} failed job(s) set to run again");
     }
     drop(store);
-    run_and_print(&PoolOptions {
-        db: args.db.db.clone(),
-        workers: args.workers.count(),
-        campaign: args.campaign.clone(),
-        cache_dir: Some(cache_dir_for(&args.db.db)),
-    })
+    run_and_print(&executor, &args.db.db, args.campaign.as_deref())
 }
 
-/// Runs the pool and says how it ended; exit status 130 when interrupted.
-pub fn run_and_print(options: &PoolOptions) -> anyhow::Result<ExitCode> {
-    let s = run_pool(options)?;
-    eprintln!(
-        "{} job(s) done, {} failed in this run{}",
-        s.done,
-        s.failed,
-        match (s.interrupted, s.abandoned) {
-            (_, true) => "; interrupted, running jobs abandoned: `resume` runs them",
-            (true, false) => "; interrupted: `resume` runs the rest",
-            _ => "",
+/// Runs or submits the jobs and says how it went; exit status 130 when interrupted.
+pub fn run_and_print(
+    executor: &Executor,
+    db: &Path,
+    campaign: Option<&str>,
+) -> anyhow::Result<ExitCode> {
+    match execute(executor, db, campaign)? {
+        Outcome::Local(s) => {
+            eprintln!(
+                "{} job(s) done, {} failed in this run{}",
+                s.done,
+                s.failed,
+                match (s.interrupted, s.abandoned) {
+                    (_, true) => "; interrupted, running jobs abandoned: `resume` runs them",
+                    (true, false) => "; interrupted: `resume` runs the rest",
+                    _ => "",
+                }
+            );
+            Ok(if s.interrupted {
+                ExitCode::from(130)
+            } else {
+                ExitCode::SUCCESS
+            })
         }
-    );
-    Ok(if s.interrupted {
-        ExitCode::from(130)
-    } else {
-        ExitCode::SUCCESS
-    })
+        Outcome::Slurm(dispatches) => {
+            for d in dispatches {
+                for m in d.collected.messages() {
+                    eprintln!("{m}");
+                }
+                if d.in_queue > 0 {
+                    eprintln!(
+                        "campaign {}: {} job(s) still queued or running at Slurm, not submitted again",
+                        d.campaign, d.in_queue
+                    );
+                }
+                match d.submitted {
+                    Some(s) => {
+                        eprintln!(
+                            "campaign {}: submitted Slurm array {}: {} job(s) in {} task(s), {} per task; script {}",
+                            d.campaign,
+                            s.array_id,
+                            s.jobs,
+                            s.tasks,
+                            s.per_task,
+                            s.script.display()
+                        );
+                        // The id alone on stdout, as `sbatch --parsable` prints it.
+                        println!("{}", s.array_id);
+                    }
+                    None if d.in_queue == 0 => {
+                        eprintln!(
+                            "campaign {}: nothing to submit: every job has its outcome",
+                            d.campaign
+                        )
+                    }
+                    None => {}
+                }
+            }
+            eprintln!(
+                "`aor-campaign status` shows the progress; `collect`, `status` and `report` bring the results in"
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+    }
 }

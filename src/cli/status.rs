@@ -1,6 +1,9 @@
-//! `aor-campaign status`: per campaign, jobs by state, throughput and time left.
+//! `aor-campaign status`: per campaign, jobs by state, throughput and time left; for a
+//! campaign handed to Slurm, its arrays and how many jobs are queued or running there.
+//! Collects the result files first.
 
 use super::db_args::DbArgs;
+use crate::campaign::slurm::{Queue, TaskState};
 use crate::store::{StateCounts, Store, now};
 use serde::Serialize;
 use std::process::ExitCode;
@@ -24,6 +27,25 @@ struct CampaignStatus {
     jobs_per_hour: Option<f64>,
     /// At that pace, s.
     time_left_s: Option<f64>,
+    /// Only for a campaign submitted with `--executor slurm`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    slurm: Option<SlurmStatus>,
+}
+
+/// The jobs without an outcome of a campaign handed to Slurm, by what `squeue` says of
+/// their task.
+#[derive(Serialize)]
+struct SlurmStatus {
+    /// Array job ids, oldest first.
+    arrays: Vec<String>,
+    queued: usize,
+    running: usize,
+    /// Neither queued nor running nor with a result (e.g. cancelled): `resume --executor
+    /// slurm` submits them again.
+    not_in_queue: usize,
+    /// Why the queue could not be read (then the three counts are 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    queue_error: Option<String>,
 }
 
 pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
@@ -33,9 +55,12 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
             args.db.db.display()
         );
     }
+    super::collect::collect_first(&args.db.db, None)?;
     let store = Store::open(&args.db.db)?;
+    let mut queue: Option<Result<Queue, String>> = None;
     let mut list = Vec::new();
     for c in store.campaigns()? {
+        let slurm = slurm_status(&store, &c.name, &mut queue)?;
         let counts = store.counts(&c.name)?;
         let finished = counts.done + counts.failed;
         let left = counts.pending + counts.running;
@@ -55,6 +80,7 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
             time_left_s: jobs_per_hour.map(|r| left as f64 * 3600.0 / r),
             jobs_per_hour,
             counts,
+            slurm,
         });
     }
     if args.json {
@@ -82,8 +108,57 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
                 None => "time left unknown".into(),
             }
         );
+        if let Some(q) = &s.slurm {
+            println!(
+                "  slurm array(s) {}: {}",
+                q.arrays.join(", "),
+                match &q.queue_error {
+                    Some(e) => format!("queue unknown ({e})"),
+                    None => format!(
+                        "{} job(s) queued, {} running, {} neither (resume --executor slurm submits those again)",
+                        q.queued, q.running, q.not_in_queue
+                    ),
+                }
+            );
+        }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `None` for a campaign never handed to Slurm; asks `squeue` once, on the first one that was.
+fn slurm_status(
+    store: &Store,
+    campaign: &str,
+    queue: &mut Option<Result<Queue, String>>,
+) -> anyhow::Result<Option<SlurmStatus>> {
+    let arrays = store.slurm_arrays(campaign)?;
+    if arrays.is_empty() {
+        return Ok(None);
+    }
+    let mut out = SlurmStatus {
+        arrays: arrays.into_iter().map(|a| a.array_id).collect(),
+        queued: 0,
+        running: 0,
+        not_in_queue: 0,
+        queue_error: None,
+    };
+    match queue.get_or_insert_with(Queue::ask) {
+        Err(e) => out.queue_error = Some(e.clone()),
+        Ok(q) => {
+            for job in store.outstanding(campaign)? {
+                let state = match (&job.slurm_array_id, job.slurm_task) {
+                    (Some(a), Some(t)) => q.get(a, t),
+                    _ => None,
+                };
+                match state {
+                    Some(TaskState::Queued) => out.queued += 1,
+                    Some(TaskState::Running) => out.running += 1,
+                    None => out.not_in_queue += 1,
+                }
+            }
+        }
+    }
+    Ok(Some(out))
 }
 
 fn human(s: f64) -> String {

@@ -1,8 +1,10 @@
-//! `aor-campaign submit FILE`: register a campaign file (idempotent) and run its jobs.
+//! `aor-campaign submit FILE`: register a campaign file (idempotent) and run its jobs
+//! here, or hand them to Slurm (`--executor slurm`).
 
-use super::db_args::{DbArgs, WorkerArgs};
+use super::db_args::DbArgs;
+use super::executor_args::ExecutorArgs;
 use super::resume::run_and_print;
-use crate::campaign::{self, PoolOptions, cache_dir_for};
+use crate::campaign;
 use crate::store::Store;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -14,7 +16,7 @@ pub struct SubmitArgs {
     #[command(flatten)]
     pub db: DbArgs,
     #[command(flatten)]
-    pub workers: WorkerArgs,
+    pub executor: ExecutorArgs,
     /// Register the jobs only; `resume` runs them.
     #[arg(long)]
     pub no_run: bool,
@@ -22,6 +24,7 @@ pub struct SubmitArgs {
 
 pub fn run(args: &SubmitArgs) -> anyhow::Result<ExitCode> {
     // The whole file is expanded and checked before the database is touched.
+    let executor = args.executor.executor()?;
     let campaign = campaign::load(&args.file)?;
     for w in &campaign.warnings {
         eprintln!("warning: {}: {w}", args.file.display());
@@ -44,10 +47,5 @@ pub fn run(args: &SubmitArgs) -> anyhow::Result<ExitCode> {
     if args.no_run {
         return Ok(ExitCode::SUCCESS);
     }
-    run_and_print(&PoolOptions {
-        db: args.db.db.clone(),
-        workers: args.workers.count(),
-        campaign: Some(campaign.name),
-        cache_dir: Some(cache_dir_for(&args.db.db)),
-    })
+    run_and_print(&executor, &args.db.db, Some(&campaign.name))
 }

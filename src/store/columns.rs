@@ -91,7 +91,22 @@ pub(super) fn insert_result(
     result: &RunResult,
     recorded_at: f64,
 ) -> rusqlite::Result<()> {
-    let json = serde_json::to_value(result).expect("plain data");
+    insert_result_json(
+        tx,
+        job_id,
+        &serde_json::to_value(result).expect("plain data"),
+        recorded_at,
+    )
+}
+
+/// The same from the result's JSON (as a result file holds it): both executors' results
+/// reach the table through here.
+pub(super) fn insert_result_json(
+    tx: &Transaction<'_>,
+    job_id: i64,
+    json: &Value,
+    recorded_at: f64,
+) -> rusqlite::Result<()> {
     let mut names = vec!["job_id"];
     let mut values = vec![Sql::Integer(job_id)];
     for &c in SCALAR_COLUMNS {

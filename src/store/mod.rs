@@ -2,15 +2,19 @@
 //! and leases, results. Every change that must not be seen half done is one transaction.
 
 pub mod columns;
+pub mod ingest;
 pub mod lease;
 pub mod owner;
 pub mod query;
 pub mod register;
+pub mod slurm;
 
+pub use ingest::{FinishedJob, Ingested};
 pub use lease::{Claim, ClaimedJob, Reclaimed};
 pub use owner::Owner;
 pub use query::{CampaignRow, JobRow, StateCounts};
 pub use register::Registered;
+pub use slurm::{ArrayRow, OutstandingJob};
 
 use rusqlite::Connection;
 use rusqlite_migration::{M, Migrations};
@@ -33,7 +37,10 @@ pub enum StoreError {
 
 pub type Result<T> = std::result::Result<T, StoreError>;
 
-const MIGRATIONS: &[M<'static>] = &[M::up(include_str!("../../migrations/0001_init.sql"))];
+const MIGRATIONS: &[M<'static>] = &[
+    M::up(include_str!("../../migrations/0001_init.sql")),
+    M::up(include_str!("../../migrations/0002_slurm.sql")),
+];
 
 /// A connection to the database file. One per thread or process; SQLite's WAL lets
 /// readers (`status`, `report`) work while a campaign writes.

@@ -1,0 +1,29 @@
+//! `aor-campaign worker --task I`: one Slurm array task (the sbatch script runs it). Runs
+//! its share of the jobs and leaves a result file per job; never opens the database.
+
+use crate::campaign::slurm::run_task;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Debug, clap::Args)]
+pub struct WorkerArgs {
+    /// The submission's task list (`<campaign>.work/submit-<n>.tasks.json`).
+    #[arg(long)]
+    pub manifest: PathBuf,
+    /// The array task index (the script passes $SLURM_ARRAY_TASK_ID).
+    #[arg(long)]
+    pub task: usize,
+}
+
+pub fn run(args: &WorkerArgs) -> anyhow::Result<ExitCode> {
+    let s = run_task(&args.manifest, args.task)?;
+    eprintln!(
+        "task {}: {} job(s) done, {} failed, {} had a result already",
+        args.task, s.done, s.failed, s.skipped
+    );
+    Ok(if s.failed > 0 {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
+}
