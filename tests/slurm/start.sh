@@ -107,7 +107,7 @@ slurmctld -c -f "$CONF" || skip "slurmctld did not start: $(tail -n 3 "$STATE/sl
 slurmd -c -f "$CONF" || { "$HERE/stop.sh" >/dev/null 2>&1; skip "slurmd did not start: $(tail -n 3 "$STATE/slurmd.log" 2>/dev/null | tr '\n' ' ')"; }
 
 for _ in $(seq 1 60); do
-    if answering; then
+    if "$HERE/stop.sh" --check && answering; then
         echo "started munged, slurmctld and slurmd (pids in $STATE)" >&2
         echo "SLURM_CONF=$CONF"
         exit 0

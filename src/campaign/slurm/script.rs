@@ -28,11 +28,15 @@ pub fn script(s: &ScriptFor<'_>, o: &SlurmOptions) -> String {
     );
     let _ = writeln!(
         t,
-        "# Written by `aor-campaign submit --executor slurm`. Task i runs the jobs listed under\n\
-         # tasks[i] of {}, one after the other, and leaves one result file per job in\n\
-         # {}; `aor-campaign collect` (or status, report) brings them into the database.\n\
-         # It can be edited and submitted again with `sbatch {}`; a job whose result file\n\
-         # exists is not run again.",
+        "# Written by `aor-campaign submit --executor slurm`. Task i runs the jobs listed\n\
+         # under tasks[i] of the task list\n\
+         #   {}\n\
+         # one after the other, and leaves one result file per job in\n\
+         #   {}\n\
+         # `aor-campaign collect` (or status, report) brings them into the database.\n\
+         # This script can be edited and submitted again by hand:\n\
+         #   sbatch {}\n\
+         # A job whose result file is there already is not run again.",
         s.manifest.display(),
         s.results.display(),
         s.script.display()
