@@ -30,15 +30,11 @@ pub enum Ingested {
 
 impl Store {
     pub fn ingest(&mut self, job: &FinishedJob<'_>) -> Result<Ingested> {
-        let path = self.path.display().to_string();
-        let sql = |source| super::StoreError::Sqlite {
-            path: path.clone(),
-            source,
-        };
+        let sql = super::sql_error(&self.path);
         let tx = self
             .conn
             .transaction_with_behavior(TransactionBehavior::Immediate)
-            .map_err(sql)?;
+            .map_err(&sql)?;
         let found: Option<(i64, String)> = tx
             .query_row(
                 "SELECT id, state FROM jobs WHERE campaign = ?1 AND key = ?2",
@@ -46,7 +42,7 @@ impl Store {
                 |r| Ok((r.get(0)?, r.get(1)?)),
             )
             .optional()
-            .map_err(sql)?;
+            .map_err(&sql)?;
         let Some((id, state)) = found else {
             return Ok(Ingested::Unknown);
         };
@@ -63,11 +59,11 @@ impl Store {
              WHERE id = ?1",
             params![id, new_state, job.started_at, job.finished_at, error],
         )
-        .map_err(sql)?;
+        .map_err(&sql)?;
         if let Ok(result) = job.outcome {
-            super::columns::insert_result_json(&tx, id, result, now()).map_err(sql)?;
+            super::columns::insert_result_json(&tx, id, result, now()).map_err(&sql)?;
         }
-        tx.commit().map_err(sql)?;
+        tx.commit().map_err(&sql)?;
         Ok(Ingested::Recorded)
     }
 }

@@ -2,7 +2,7 @@
 //! the lease (heartbeat); a result and `done` are written together, and only by the
 //! lease's holder, so a job is done exactly once even when a lease was reclaimed.
 
-use super::{Owner, Result, Store, StoreError, now};
+use super::{Owner, Result, Store, now};
 use crate::run::RunResult;
 use rusqlite::{OptionalExtension, TransactionBehavior, params};
 
@@ -48,7 +48,7 @@ impl Store {
         busy_samples: &[String],
     ) -> Result<Claim> {
         let t = now();
-        let sql = sql_error(self);
+        let sql = super::sql_error(&self.path);
         let tx = self
             .conn
             .transaction_with_behavior(TransactionBehavior::Immediate)
@@ -113,7 +113,7 @@ impl Store {
     /// Gives back to `pending` the running jobs whose lease expired, and those whose owner
     /// process on this host is gone.
     pub fn reclaim(&mut self, campaign: Option<&str>) -> Result<Reclaimed> {
-        let sql = sql_error(self);
+        let sql = super::sql_error(&self.path);
         let tx = self
             .conn
             .transaction_with_behavior(TransactionBehavior::Immediate)
@@ -178,7 +178,7 @@ impl Store {
     /// Records the result and marks the job done, in one transaction. `false` (and nothing
     /// written) when `owner` no longer holds the job's lease.
     pub fn complete(&mut self, job_id: i64, owner: &Owner, result: &RunResult) -> Result<bool> {
-        let sql = sql_error(self);
+        let sql = super::sql_error(&self.path);
         let tx = self
             .conn
             .transaction_with_behavior(TransactionBehavior::Immediate)
@@ -212,13 +212,5 @@ impl Store {
             )
             .map_err(|e| self.err(e))?;
         Ok(changed == 1)
-    }
-}
-
-fn sql_error(store: &Store) -> impl Fn(rusqlite::Error) -> StoreError + use<> {
-    let path = store.path.display().to_string();
-    move |cause| StoreError::Sqlite {
-        path: path.clone(),
-        cause,
     }
 }

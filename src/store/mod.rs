@@ -55,25 +55,22 @@ impl Store {
     /// Opens (creating if needed) the database and brings its schema up to date.
     pub fn open(path: &Path) -> Result<Self> {
         let name = path.display().to_string();
-        let sql = |cause| StoreError::Sqlite {
-            path: name.clone(),
-            cause,
-        };
+        let sql = sql_error(path);
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(|e| StoreError::Sqlite {
                 path: name.clone(),
                 cause: rusqlite::Error::ToSqlConversionFailure(Box::new(e)),
             })?;
         }
-        let mut conn = Connection::open(path).map_err(sql)?;
+        let mut conn = Connection::open(path).map_err(&sql)?;
         // Writers of other processes hold the lock for milliseconds: wait rather than fail.
-        conn.busy_timeout(Duration::from_secs(30)).map_err(sql)?;
+        conn.busy_timeout(Duration::from_secs(30)).map_err(&sql)?;
         conn.pragma_update(None, "journal_mode", "WAL")
-            .map_err(sql)?;
+            .map_err(&sql)?;
         conn.pragma_update(None, "synchronous", "NORMAL")
-            .map_err(sql)?;
+            .map_err(&sql)?;
         conn.pragma_update(None, "foreign_keys", "ON")
-            .map_err(sql)?;
+            .map_err(&sql)?;
         Migrations::from_slice(MIGRATIONS)
             .to_latest(&mut conn)
             .map_err(|cause| StoreError::Migration {
@@ -91,10 +88,17 @@ impl Store {
     }
 
     fn err(&self, cause: rusqlite::Error) -> StoreError {
-        StoreError::Sqlite {
-            path: self.path.display().to_string(),
-            cause,
-        }
+        sql_error(&self.path)(cause)
+    }
+}
+
+/// Wraps an SQLite error with the database's path (a closure that owns the path, so it can
+/// be used while a transaction borrows the store).
+pub(crate) fn sql_error(path: &Path) -> impl Fn(rusqlite::Error) -> StoreError + use<> {
+    let path = path.display().to_string();
+    move |cause| StoreError::Sqlite {
+        path: path.clone(),
+        cause,
     }
 }
 

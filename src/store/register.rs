@@ -19,12 +19,8 @@ pub struct Registered {
 impl Store {
     pub fn register(&mut self, campaign: &Campaign, file_path: &str) -> Result<Registered> {
         let t = now();
-        let path = self.path.display().to_string();
-        let sql = |cause| super::StoreError::Sqlite {
-            path: path.clone(),
-            cause,
-        };
-        let tx = self.conn.transaction().map_err(sql)?;
+        let sql = super::sql_error(&self.path);
+        let tx = self.conn.transaction().map_err(&sql)?;
         let known: Option<String> = tx
             .query_row(
                 "SELECT file_hash FROM campaigns WHERE name = ?1",
@@ -32,7 +28,7 @@ impl Store {
                 |r| r.get(0),
             )
             .optional()
-            .map_err(sql)?;
+            .map_err(&sql)?;
         let varying = serde_json::to_string(&campaign.varying).expect("strings");
         if known.is_none() {
             tx.execute(
@@ -40,30 +36,30 @@ impl Store {
                  VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?7)",
                 params![campaign.name, campaign.description, file_path, campaign.file_hash, campaign.content, varying, t],
             )
-            .map_err(sql)?;
+            .map_err(&sql)?;
         } else {
             tx.execute(
                 "UPDATE campaigns SET description = ?2, file_path = ?3, file_hash = ?4, content = ?5, varying = ?6, updated_at = ?7
                  WHERE name = ?1",
                 params![campaign.name, campaign.description, file_path, campaign.file_hash, campaign.content, varying, t],
             )
-            .map_err(sql)?;
+            .map_err(&sql)?;
         }
         let existing: HashMap<String, bool> = {
             let mut stmt = tx
                 .prepare("SELECT key, current FROM jobs WHERE campaign = ?1")
-                .map_err(sql)?;
+                .map_err(&sql)?;
             stmt.query_map([&campaign.name], |r| Ok((r.get(0)?, r.get(1)?)))
-                .map_err(sql)?
+                .map_err(&sql)?
                 .collect::<rusqlite::Result<_>>()
-                .map_err(sql)?
+                .map_err(&sql)?
         };
         let mut out = Registered::default();
         tx.execute(
             "UPDATE jobs SET current = 0 WHERE campaign = ?1",
             [&campaign.name],
         )
-        .map_err(sql)?;
+        .map_err(&sql)?;
         for job in &campaign.jobs {
             let params_json = serde_json::to_string(&job.params).expect("plain data");
             if existing.contains_key(&job.key) {
@@ -72,7 +68,7 @@ impl Store {
                     "UPDATE jobs SET current = 1, position = ?3, params = ?4 WHERE campaign = ?1 AND key = ?2",
                     params![campaign.name, job.key, job.position as i64, params_json],
                 )
-                .map_err(sql)?;
+                .map_err(&sql)?;
             } else {
                 out.added += 1;
                 tx.execute(
@@ -90,7 +86,7 @@ impl Store {
                         t
                     ],
                 )
-                .map_err(sql)?;
+                .map_err(&sql)?;
             }
         }
         let now_keys: HashSet<&str> = campaign.jobs.iter().map(|j| j.key.as_str()).collect();
@@ -98,7 +94,7 @@ impl Store {
             .iter()
             .filter(|(k, current)| **current && !now_keys.contains(k.as_str()))
             .count();
-        tx.commit().map_err(sql)?;
+        tx.commit().map_err(&sql)?;
         Ok(out)
     }
 }

@@ -29,12 +29,8 @@ pub struct OutstandingJob {
 impl Store {
     /// Records a submitted array and, for each job key, the task it went to.
     pub fn record_array(&mut self, array: &ArrayRow, assigned: &[(String, u32)]) -> Result<()> {
-        let path = self.path.display().to_string();
-        let sql = |source| super::StoreError::Sqlite {
-            path: path.clone(),
-            source,
-        };
-        let tx = self.conn.transaction().map_err(sql)?;
+        let sql = super::sql_error(&self.path);
+        let tx = self.conn.transaction().map_err(&sql)?;
         tx.execute(
             "INSERT INTO slurm_arrays (array_id, campaign, script, manifest, tasks, jobs, submitted_at)
              VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
@@ -48,15 +44,15 @@ impl Store {
                 array.submitted_at
             ],
         )
-        .map_err(sql)?;
+        .map_err(&sql)?;
         for (key, task) in assigned {
             tx.execute(
                 "UPDATE jobs SET slurm_array_id = ?3, slurm_task = ?4 WHERE campaign = ?1 AND key = ?2",
                 params![array.campaign, key, array.array_id, task],
             )
-            .map_err(sql)?;
+            .map_err(&sql)?;
         }
-        tx.commit().map_err(sql)
+        tx.commit().map_err(&sql)
     }
 
     /// The arrays of `campaign`, oldest first.
