@@ -3,14 +3,13 @@
 //! on the study's plane-strain test (`../shared/bench/yade/plane_strain.py`), and ours on
 //! both, alternately, so that the ratios come from one run on one machine.
 
+use super::lattice::Lattice;
 use crate::dem::{
     ClumpTemplate, ContactModel, DampingRecipe, Distribution, Params, Unstable, World,
     walls::open_box,
 };
 use crate::run::{Job, RunOptions, RunResult, WallSpeedFactor, run_job};
 use crate::scene::DeviceKind;
-use nalgebra::{UnitQuaternion, Vector3};
-use rand::{RngExt, SeedableRng};
 use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
@@ -41,24 +40,14 @@ pub fn lammps_packing(seed: u64) -> Result<World, Unstable> {
     for wall in open_box(0.1) {
         w.add_wall(wall);
     }
-    let spacing = 0.0105;
-    let per_side = 9;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    for k in 0..2150 {
-        let (i, j, h) = (
-            k % per_side,
-            (k / per_side) % per_side,
-            k / (per_side * per_side),
-        );
-        let p = Vector3::new(
-            (i as f64 + 0.5) * spacing,
-            (j as f64 + 0.5) * spacing,
-            (h as f64 + 0.5) * spacing,
-        );
-        let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
-        let q = UnitQuaternion::from_scaled_axis(axis * 3.0);
-        w.add_body(0, 10_000.0, p, q, Vector3::zeros(), Vector3::zeros());
+    Lattice {
+        per_side: 9,
+        spacing: 0.0105,
+        z0: 0.0,
+        jitter: 0.0,
+        speed: 0.0,
     }
+    .fill(&mut w, 2150, 10_000.0, seed);
     let mut peak: f64 = 0.0;
     while w.time() < 3.0 {
         w.run(500)?;

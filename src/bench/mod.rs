@@ -2,10 +2,10 @@
 //! second. Used by `aor-campaign bench kernel` and `cargo bench`.
 
 pub mod compare;
+pub mod lattice;
 
 use crate::dem::{ClumpTemplate, ContactModel, Params, Unstable, World, walls::open_box};
-use nalgebra::{UnitQuaternion, Vector3};
-use rand::{RngExt, SeedableRng};
+use lattice::Lattice;
 use std::time::Instant;
 
 pub const RHO: f64 = 10_000.0;
@@ -43,34 +43,14 @@ pub fn dense_packing(
         w.add_wall(wall);
     }
     let spacing = 2.05 * 5e-3;
-    let per_side = ((l / spacing).floor() as usize).max(1);
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    for k in 0..n {
-        let (i, j, h) = (
-            k % per_side,
-            (k / per_side) % per_side,
-            k / (per_side * per_side),
-        );
-        let jitter = |rng: &mut rand_chacha::ChaCha8Rng| rng.random_range(-2e-4..2e-4);
-        let p = Vector3::new(
-            (i as f64 + 0.5) * spacing + jitter(&mut rng),
-            (j as f64 + 0.5) * spacing + jitter(&mut rng),
-            (h as f64 + 0.5) * spacing + 0.001,
-        );
-        let axis = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        w.add_body(
-            0,
-            RHO,
-            p,
-            UnitQuaternion::from_scaled_axis(axis * 3.0),
-            Vector3::zeros(),
-            Vector3::zeros(),
-        );
+    Lattice {
+        per_side: ((l / spacing).floor() as usize).max(1),
+        spacing,
+        z0: 0.001,
+        jitter: 2e-4,
+        speed: 0.0,
     }
+    .fill(&mut w, n, RHO, seed);
     let mut peak: f64 = 0.0;
     loop {
         w.run(500)?;

@@ -1037,6 +1037,16 @@ fn rotate_free(
 
 /// Adjacency lists from `(owner, entry)` pairs, entries kept in their given order.
 fn adjacency(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> Adjacency {
+    let (start, entries) = csr(n, items);
+    Adjacency { start, entries }
+}
+
+/// Compressed rows `(start, entries)` from `(owner, entry)` pairs, entries in given order:
+/// the fixed gather order that keeps sums independent of the thread count.
+pub(crate) fn csr(
+    n: usize,
+    items: impl Iterator<Item = (u32, u32)> + Clone,
+) -> (Vec<u32>, Vec<u32>) {
     let mut start = vec![0u32; n + 1];
     for (owner, _) in items.clone() {
         start[owner as usize + 1] += 1;
@@ -1050,5 +1060,5 @@ fn adjacency(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> Adjac
         entries[fill[owner as usize] as usize] = e;
         fill[owner as usize] += 1;
     }
-    Adjacency { start, entries }
+    (start, entries)
 }

@@ -1,10 +1,10 @@
 //! Small scenes shared by the verification cases.
 
+use crate::bench::lattice::Lattice;
 use crate::dem::{
     ClumpTemplate, ContactModel, DampingRecipe, Params, Unstable, World, walls::open_box,
 };
 use nalgebra::{UnitQuaternion, Vector3};
-use rand::{RngExt, SeedableRng};
 
 /// Radius and density of the colliding spheres (the grain's circumscribed sphere at the
 /// study's speed-up density).
@@ -107,31 +107,14 @@ pub fn clumps_in_box(n: usize, seed: u64, params: Params) -> World {
     for wall in open_box(l) {
         w.add_wall(wall);
     }
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    for k in 0..n {
-        let (i, j, h) = (
-            k % per_side,
-            (k / per_side) % per_side,
-            k / (per_side * per_side),
-        );
-        let p = Vector3::new(
-            (i as f64 + 0.5) * spacing,
-            (j as f64 + 0.5) * spacing,
-            (h as f64 + 0.5) * spacing + 0.005,
-        );
-        let axis = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        let q = UnitQuaternion::from_scaled_axis(axis * 3.0);
-        let v = Vector3::new(
-            rng.random_range(-0.05..0.05),
-            rng.random_range(-0.05..0.05),
-            rng.random_range(-0.05..0.05),
-        );
-        w.add_body(0, RHO, p, q, v, Vector3::zeros());
+    Lattice {
+        per_side,
+        spacing,
+        z0: 0.005,
+        jitter: 0.0,
+        speed: 0.05,
     }
+    .fill(&mut w, n, RHO, seed);
     w
 }
 

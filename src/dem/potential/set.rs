@@ -269,14 +269,14 @@ impl PotentialSet {
         self.walls = slots;
         self.wall_out = out;
 
-        self.body_pairs = adjacency(
+        self.body_pairs = crate::dem::world::csr(
             n,
             self.pairs
                 .iter()
                 .enumerate()
                 .flat_map(|(s, p)| [(p.a, (s as u32) << 1), (p.b, ((s as u32) << 1) | 1)]),
         );
-        self.body_walls = adjacency(
+        self.body_walls = crate::dem::world::csr(
             n,
             self.walls
                 .iter()
@@ -669,22 +669,4 @@ fn merge<S, K: Ord + Copy>(
         close(s, closed);
     }
     (slots, out)
-}
-
-/// Compressed adjacency `(start, entries)` from `(owner, entry)`, entries in given order.
-fn adjacency(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<u32>, Vec<u32>) {
-    let mut start = vec![0u32; n + 1];
-    for (owner, _) in items.clone() {
-        start[owner as usize + 1] += 1;
-    }
-    for k in 0..n {
-        start[k + 1] += start[k];
-    }
-    let mut fill = start.clone();
-    let mut entries = vec![0u32; start[n] as usize];
-    for (owner, e) in items {
-        entries[fill[owner as usize] as usize] = e;
-        fill[owner as usize] += 1;
-    }
-    (start, entries)
 }
