@@ -2,6 +2,7 @@
 
 mod bench;
 mod bench_compare;
+mod chart;
 mod db_args;
 mod export;
 pub mod measure;
@@ -47,6 +48,9 @@ enum Command {
     Report(report::ReportArgs),
     /// One row per run with its parameters and results (CSV or JSON).
     Export(export::ExportArgs),
+    /// The study's figures as PNG or SVG (by the output's extension).
+    #[command(subcommand)]
+    Chart(chart::ChartCommand),
     /// Benchmarks (sphere-steps per second).
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -72,6 +76,7 @@ pub fn main() -> ExitCode {
         Command::Status(a) => status::run(a),
         Command::Report(a) => report::run(a),
         Command::Export(a) => export::run(a),
+        Command::Chart(c) => chart::run(c),
     };
     match result {
         Ok(code) => code,

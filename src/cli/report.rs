@@ -1,7 +1,9 @@
 //! `aor-campaign report`: mean, standard deviation, min and max per group of runs.
 
 use super::db_args::DbArgs;
-use crate::report::{Format, build, render};
+use crate::report::compare::{Selector, compare};
+use crate::report::size_effect::size_series;
+use crate::report::{Format, analysis_format, build, check_metrics, render};
 use crate::store::Store;
 use std::process::ExitCode;
 
@@ -21,6 +23,16 @@ pub struct ReportArgs {
     pub metrics: Option<Vec<String>>,
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
+    /// Print the size-effect fit alpha(N) = a + b exp(c N) per device (and other
+    /// parameters) of each campaign, with standard errors and alpha(inf).
+    #[arg(long)]
+    pub fits: bool,
+    /// Compare two campaigns or groups, A,B, each CAMPAIGN or CAMPAIGN:PATH=VALUE[:...]
+    /// (e.g. quick:wall_speed_factor=1000,quick:wall_speed_factor=10000): difference of
+    /// means per device and metric (default aor_deg, wall_s_total), its standard error
+    /// and the Welch t-test p-value.
+    #[arg(long, value_delimiter = ',')]
+    pub compare: Option<Vec<Selector>>,
 }
 
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
@@ -31,6 +43,51 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let store = Store::open(&args.db.db)?;
+    if let Some(sel) = &args.compare {
+        if sel.len() != 2 {
+            anyhow::bail!("--compare takes two selectors A,B, got {}", sel.len());
+        }
+        let metrics: Vec<String> = match &args.metrics {
+            Some(m) => m.clone(),
+            None => vec!["aor_deg".into(), "wall_s_total".into()],
+        };
+        check_metrics(&metrics).map_err(anyhow::Error::msg)?;
+        let known = store.campaigns()?;
+        for s in sel {
+            if !known.iter().any(|c| c.name == s.campaign) {
+                anyhow::bail!(
+                    "--compare: no campaign \"{}\" in {}",
+                    s.campaign,
+                    args.db.db.display()
+                );
+            }
+        }
+        let rows = store.job_rows(None)?;
+        let list = compare(&rows, &sel[0], &sel[1], &metrics);
+        print!(
+            "{}",
+            analysis_format::compare(&sel[0], &sel[1], &list, args.format)
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    if args.fits {
+        let campaigns: Vec<_> = store
+            .campaigns()?
+            .into_iter()
+            .filter(|c| args.campaign.as_deref().is_none_or(|n| n == c.name))
+            .collect();
+        if campaigns.is_empty() {
+            anyhow::bail!("no campaign to fit in {}", args.db.db.display());
+        }
+        for c in campaigns {
+            let rows = store.job_rows(Some(&c.name))?;
+            print!(
+                "{}",
+                analysis_format::fits(&c.name, &size_series(&c, &rows), args.format)
+            );
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     let reports = build(
         &store,
         args.campaign.as_deref(),

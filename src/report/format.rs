@@ -85,7 +85,7 @@ fn summary_cells(s: Option<&Summary>, number: fn(f64) -> String) -> Vec<String> 
     }
 }
 
-fn grid(header: &[String], rows: &[Vec<String>], markdown: bool) -> String {
+pub(super) fn grid(header: &[String], rows: &[Vec<String>], markdown: bool) -> String {
     let widths: Vec<usize> = (0..header.len())
         .map(|i| {
             rows.iter()
@@ -173,7 +173,7 @@ pub fn plain(v: &Value) -> String {
 }
 
 /// Four significant figures, in scientific notation when large or small.
-fn short(v: f64) -> String {
+pub(super) fn short(v: f64) -> String {
     let a = v.abs();
     if a != 0.0 && !(1e-3..1e5).contains(&a) {
         format!("{v:.3e}")

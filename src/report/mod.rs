@@ -1,8 +1,16 @@
-//! Reports: statistics per group of runs, as a table, Markdown, CSV or JSON.
+//! Reports: statistics per group of runs, as a table, Markdown, CSV or JSON; the size-effect
+//! fit, comparisons of two groups (Welch), and the charts.
 
+pub mod analysis_format;
+pub mod chart;
+pub mod compare;
+pub mod fit;
 pub mod format;
 pub mod group;
+pub mod series;
+pub mod size_effect;
 pub mod stats;
+pub mod welch;
 
 pub use format::{Format, render};
 pub use group::{DEFAULT_METRICS, Group, check_metrics, group_rows};

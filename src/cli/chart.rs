@@ -1,0 +1,231 @@
+//! `aor-campaign chart KIND ... -o FILE`: the study's figures as PNG or SVG (by the
+//! output's extension), from the database or from a saved state.
+
+use super::db_args::DbArgs;
+use crate::measure::{MeasureSettings, StateKind, read_state};
+use crate::report::chart::{self, Figure, states::Csl, up_to_one};
+use crate::report::check_metrics;
+use crate::report::size_effect::size_series;
+use crate::store::Store;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Debug, clap::Subcommand)]
+pub enum ChartCommand {
+    /// A metric (mean ± std) against a varying parameter, one series per device and other
+    /// parameters, with the wall time per run below.
+    Param(ParamArgs),
+    /// The AOR against n_part with the fit alpha(N) = a + b exp(c N), and against N_side.
+    Size(CampaignArgs),
+    /// The distribution of a metric per group (repeatability).
+    Hist(HistArgs),
+    /// Speed against accuracy: wall time per run (log) against the AOR, per parameter value.
+    Tradeoff(TradeoffArgs),
+    /// The AOR of a saved state against the window's x~_max / x~_box.
+    Window(WindowArgs),
+    /// The sub-volume void ratio of a saved state against C for several N_mc, and the
+    /// tetrahedra value.
+    Subvolume(SubvolumeArgs),
+    /// Final heaps in the (e, p) plane (with a critical-state line), and alpha against phi_mob.
+    States(StatesArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct Output {
+    /// The output file: .png or .svg.
+    #[arg(short = 'o', long)]
+    pub output: PathBuf,
+    /// Width and height in pixels (default: 1000 wide, 700 or 1150 high).
+    #[arg(long)]
+    pub width: Option<u32>,
+    #[arg(long)]
+    pub height: Option<u32>,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct CampaignArgs {
+    #[command(flatten)]
+    pub db: DbArgs,
+    #[arg(long)]
+    pub campaign: String,
+    #[command(flatten)]
+    pub out: Output,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ParamArgs {
+    #[command(flatten)]
+    pub c: CampaignArgs,
+    /// The parameter on the x axis (a JSON path: rho, wall_speed_factor, n_part, phi_gen, ...).
+    #[arg(long)]
+    pub x: String,
+    /// The result column on the y axis.
+    #[arg(long, default_value = "aor_deg")]
+    pub y: String,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct HistArgs {
+    #[command(flatten)]
+    pub c: CampaignArgs,
+    #[arg(long, default_value = "aor_deg")]
+    pub y: String,
+    /// Group by these job parameters (default: device).
+    #[arg(long, value_delimiter = ',', default_value = "device")]
+    pub by: Vec<String>,
+    /// Number of bins (default: Sturges' rule, at least 5).
+    #[arg(long)]
+    pub bins: Option<usize>,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct TradeoffArgs {
+    #[command(flatten)]
+    pub c: CampaignArgs,
+    /// The speed-up parameter (wall_speed_factor, rho, dt_fraction, measure.n_mc, n_part, ...).
+    #[arg(long)]
+    pub x: String,
+    /// Its most faithful value (default: the most expensive one of each series).
+    #[arg(long)]
+    pub faithful: Option<String>,
+    /// Plot the deviation from the faithful setting's mean instead of the AOR.
+    #[arg(long)]
+    pub deviation: bool,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct WindowArgs {
+    /// A state file (`simulate --save-state FILE`).
+    #[arg(long)]
+    pub state: PathBuf,
+    /// Smallest x~_max / x~_box of the scan (to 1).
+    #[arg(long, default_value_t = 0.1)]
+    pub from: f64,
+    /// Steps of the scan.
+    #[arg(long, default_value_t = 36)]
+    pub steps: usize,
+    #[command(flatten)]
+    pub out: Output,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct SubvolumeArgs {
+    #[arg(long)]
+    pub state: PathBuf,
+    /// Which state it is (decides the sub-volume's shape).
+    #[arg(long, value_enum, default_value_t = StateKind::Final)]
+    pub kind: StateKind,
+    /// Smallest C (to 1).
+    #[arg(long, default_value_t = 0.55)]
+    pub from: f64,
+    #[arg(long, default_value_t = 18)]
+    pub steps: usize,
+    /// The N_mc values, one series each.
+    #[arg(long, value_delimiter = ',', default_value = "10,100,1000")]
+    pub n_mc: Vec<usize>,
+    #[command(flatten)]
+    pub out: Output,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct StatesArgs {
+    #[command(flatten)]
+    pub c: CampaignArgs,
+    /// Critical-state line E_REF,LAMBDA,XI: e = E_REF - LAMBDA (p / 100 kPa)^XI.
+    #[arg(long, value_name = "E_REF,LAMBDA,XI", value_parser = parse_csl)]
+    pub csl: Option<Csl>,
+}
+
+fn parse_csl(s: &str) -> Result<Csl, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("--csl E_REF,LAMBDA,XI: {e}"))?;
+    match v[..] {
+        [e_ref, lambda, xi] => Ok(Csl { e_ref, lambda, xi }),
+        _ => Err(format!(
+            "--csl takes three numbers E_REF,LAMBDA,XI, got {}",
+            v.len()
+        )),
+    }
+}
+
+fn open(db: &DbArgs) -> anyhow::Result<Store> {
+    if !db.db.exists() {
+        anyhow::bail!(
+            "no database at {}: submit a campaign first",
+            db.db.display()
+        );
+    }
+    Ok(Store::open(&db.db)?)
+}
+
+fn write(mut fig: Figure, out: &Output) -> anyhow::Result<ExitCode> {
+    fig.size = (
+        out.width.unwrap_or(fig.size.0),
+        out.height.unwrap_or(fig.size.1),
+    );
+    chart::save(&fig, &out.output)?;
+    eprintln!("wrote {}", out.output.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
+    match cmd {
+        ChartCommand::Param(a) => {
+            check_metrics(std::slice::from_ref(&a.y)).map_err(anyhow::Error::msg)?;
+            let (c, rows) = chart::load(&open(&a.c.db)?, &a.c.campaign)?;
+            write(chart::param::figure(&c, &rows, &a.x, &a.y), &a.c.out)
+        }
+        ChartCommand::Size(a) => {
+            let (c, rows) = chart::load(&open(&a.db)?, &a.campaign)?;
+            write(
+                chart::size::figure(&c.name, &size_series(&c, &rows)),
+                &a.out,
+            )
+        }
+        ChartCommand::Hist(a) => {
+            check_metrics(std::slice::from_ref(&a.y)).map_err(anyhow::Error::msg)?;
+            let (c, rows) = chart::load(&open(&a.c.db)?, &a.c.campaign)?;
+            write(
+                chart::hist::figure(&c.name, &rows, &a.by, &a.y, a.bins),
+                &a.c.out,
+            )
+        }
+        ChartCommand::Tradeoff(a) => {
+            let (c, rows) = chart::load(&open(&a.c.db)?, &a.c.campaign)?;
+            let fig = chart::tradeoff::figure(&c, &rows, &a.x, a.faithful.as_deref(), a.deviation);
+            write(fig, &a.c.out)
+        }
+        ChartCommand::Window(a) => {
+            let s = read_state(&a.state)?;
+            let name = a.state.display().to_string();
+            let fig = chart::window::figure(
+                &name,
+                &s,
+                &MeasureSettings::default(),
+                &up_to_one(a.from, a.steps),
+            );
+            write(fig, &a.out)
+        }
+        ChartCommand::Subvolume(a) => {
+            let s = read_state(&a.state)?;
+            let name = a.state.display().to_string();
+            let cs = up_to_one(a.from, a.steps);
+            let fig = chart::subvolume::figure(
+                &name,
+                &s,
+                a.kind,
+                &MeasureSettings::default(),
+                &cs,
+                &a.n_mc,
+            );
+            write(fig, &a.out)
+        }
+        ChartCommand::States(a) => {
+            let (c, rows) = chart::load(&open(&a.c.db)?, &a.c.campaign)?;
+            write(chart::states::figure(&c, &rows, a.csl), &a.c.out)
+        }
+    }
+}

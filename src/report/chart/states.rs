@@ -1,0 +1,113 @@
+//! `chart states`: the final heaps in the `(e, p)` plane, with a critical-state line
+//! `e = E_REF - LAMBDA (p / 100 kPa)^XI` when given, and `alpha` against `phi_mob`.
+
+use super::SIZE_TWO;
+use super::figure::{Axis, Figure, Layer, Panel};
+use super::labels::label;
+use crate::report::series::{LeftOut, left_out, metric, series_params, settled, split_rows};
+use crate::store::{CampaignRow, JobRow};
+
+/// Critical-state line parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Csl {
+    pub e_ref: f64,
+    pub lambda: f64,
+    pub xi: f64,
+}
+
+impl Csl {
+    pub fn void_ratio(&self, p_pa: f64) -> f64 {
+        self.e_ref - self.lambda * (p_pa / 1e5).powf(self.xi)
+    }
+}
+
+pub fn figure(campaign: &CampaignRow, rows: &[JobRow], csl: Option<Csl>) -> Figure {
+    let by = series_params(campaign, &[]);
+    let (mut ep, mut aphi) = (Vec::new(), Vec::new());
+    let mut left = LeftOut::default();
+    let (mut plotted, mut missing) = (0, 0);
+    let mut all_p = Vec::new();
+    for (i, (name, group)) in split_rows(rows, &by).into_iter().enumerate() {
+        let l = left_out(&group);
+        left.absorb(&l);
+        let runs: Vec<&&JobRow> = group.iter().filter(|r| settled(r)).collect();
+        let pts: Vec<(f64, f64)> = runs
+            .iter()
+            .filter_map(|r| Some((metric(r, "mean_stress_pa")?, metric(r, "void_ratio_final")?)))
+            .collect();
+        let angles: Vec<(f64, f64)> = runs
+            .iter()
+            .filter_map(|r| Some((metric(r, "phi_mob_deg")?, metric(r, "aor_deg")?)))
+            .collect();
+        plotted += pts.len();
+        missing += runs.len() - pts.len();
+        all_p.extend(pts.iter().map(|p| p.0));
+        ep.push(Layer::Scatter {
+            name: Some(format!("{name} (n={})", pts.len())),
+            color: i,
+            points: pts,
+        });
+        aphi.push(Layer::Scatter {
+            name: Some(format!("{name} (n={})", angles.len())),
+            color: i,
+            points: angles,
+        });
+    }
+    let log_p = crate::report::chart::figure::spans_decades(all_p.iter().copied());
+    if let Some(c) = csl {
+        let (lo, hi) = all_p
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), &p| (a.min(p), b.max(p)));
+        if lo.is_finite() && hi > 0.0 {
+            let curve = (0..=60)
+                .map(|k| lo * (hi / lo).powf(f64::from(k) / 60.0))
+                .map(|p| (p, c.void_ratio(p)))
+                .collect();
+            ep.push(Layer::Curve {
+                name: Some(format!(
+                    "CSL e = {} − {} (p/100 kPa)^{}",
+                    c.e_ref, c.lambda, c.xi
+                )),
+                color: 6,
+                points: curve,
+                dashed: true,
+            });
+        }
+    }
+    let p_axis = if log_p {
+        Axis::log(label("mean_stress_pa"))
+    } else {
+        Axis::linear(label("mean_stress_pa"))
+    };
+    let mut footer = vec![format!(
+        "campaign {}: each point one settled run, {plotted} runs; {}",
+        campaign.name,
+        left.describe()
+    )];
+    if missing > 0 {
+        footer.push(format!(
+            "{missing} settled runs without a final void ratio or mean stress"
+        ));
+    }
+    Figure {
+        title: "heap states: (e, p) and α against φ_mob".into(),
+        panels: vec![
+            Panel {
+                caption: None,
+                x: p_axis,
+                y: Axis::linear(label("void_ratio_final")),
+                layers: ep,
+                legend_low: false,
+            },
+            Panel {
+                caption: None,
+                x: Axis::linear(label("phi_mob_deg")),
+                y: Axis::linear(label("aor_deg")),
+                layers: aphi,
+                legend_low: true,
+            },
+        ],
+        footer,
+        size: SIZE_TWO,
+    }
+}

@@ -1,0 +1,128 @@
+//! `chart tradeoff`: speed against accuracy. For each value of a speed-up parameter, the
+//! mean wall time per run (log axis) against the AOR (mean ± std) or its deviation from
+//! the most faithful setting, each point labelled with its value; a dashed band for the
+//! faithful setting's repeatability (± one std), so one sees which speed-ups are free.
+
+use super::SIZE;
+use super::figure::{Axis, Figure, Layer, Mark, Panel};
+use super::labels::{label, name};
+use crate::report::format::plain;
+use crate::report::series::value_text;
+use crate::report::series::{LeftOut, describe_n, series, series_params};
+use crate::store::{CampaignRow, JobRow};
+use serde_json::Value;
+
+/// `faithful`: the parameter value taken as the reference; `None`: the most expensive
+/// (largest mean wall time) of each series. `deviation`: plot `alpha - alpha_faithful`.
+pub fn figure(
+    campaign: &CampaignRow,
+    rows: &[JobRow],
+    x: &str,
+    faithful: Option<&str>,
+    deviation: bool,
+) -> Figure {
+    let by = series_params(campaign, &[x]);
+    let metrics = vec!["aor_deg".to_string(), "wall_s_total".to_string()];
+    let mut layers = Vec::new();
+    let mut bands = Vec::new();
+    let mut left = LeftOut::default();
+    let mut ns = Vec::new();
+    let mut refs = Vec::new();
+    for (i, s) in series(rows, &by, x, &metrics).iter().enumerate() {
+        // (value, aor summary, mean wall time)
+        let pts: Vec<(&Value, _, f64)> = s
+            .points
+            .iter()
+            .inspect(|p| left.add(&p.group))
+            .filter_map(|p| Some((&p.x, p.group.stats[0]?, p.group.stats[1]?.mean)))
+            .collect();
+        let reference = match faithful {
+            Some(f) => pts.iter().find(|p| same(p.0, f)),
+            None => pts.iter().max_by(|a, b| a.2.total_cmp(&b.2)),
+        };
+        let Some(&(ref_x, ref_s, _)) = reference else {
+            continue;
+        };
+        refs.push((s.label.clone(), value_text(ref_x)));
+        let shift = if deviation { ref_s.mean } else { 0.0 };
+        let spread = ref_s.std.unwrap_or(0.0);
+        let marks = pts
+            .iter()
+            .map(|(v, st, t)| {
+                ns.push(st.n);
+                Mark {
+                    x: *t,
+                    y: st.mean - shift,
+                    err: st.std,
+                    label: Some(value_text(v)),
+                }
+            })
+            .collect();
+        layers.push(Layer::Marks {
+            name: Some(s.label.clone()),
+            color: i,
+            marks,
+            join: false,
+        });
+        bands.push(Layer::Band {
+            name: bands
+                .is_empty()
+                .then(|| "faithful setting ± 1 std".to_string()),
+            color: i,
+            lo: ref_s.mean - shift - spread,
+            hi: ref_s.mean - shift + spread,
+        });
+    }
+    bands.extend(layers);
+    let y = if deviation {
+        "AOR deviation from the faithful setting α − α_ref (°)".to_string()
+    } else {
+        label("aor_deg")
+    };
+    Figure {
+        title: format!("speed against accuracy: {}", name(x)),
+        panels: vec![Panel {
+            caption: None,
+            x: Axis::log(label("wall_s_total")),
+            y: Axis::linear(y),
+            layers: bands,
+            legend_low: false,
+        }],
+        footer: vec![
+            format!(
+                "campaign {}: points labelled with {x}; {}; error bars ±1 std; {}",
+                campaign.name,
+                describe_n(ns),
+                left.describe()
+            ),
+            faithful_line(x, &refs, faithful.is_some()),
+        ],
+        size: SIZE,
+    }
+}
+
+/// A parameter value against its text: equal as text or as numbers.
+fn same(v: &Value, text: &str) -> bool {
+    plain(v) == text || matches!((v.as_f64(), text.parse::<f64>()), (Some(a), Ok(b)) if a == b)
+}
+
+/// "faithful setting: x = v (the most expensive)", or one value per series when they differ.
+fn faithful_line(x: &str, refs: &[(String, String)], given: bool) -> String {
+    let why = if given {
+        "as asked"
+    } else {
+        "the most expensive of each series"
+    };
+    match refs.first() {
+        Some((_, v)) if refs.iter().all(|r| r.1 == *v) => {
+            format!("faithful (reference) setting: {x} = {v} ({why})")
+        }
+        _ => format!(
+            "faithful (reference) setting ({why}): {}",
+            refs.iter()
+                .map(|(l, v)| format!("{l}: {v}"))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ),
+    }
+}

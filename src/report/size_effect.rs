@@ -1,0 +1,90 @@
+//! The size effect of a campaign (method.md §6): the settled runs' `(N, alpha)` per series
+//! (the other varying parameters, device included), the fit `alpha(N) = a + b exp(c N)`,
+//! and `N_side = (N_part / V_box)^(1/3) L_eta`.
+
+use super::fit::{FitError, SizeFit, fit_size_effect};
+use super::series::{LeftOut, left_out, metric, param, series_params, settled, split_rows};
+use crate::dem::shape::ClumpTemplate;
+use crate::run::Job;
+use crate::scene::DeviceGeometry;
+use crate::store::{CampaignRow, JobRow};
+use serde::Serialize;
+use std::sync::OnceLock;
+
+/// One run of a size series.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SizeRun {
+    pub n_part: f64,
+    pub alpha_deg: f64,
+    /// `None` without an initial void ratio.
+    pub n_side: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SizeSeries {
+    pub label: String,
+    pub runs: Vec<SizeRun>,
+    pub left_out: LeftOut,
+    /// Settled runs without an angle (no heap, a failed fit).
+    pub without_angle: usize,
+    #[serde(serialize_with = "fit_or_reason")]
+    pub fit: Result<SizeFit, FitError>,
+}
+
+fn fit_or_reason<S: serde::Serializer>(
+    f: &Result<SizeFit, FitError>,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    match f {
+        Ok(fit) => fit.serialize(s),
+        Err(e) => s.serialize_str(&e.to_string()),
+    }
+}
+
+/// The size series of a campaign, fitted.
+pub fn size_series(campaign: &CampaignRow, rows: &[JobRow]) -> Vec<SizeSeries> {
+    let by = series_params(campaign, &["n_part"]);
+    split_rows(rows, &by)
+        .into_iter()
+        .map(|(label, group)| {
+            let mut runs = Vec::new();
+            let mut without_angle = 0;
+            for r in group.iter().filter(|r| settled(r)) {
+                let n = param(r, "n_part").or_else(|| metric(r, "n_part"));
+                match (n, metric(r, "aor_deg")) {
+                    (Some(n_part), Some(alpha_deg)) => runs.push(SizeRun {
+                        n_part,
+                        alpha_deg,
+                        n_side: n_side(r),
+                    }),
+                    _ => without_angle += 1,
+                }
+            }
+            let pts: Vec<(f64, f64)> = runs.iter().map(|r| (r.n_part, r.alpha_deg)).collect();
+            SizeSeries {
+                label,
+                left_out: left_out(&group),
+                without_angle,
+                fit: fit_size_effect(&pts),
+                runs,
+            }
+        })
+        .collect()
+}
+
+/// `N_side = (N_part / V_box)^(1/3) L_eta`, with `L_eta` the container's `L_par` or
+/// `R_cyl` and `V_box = N_part v_grain (1 + e_0)` the volume the sample fills (its
+/// container up to the sample's height): `e_0` the reference (bounding-box) initial void
+/// ratio where there is one, the sub-volume one otherwise; `v_grain` the clump's volume.
+pub fn n_side(row: &JobRow) -> Option<f64> {
+    let job = Job::from_json(&row.job.to_string()).ok()?;
+    let l_eta = match job.device_geometry() {
+        DeviceGeometry::PlaneStrain { l_par, .. } => l_par,
+        DeviceGeometry::Axisymmetric { r_cyl, .. } => r_cyl,
+    };
+    let e0 = metric(row, "void_ratio_initial_reference")
+        .or_else(|| metric(row, "void_ratio_initial"))?;
+    static GRAIN: OnceLock<f64> = OnceLock::new();
+    let v = *GRAIN.get_or_init(|| ClumpTemplate::jgs_tetra().volume);
+    Some(l_eta / (v * (1.0 + e0)).cbrt())
+}

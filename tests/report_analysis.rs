@@ -1,0 +1,117 @@
+//! `report --fits` and `report --compare` on a small synthetic database: the numbers match
+//! a computation made here (statrs for the t distribution), with the runs left out counted.
+
+mod chart_support;
+
+use chart_support::{bin, db_arg, fixture, synthetic_aor};
+use serde_json::Value;
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+fn json(args: &[&str]) -> Value {
+    let o = bin(args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn compare_and_fits_match_hand_computations() {
+    let f = fixture("analysis");
+    let db = db_arg(&f);
+    // Plane strain, n_part 30: wall speed 1000 against 10000 (jobs in expansion order:
+    // device, n_part, wall speed, seed: indices 0-2 and 3-5).
+    let v = json(&[
+        "report",
+        "--db",
+        &db,
+        "--format",
+        "json",
+        "--metrics",
+        "aor_deg",
+        "--compare",
+        "synth:n_part=30:wall_speed_factor=1000,synth:n_part=30:wall_speed_factor=10000",
+    ]);
+    let list = v["comparisons"].as_array().unwrap();
+    assert_eq!(list.len(), 1, "one per device present in either side");
+    let c = list.iter().find(|c| c["device"] == "plane-strain").unwrap();
+    let a: Vec<f64> = (0..3)
+        .map(|i| synthetic_aor(false, 30.0, false, i))
+        .collect();
+    let b: Vec<f64> = (3..6)
+        .map(|i| synthetic_aor(false, 30.0, true, i))
+        .collect();
+    let mv = |x: &[f64]| {
+        let m = x.iter().sum::<f64>() / x.len() as f64;
+        (
+            m,
+            x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64,
+        )
+    };
+    let ((ma, va), (mb, vb)) = (mv(&a), mv(&b));
+    let se = (va / 3.0 + vb / 3.0).sqrt();
+    let dof = (va / 3.0 + vb / 3.0).powi(2) / ((va / 3.0).powi(2) / 2.0 + (vb / 3.0).powi(2) / 2.0);
+    let t = (ma - mb) / se;
+    let p = 2.0 * StudentsT::new(0.0, 1.0, dof).unwrap().cdf(-t.abs());
+    let w = &c["welch"];
+    assert!((w["diff"].as_f64().unwrap() - (ma - mb)).abs() < 1e-9);
+    assert!((w["se"].as_f64().unwrap() - se).abs() < 1e-9);
+    assert!((w["dof"].as_f64().unwrap() - dof).abs() < 1e-9);
+    assert!((w["p"].as_f64().unwrap() - p).abs() < 1e-9);
+    assert_eq!(c["a"]["stats"]["n"], 3);
+    // The axisymmetric side selects nothing (its speeds are 5 and 10): no test, said so.
+    let axi = list.iter().find(|c| c["device"] == "axisymmetric");
+    assert!(axi.is_none(), "no axisymmetric run matches either side");
+
+    // The last axisymmetric group lost one run to a failure and one to not settling.
+    let v = json(&[
+        "report",
+        "--db",
+        &db,
+        "--format",
+        "json",
+        "--metrics",
+        "aor_deg",
+        "--compare",
+        "synth:device=axisymmetric:n_part=80:wall_speed_factor=5,synth:device=axisymmetric:n_part=80:wall_speed_factor=10",
+    ]);
+    let c = &v["comparisons"][0];
+    assert_eq!(c["b"]["stats"]["n"], 1);
+    assert_eq!(c["b"]["left_out"]["failed"], 1);
+    assert_eq!(c["b"]["left_out"]["not_settled"], 1);
+    assert!(c["welch"].is_null(), "one run has no spread: no test");
+
+    // Fits: the synthetic size effect 6 exp(-N/30) on top of 25 (+ 3 axisymmetric,
+    // + 0.3 fast), with a scatter of ±0.5: alpha(inf) within 3 standard errors.
+    let v = json(&["report", "--db", &db, "--format", "json", "--fits"]);
+    let fits = v["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 4, "device x wall speed");
+    for s in fits {
+        let label = s["label"].as_str().unwrap();
+        let fast = label.ends_with("=10000") || label.ends_with("=10");
+        let a_true =
+            25.0 + if label.starts_with("axisymmetric") {
+                3.0
+            } else {
+                0.0
+            } + if fast { 0.3 } else { 0.0 };
+        let fit = &s["fit"];
+        let (a, se) = (fit["a"].as_f64().unwrap(), fit["se_a"].as_f64().unwrap());
+        assert!(
+            (a - a_true).abs() < 3.0 * se + 0.2,
+            "{label}: a {a} ± {se} against {a_true}"
+        );
+        assert!(fit["c"].as_f64().unwrap() < 0.0, "{label}: decays");
+    }
+    let last = fits
+        .iter()
+        .find(|s| s["label"] == "axisymmetric, wall_speed_factor=10")
+        .unwrap();
+    assert_eq!(last["left_out"]["failed"], 1);
+    // The table says the same in words.
+    let o = bin(&["report", "--db", &db, "--fits"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("alpha_inf")
+            && text.contains("left out: 1 not settled, 0 unstable, 1 failed"),
+        "{text}"
+    );
+}
