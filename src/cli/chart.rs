@@ -134,6 +134,9 @@ pub struct StatesArgs {
     /// Critical-state line E_REF,LAMBDA,XI: e = E_REF - LAMBDA (p / 100 kPa)^XI.
     #[arg(long, value_name = "E_REF,LAMBDA,XI", value_parser = parse_csl)]
     pub csl: Option<Csl>,
+    /// One series per value of these job parameters.
+    #[arg(long, value_delimiter = ',', default_value = "device")]
+    pub by: Vec<String>,
 }
 
 fn parse_csl(s: &str) -> Result<Csl, String> {
@@ -149,6 +152,13 @@ fn parse_csl(s: &str) -> Result<Csl, String> {
             v.len()
         )),
     }
+}
+
+fn file_name(p: &std::path::Path) -> String {
+    p.file_name().map_or_else(
+        || p.display().to_string(),
+        |n| n.to_string_lossy().to_string(),
+    )
 }
 
 fn open(db: &DbArgs) -> anyhow::Result<Store> {
@@ -200,7 +210,7 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
         }
         ChartCommand::Window(a) => {
             let s = read_state(&a.state)?;
-            let name = a.state.display().to_string();
+            let name = file_name(&a.state);
             let fig = chart::window::figure(
                 &name,
                 &s,
@@ -211,7 +221,7 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
         }
         ChartCommand::Subvolume(a) => {
             let s = read_state(&a.state)?;
-            let name = a.state.display().to_string();
+            let name = file_name(&a.state);
             let cs = up_to_one(a.from, a.steps);
             let fig = chart::subvolume::figure(
                 &name,
@@ -225,7 +235,7 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
         }
         ChartCommand::States(a) => {
             let (c, rows) = chart::load(&open(&a.c.db)?, &a.c.campaign)?;
-            write(chart::states::figure(&c, &rows, a.csl), &a.c.out)
+            write(chart::states::figure(&c, &rows, &a.by, a.csl), &a.c.out)
         }
     }
 }

@@ -36,7 +36,7 @@ impl Axis {
 pub fn spans_decades(values: impl IntoIterator<Item = f64>) -> bool {
     let (mut lo, mut hi, mut any) = (f64::INFINITY, 0.0f64, false);
     for v in values {
-        if !(v > 0.0) || !v.is_finite() {
+        if v.is_nan() || v <= 0.0 || !v.is_finite() {
             return false;
         }
         lo = lo.min(v);

@@ -42,7 +42,7 @@ pub fn figure(
     let mut left = LeftOut::default();
     let mut ns = Vec::new();
     for (i, (name, v, l)) in groups.iter().enumerate() {
-        left.absorb(&l);
+        left.absorb(l);
         let mut counts = vec![0usize; k];
         for x in v {
             let b = (((x - lo) / w).floor() as usize).min(k - 1);

@@ -73,7 +73,7 @@ where
     let px = |v: f64| (v * scale).round() as i32;
     let root = root.titled(&fig.title, (FONT, px(30.0)))?;
     // DejaVu Sans averages about 0.5 em per character at the footer's size.
-    let per_line = ((f64::from(w) - 24.0 * scale) / (0.5 * 19.0 * 0.81 * scale)) as usize;
+    let per_line = ((f64::from(w) - 24.0 * scale) / (0.56 * 19.0 * 0.81 * scale)) as usize;
     let lines: Vec<String> = fig.footer.iter().flat_map(|l| wrap(l, per_line)).collect();
     let footer_h = px(26.0) * lines.len() as i32 + px(8.0);
     let body_h = (h as i32 - px(40.0) - footer_h).max(50);

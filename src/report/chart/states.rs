@@ -2,9 +2,9 @@
 //! `e = E_REF - LAMBDA (p / 100 kPa)^XI` when given, and `alpha` against `phi_mob`.
 
 use super::SIZE_TWO;
-use super::figure::{Axis, Figure, Layer, Panel};
+use super::figure::{Axis, Figure, Layer, Mark, Panel};
 use super::labels::label;
-use crate::report::series::{LeftOut, left_out, metric, series_params, settled, split_rows};
+use crate::report::series::{LeftOut, left_out, metric, settled, split_rows};
 use crate::store::{CampaignRow, JobRow};
 
 /// Critical-state line parameters.
@@ -21,13 +21,13 @@ impl Csl {
     }
 }
 
-pub fn figure(campaign: &CampaignRow, rows: &[JobRow], csl: Option<Csl>) -> Figure {
-    let by = series_params(campaign, &[]);
+/// One series per value of the `by` parameters (e.g. `device`).
+pub fn figure(campaign: &CampaignRow, rows: &[JobRow], by: &[String], csl: Option<Csl>) -> Figure {
     let (mut ep, mut aphi) = (Vec::new(), Vec::new());
     let mut left = LeftOut::default();
     let (mut plotted, mut missing) = (0, 0);
     let mut all_p = Vec::new();
-    for (i, (name, group)) in split_rows(rows, &by).into_iter().enumerate() {
+    for (i, (name, group)) in split_rows(rows, by).into_iter().enumerate() {
         let l = left_out(&group);
         left.absorb(&l);
         let runs: Vec<&&JobRow> = group.iter().filter(|r| settled(r)).collect();
@@ -42,15 +42,27 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], csl: Option<Csl>) -> Figu
         plotted += pts.len();
         missing += runs.len() - pts.len();
         all_p.extend(pts.iter().map(|p| p.0));
-        ep.push(Layer::Scatter {
+        let marks = |v: &[(f64, f64)]| -> Vec<Mark> {
+            v.iter()
+                .map(|&(x, y)| Mark {
+                    x,
+                    y,
+                    err: None,
+                    label: None,
+                })
+                .collect()
+        };
+        ep.push(Layer::Marks {
             name: Some(format!("{name} (n={})", pts.len())),
             color: i,
-            points: pts,
+            marks: marks(&pts),
+            join: false,
         });
-        aphi.push(Layer::Scatter {
+        aphi.push(Layer::Marks {
             name: Some(format!("{name} (n={})", angles.len())),
             color: i,
-            points: angles,
+            marks: marks(&angles),
+            join: false,
         });
     }
     let log_p = crate::report::chart::figure::spans_decades(all_p.iter().copied());

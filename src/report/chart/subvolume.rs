@@ -62,8 +62,10 @@ pub fn figure(
         Err(e) => errors.push(format!("tetrahedra: {e}")),
     }
     let mut footer = vec![format!(
-        "{name}: {} grains, {kind:?} state ({shape:?} sub-volume); error bars ±1 Monte Carlo standard error",
-        snapshot.bodies.len()
+        "{name}: {} grains, {} state ({} sub-volume); error bars ±1 Monte Carlo standard error",
+        snapshot.bodies.len(),
+        kebab(&kind),
+        kebab(&shape)
     )];
     if !errors.is_empty() {
         footer.push(format!("left out: {}", errors.join("; ")));
@@ -80,4 +82,12 @@ pub fn figure(
         footer,
         size: SIZE,
     }
+}
+
+/// A unit enum's serde name (`final`, `half-parallelepiped`).
+fn kebab<T: serde::Serialize>(v: &T) -> String {
+    serde_json::to_value(v)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
 }
