@@ -43,6 +43,12 @@ pub fn fits(campaign: &str, series: &[SizeSeries], format: Format) -> String {
             ];
             match &s.fit {
                 Ok(f) => {
+                    if f.se_b > f.b.abs() || f.se_c > f.c.abs() {
+                        notes.push(format!(
+                            "{}: b and c are not determined by the data (standard error above the value): no size effect resolved",
+                            s.label
+                        ));
+                    }
                     row.extend([f.a, f.se_a, f.b, f.se_b, f.c, f.se_c].map(short));
                     row.push(
                         f.alpha_inf()

@@ -84,15 +84,11 @@ pub fn figure(campaign: &str, all: &[SizeSeries]) -> Figure {
                     points: curve.clone(),
                     dashed: false,
                 });
-                // N_side grows as N^(1/3) (lengths scaled by (N/N_ref)^(1/3)): map the
-                // curve with the series' mean N_side / N^(1/3).
-                let ks: Vec<f64> = s
-                    .runs
-                    .iter()
-                    .filter_map(|r| Some(r.n_side? / r.n_part.cbrt()))
-                    .collect();
-                if let Some(k) = summarize(&ks) {
-                    let mapped = curve.iter().map(|&(n, a)| (k.mean * n.cbrt(), a)).collect();
+                // N_side against N through the sizes' mean N_side (piecewise linear, so the
+                // curve meets the points whatever e_0 does with the size).
+                let knots: Vec<(f64, f64)> = marks_side_knots(&s.runs, &sizes);
+                if knots.len() == sizes.len() {
+                    let mapped = curve.iter().map(|&(n, a)| (interp(&knots, n), a)).collect();
                     bottom.push(Layer::Curve {
                         name: None,
                         color: i,
@@ -149,10 +145,57 @@ pub fn fit_text(f: &SizeFit) -> String {
         .map_or("α(∞) undefined (c ≥ 0)".into(), |(a, e)| {
             format!("α(∞) = {a:.2} ± {e:.2}°")
         });
+    let loose = if f.se_b > f.b.abs() || f.se_c > f.c.abs() {
+        " (b, c not determined)"
+    } else {
+        ""
+    };
     format!(
-        "a = {:.2} ± {:.2}, b = {:.3} ± {:.3}, c = {:.3e} ± {:.1e}; {inf}",
-        f.a, f.se_a, f.b, f.se_b, f.c, f.se_c
+        "a = {:.2} ± {:.2}, b = {} ± {}, c = {} ± {}{loose}; {inf}",
+        f.a,
+        f.se_a,
+        num(f.b),
+        num(f.se_b),
+        num(f.c),
+        num(f.se_c)
     )
+}
+
+/// Three significant figures, in scientific notation when large or small.
+fn num(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-2..1e4).contains(&a) {
+        format!("{v:.2e}")
+    } else {
+        format!("{v:.3}")
+    }
+}
+
+/// `(N, mean N_side)` per size, where every run of the size has an `N_side`.
+fn marks_side_knots(runs: &[SizeRun], sizes: &[f64]) -> Vec<(f64, f64)> {
+    sizes
+        .iter()
+        .filter_map(|&n| {
+            let v: Vec<f64> = runs
+                .iter()
+                .filter(|r| r.n_part == n)
+                .filter_map(|r| r.n_side)
+                .collect();
+            summarize(&v).map(|s| (n, s.mean))
+        })
+        .collect()
+}
+
+/// Piecewise-linear interpolation through sorted knots (held at the ends).
+fn interp(knots: &[(f64, f64)], x: f64) -> f64 {
+    match knots.iter().position(|k| k.0 >= x) {
+        Some(0) => knots[0].1,
+        None => knots[knots.len() - 1].1,
+        Some(i) => {
+            let ((x0, y0), (x1, y1)) = (knots[i - 1], knots[i]);
+            y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+        }
+    }
 }
 
 fn distinct(v: impl Iterator<Item = f64>) -> Vec<f64> {
