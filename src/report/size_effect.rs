@@ -76,7 +76,16 @@ pub fn size_series(campaign: &CampaignRow, rows: &[JobRow]) -> Vec<SizeSeries> {
 /// `R_cyl` and `V_box = N_part v_grain (1 + e_0)` the volume the sample fills (its
 /// container up to the sample's height): `e_0` the reference (bounding-box) initial void
 /// ratio where there is one, the sub-volume one otherwise; `v_grain` the clump's volume.
+/// `None` for another shape model (its grain volume is not the clump's).
 pub fn n_side(row: &JobRow) -> Option<f64> {
+    if row
+        .job
+        .get("model")
+        .and_then(|m| m.as_str())
+        .is_some_and(|m| m != "clump")
+    {
+        return None;
+    }
     let job = Job::from_json(&row.job.to_string()).ok()?;
     let l_eta = match job.device_geometry() {
         DeviceGeometry::PlaneStrain { l_par, .. } => l_par,

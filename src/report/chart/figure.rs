@@ -145,3 +145,17 @@ impl Layer {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_decades_of_positive_values_make_a_log_axis() {
+        assert!(spans_decades([1.0, 10.0, 100.0]));
+        assert!(!spans_decades([1.0, 99.0]));
+        assert!(!spans_decades([0.0, 10.0, 1000.0]), "zero has no logarithm");
+        assert!(!spans_decades(Vec::<f64>::new()));
+        assert!(Axis::auto("rho", [100.0, 10000.0]).log);
+    }
+}

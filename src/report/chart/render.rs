@@ -404,3 +404,31 @@ where
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_read_as_plain_numbers() {
+        assert_eq!(tick(2.5, false), "2.5");
+        assert_eq!(tick(0.0, false), "0");
+        assert_eq!(tick(3.0, true), "1000");
+        assert_eq!(tick(-2.0, true), "0.01");
+        assert_eq!(tick(6.0, true), "1e6");
+        // Between decades: two significant figures.
+        assert_eq!(tick(0.5, true), "3.2");
+        assert_eq!(tick(1.5, true), "32");
+    }
+
+    #[test]
+    fn footers_wrap_at_spaces() {
+        let lines = wrap("aaaa bbbb cccc dddd eeee ffff gggg hhhh iiii jjjj", 20);
+        assert!(lines.iter().all(|l| l.chars().count() <= 20), "{lines:?}");
+        assert_eq!(
+            lines.join(" "),
+            "aaaa bbbb cccc dddd eeee ffff gggg hhhh iiii jjjj"
+        );
+        assert_eq!(wrap("short", 80), ["short"]);
+    }
+}

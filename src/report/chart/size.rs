@@ -100,6 +100,16 @@ pub fn figure(campaign: &str, all: &[SizeSeries]) -> Figure {
             Err(e) => footer.push(format!("{}: no fit: {e}", s.label)),
         }
     }
+    let no_side = all
+        .iter()
+        .flat_map(|s| &s.runs)
+        .filter(|r| r.n_side.is_none())
+        .count();
+    if no_side > 0 {
+        footer.push(format!(
+            "{no_side} runs without N_side (no initial void ratio, or not the clump model) are not in the lower panel"
+        ));
+    }
     footer.insert(
         0,
         format!(
@@ -203,4 +213,19 @@ fn distinct(v: impl Iterator<Item = f64>) -> Vec<f64> {
     out.sort_by(f64::total_cmp);
     out.dedup();
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_meets_the_knots_and_holds_at_the_ends() {
+        let k = [(100.0, 4.0), (200.0, 5.0), (400.0, 6.0)];
+        assert_eq!(interp(&k, 100.0), 4.0);
+        assert_eq!(interp(&k, 150.0), 4.5);
+        assert_eq!(interp(&k, 300.0), 5.5);
+        assert_eq!(interp(&k, 50.0), 4.0);
+        assert_eq!(interp(&k, 500.0), 6.0);
+    }
 }
