@@ -194,6 +194,16 @@ impl ContactState {
         }
     }
 
+    /// Ends a contact found apart: forgets its spring and clears its output slot (no-op for
+    /// a pair that was not touching).
+    #[inline]
+    pub fn release<T: Default>(&mut self, out: &mut T, dt: f64) {
+        if self.touching {
+            self.separate(dt);
+            *out = T::default();
+        }
+    }
+
     /// Forgets the spring of a pair that no longer touches (its drawn properties stay).
     #[inline]
     pub fn separate(&mut self, dt: f64) {

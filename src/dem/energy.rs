@@ -34,6 +34,14 @@ pub struct EnergyReport {
 }
 
 impl EnergyReport {
+    /// Adds one contact's springs and dissipation (and the work of its wall, if any).
+    pub fn add_contact(&mut self, state: &ContactState, wall_work: f64) {
+        self.elastic += state.elastic_energy();
+        self.dissipated_normal += state.dissipated_normal;
+        self.dissipated_friction += state.dissipated_friction;
+        self.wall_work += wall_work;
+    }
+
     pub fn kinetic(&self) -> f64 {
         self.kinetic_translational + self.kinetic_rotational
     }

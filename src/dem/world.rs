@@ -725,10 +725,7 @@ impl World {
                 let rsum = ri + rj;
                 let dist2 = d.norm_squared();
                 if dist2 >= rsum * rsum {
-                    if slot.state.touching {
-                        slot.state.separate(dt);
-                        *out = ContactOut::default();
-                    }
+                    slot.state.release(out, dt);
                     return (0.0, k as u64);
                 }
                 let dist = dist2.sqrt();
@@ -771,10 +768,7 @@ impl World {
                 let wall = &walls[slot.wall as usize];
                 let r = s.radius[i];
                 let Some(touch) = wall.touch(&s.position[i], r) else {
-                    if slot.state.touching {
-                        slot.state.separate(dt);
-                        *out = ContactOut::default();
-                    }
+                    slot.state.release(out, dt);
                     return (0.0, u64::MAX / 2 + k as u64);
                 };
                 let body = s.body[i] as usize;
@@ -912,15 +906,10 @@ impl World {
             r.dissipated_damping += b.damping_dissipated[k];
         }
         for slot in &self.pairs {
-            r.elastic += slot.state.elastic_energy();
-            r.dissipated_normal += slot.state.dissipated_normal;
-            r.dissipated_friction += slot.state.dissipated_friction;
+            r.add_contact(&slot.state, 0.0);
         }
         for slot in &self.wall_slots {
-            r.elastic += slot.state.elastic_energy();
-            r.dissipated_normal += slot.state.dissipated_normal;
-            r.dissipated_friction += slot.state.dissipated_friction;
-            r.wall_work += slot.work;
+            r.add_contact(&slot.state, slot.work);
         }
         if let Some(pp) = &self.potential {
             pp.add_energy(&mut r);

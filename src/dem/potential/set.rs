@@ -379,10 +379,7 @@ impl PotentialSet {
         let geometry = match touch {
             Ok(Some(g)) => g,
             Ok(None) => {
-                if slot.state.touching {
-                    slot.state.separate(dt);
-                    *out = SlotOut::default();
-                }
+                slot.state.release(out, dt);
                 return (0.0, stats);
             }
             // Unresolved (counted): the previous step's force stands for this one.
@@ -454,10 +451,7 @@ impl PotentialSet {
         let g = match touch {
             Ok(Some(g)) => g,
             Ok(None) => {
-                if slot.state.touching {
-                    slot.state.separate(dt);
-                    *out = SlotOut::default();
-                }
+                slot.state.release(out, dt);
                 return (0.0, stats);
             }
             Err(()) => return (0.0, stats),
@@ -509,15 +503,10 @@ impl PotentialSet {
     /// Adds the live and closed contacts' energy to `r` (before the world's ledger completes it).
     pub fn add_energy(&self, r: &mut EnergyReport) {
         for s in &self.pairs {
-            r.elastic += s.state.elastic_energy();
-            r.dissipated_normal += s.state.dissipated_normal;
-            r.dissipated_friction += s.state.dissipated_friction;
+            r.add_contact(&s.state, 0.0);
         }
         for s in &self.walls {
-            r.elastic += s.state.elastic_energy();
-            r.dissipated_normal += s.state.dissipated_normal;
-            r.dissipated_friction += s.state.dissipated_friction;
-            r.wall_work += s.work;
+            r.add_contact(&s.state, s.work);
         }
         r.dissipated_normal += self.closed.normal;
         r.dissipated_friction += self.closed.friction;
