@@ -37,6 +37,9 @@ pub struct SimulateArgs {
     /// Most the moving wall may travel, m (0 keeps the container closed).
     #[arg(long)]
     pub wall_travel: Option<f64>,
+    /// Let grains at rest sleep in the collapse (the job's `sleep.enabled`).
+    #[arg(long)]
+    pub sleep: bool,
     /// Print the result as one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -98,6 +101,9 @@ impl SimulateArgs {
         if let Some(t) = self.wall_travel {
             job.geometry.wall_travel = Some(t);
         }
+        if self.sleep {
+            job.sleep.enabled = true;
+        }
         Ok(job)
     }
 }
@@ -110,7 +116,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
         vtk: args.vtk.clone().map(|d| (d, args.vtk_interval)),
         save_state: args.save_state.clone(),
     };
-    let result = run_job(&job, &options)?;
+    // On a pool of our own, so that the kernel's parallel loops start on a worker thread
+    // instead of handing each one over from the main thread (RAYON_NUM_THREADS sets its size).
+    let pool = rayon::ThreadPoolBuilder::new().build()?;
+    let result = pool.install(|| run_job(&job, &options))?;
     if args.json {
         println!("{}", serde_json::to_string(&result)?);
     } else {

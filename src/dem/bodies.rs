@@ -27,6 +27,10 @@ pub struct Bodies {
     pub kinetic_at_step: Vec<f64>,
     /// Energy this body has lost to local damping, J.
     pub damping_dissipated: Vec<f64>,
+    /// Frozen by the sleep rule (`world::sleep`): not integrated, velocities zero.
+    pub asleep: Vec<bool>,
+    /// Consecutive steps the body has been calm by the sleep rule.
+    pub calm_steps: Vec<u32>,
 }
 
 impl Bodies {
@@ -71,6 +75,8 @@ impl Bodies {
         filter(&mut self.force, keep);
         filter(&mut self.kinetic_at_step, keep);
         filter(&mut self.damping_dissipated, keep);
+        filter(&mut self.asleep, keep);
+        filter(&mut self.calm_steps, keep);
     }
 }
 

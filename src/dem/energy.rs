@@ -27,6 +27,8 @@ pub struct EnergyReport {
     pub wall_work: f64,
     /// Mechanical energy of removed bodies (and springs of their contacts).
     pub removed: f64,
+    /// Kinetic energy of bodies when they were put to sleep.
+    pub slept: f64,
     /// Everything held, dissipated or removed, less the wall work: constant when balanced.
     pub total: f64,
     /// `total` minus its value at the first step.
@@ -59,6 +61,7 @@ pub(crate) struct Ledger {
     pub closed_damping: f64,
     pub closed_wall_work: f64,
     pub removed: f64,
+    pub slept: f64,
     pub baseline: Option<f64>,
     pub peak_mechanical: f64,
 }
@@ -79,8 +82,10 @@ impl Ledger {
         r.dissipated_damping += self.closed_damping;
         r.wall_work += self.closed_wall_work;
         r.removed += self.removed;
-        r.total = r.kinetic_at_step + r.gravitational + r.elastic + r.dissipated() + r.removed
-            - r.wall_work;
+        r.slept += self.slept;
+        r.total =
+            r.kinetic_at_step + r.gravitational + r.elastic + r.dissipated() + r.removed + r.slept
+                - r.wall_work;
         r.error = self.baseline.map_or(0.0, |b| r.total - b);
     }
 }

@@ -24,4 +24,7 @@ pub use error::Unstable;
 pub use material::{ContactModel, SurfacePair};
 pub use shape::{ClumpTemplate, MemberSphere};
 pub use walls::{Wall, WallShape};
-pub use world::{ContactView, Params, Partner, RemovedBody, StageTimes, World};
+pub use world::{
+    ContactView, Params, Partner, RemovedBody, SLEEP_PASS_INTERVAL, SleepRule, SleepStats,
+    StageTimes, World,
+};

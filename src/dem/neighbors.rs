@@ -1,15 +1,45 @@
 //! Broad phase: a uniform cell grid over the member spheres, giving every pair of spheres of
 //! different bodies whose surfaces are closer than the Verlet skin. Cost is linear in the
 //! number of spheres; the list stays valid until a sphere has moved half the skin.
+//!
+//! The spheres are copied into cell order first, so that the scan reads memory in order,
+//! and each cell is paired with itself and its 13 forward neighbours only (each pair of
+//! cells once): the scan is the broad phase's cost, and both halve it.
 
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-/// Spheres handled per parallel task; fixed, so the output order never depends on threads.
-const CHUNK: usize = 1024;
+/// Cells handled per parallel task; fixed, so the output order never depends on threads.
+const CELL_CHUNK: usize = 2048;
+
+/// The 13 neighbour offsets `(dx, dy, dz)` after `(0, 0, 0)` in z-major order.
+const FORWARD: [[i64; 3]; 13] = [
+    [1, 0, 0],
+    [-1, 1, 0],
+    [0, 1, 0],
+    [1, 1, 0],
+    [-1, -1, 1],
+    [0, -1, 1],
+    [1, -1, 1],
+    [-1, 0, 1],
+    [0, 0, 1],
+    [1, 0, 1],
+    [-1, 1, 1],
+    [0, 1, 1],
+    [1, 1, 1],
+];
+
+/// A sphere as the scan reads it: centre, radius, body, index.
+#[derive(Clone, Copy)]
+struct Packed {
+    p: [f64; 3],
+    r: f64,
+    body: u32,
+    id: u32,
+}
 
 /// Candidate pairs `(i, j)`, `i < j`, of spheres of different bodies with
-/// `|p_i - p_j| < r_i + r_j + skin`.
+/// `|p_i - p_j| < r_i + r_j + skin`, in no particular order (each pair once).
 pub fn candidate_pairs(
     position: &[Vector3<f64>],
     radius: &[f64],
@@ -45,55 +75,88 @@ pub fn candidate_pairs(
     let linear = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
     let n_cells = dims[0] * dims[1] * dims[2];
 
-    // Counting sort of the spheres by cell.
-    let cells: Vec<usize> = position.iter().map(|p| linear(cell_of(p))).collect();
+    // Counting sort of the spheres by cell, into a packed copy.
+    let cells: Vec<u32> = position.iter().map(|p| linear(cell_of(p)) as u32).collect();
     let mut start = vec![0u32; n_cells + 1];
     for &c in &cells {
-        start[c + 1] += 1;
+        start[c as usize + 1] += 1;
     }
     for c in 0..n_cells {
         start[c + 1] += start[c];
     }
     let mut fill = start.clone();
-    let mut sorted = vec![0u32; n];
+    let mut packed = vec![
+        Packed {
+            p: [0.0; 3],
+            r: 0.0,
+            body: 0,
+            id: 0
+        };
+        n
+    ];
     for (i, &c) in cells.iter().enumerate() {
-        sorted[fill[c] as usize] = i as u32;
-        fill[c] += 1;
+        let p = &position[i];
+        packed[fill[c as usize] as usize] = Packed {
+            p: [p.x, p.y, p.z],
+            r: radius[i],
+            body: body[i],
+            id: i as u32,
+        };
+        fill[c as usize] += 1;
     }
+    drop(fill);
 
-    let chunks: Vec<Vec<(u32, u32)>> = (0..n)
-        .collect::<Vec<_>>()
-        .par_chunks(CHUNK)
+    let near = |a: &Packed, b: &Packed| {
+        let d = [b.p[0] - a.p[0], b.p[1] - a.p[1], b.p[2] - a.p[2]];
+        let cut = a.r + b.r + skin;
+        a.body != b.body && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut
+    };
+    let ordered = |a: &Packed, b: &Packed| {
+        if a.id < b.id {
+            (a.id, b.id)
+        } else {
+            (b.id, a.id)
+        }
+    };
+    let chunks: Vec<Vec<(u32, u32)>> = (0..n_cells.div_ceil(CELL_CHUNK))
+        .into_par_iter()
         .map(|chunk| {
-            let mut out = Vec::with_capacity(chunk.len() * 4);
-            for &i in chunk {
-                let pi = position[i];
-                let c = cell_of(&pi);
-                for dz in -1i64..=1 {
-                    let z = c[2] as i64 + dz;
-                    if z < 0 || z >= dims[2] as i64 {
+            let mut out = Vec::new();
+            let first = chunk * CELL_CHUNK;
+            for cell in first..(first + CELL_CHUNK).min(n_cells) {
+                let own = &packed[start[cell] as usize..start[cell + 1] as usize];
+                if own.is_empty() {
+                    continue;
+                }
+                for (k, a) in own.iter().enumerate() {
+                    for b in &own[k + 1..] {
+                        if near(a, b) {
+                            out.push(ordered(a, b));
+                        }
+                    }
+                }
+                let c = [
+                    cell % dims[0],
+                    (cell / dims[0]) % dims[1],
+                    cell / (dims[0] * dims[1]),
+                ];
+                for off in &FORWARD {
+                    let mut nc = [0usize; 3];
+                    let mut inside = true;
+                    for k in 0..3 {
+                        let v = c[k] as i64 + off[k];
+                        inside &= v >= 0 && v < dims[k] as i64;
+                        nc[k] = v.max(0) as usize;
+                    }
+                    if !inside {
                         continue;
                     }
-                    for dy in -1i64..=1 {
-                        let y = c[1] as i64 + dy;
-                        if y < 0 || y >= dims[1] as i64 {
-                            continue;
-                        }
-                        for dx in -1i64..=1 {
-                            let x = c[0] as i64 + dx;
-                            if x < 0 || x >= dims[0] as i64 {
-                                continue;
-                            }
-                            let cell = linear([x as usize, y as usize, z as usize]);
-                            for &j in &sorted[start[cell] as usize..start[cell + 1] as usize] {
-                                let j = j as usize;
-                                if j <= i || body[j] == body[i] {
-                                    continue;
-                                }
-                                let cut = radius[i] + radius[j] + skin;
-                                if (position[j] - pi).norm_squared() < cut * cut {
-                                    out.push((i as u32, j as u32));
-                                }
+                    let other = linear(nc);
+                    let theirs = &packed[start[other] as usize..start[other + 1] as usize];
+                    for a in own {
+                        for b in theirs {
+                            if near(a, b) {
+                                out.push(ordered(a, b));
                             }
                         }
                     }
@@ -103,4 +166,53 @@ pub fn candidate_pairs(
         })
         .collect();
     chunks.concat()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn brute_force(p: &[Vector3<f64>], r: &[f64], body: &[u32], skin: f64) -> Vec<(u32, u32)> {
+        let mut out = Vec::new();
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                let cut = r[i] + r[j] + skin;
+                if body[i] != body[j] && (p[j] - p[i]).norm_squared() < cut * cut {
+                    out.push((i as u32, j as u32));
+                }
+            }
+        }
+        out
+    }
+
+    /// Every pair the brute force finds, and no other, on clouds of mixed radii (dense,
+    /// sparse, with far-flung outliers that coarsen the grid, and spheres in shared bodies).
+    #[test]
+    fn same_pairs_as_brute_force() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for case in 0..40 {
+            let n = rng.random_range(2..600);
+            let box_len = if case % 2 == 0 { 0.05 } else { 0.3 };
+            let mut p: Vec<Vector3<f64>> = (0..n)
+                .map(|_| {
+                    Vector3::new(
+                        rng.random_range(0.0..box_len),
+                        rng.random_range(0.0..box_len),
+                        rng.random_range(0.0..box_len),
+                    )
+                })
+                .collect();
+            if case % 5 == 0 {
+                p[0] = Vector3::new(40.0, -3.0, 7.0);
+            }
+            let r: Vec<f64> = (0..n).map(|_| rng.random_range(0.001..0.004)).collect();
+            let body: Vec<u32> = (0..n as u32).map(|i| i / (1 + case % 4)).collect();
+            let skin = 0.0005;
+            let mut got = candidate_pairs(&p, &r, &body, skin);
+            got.sort_unstable();
+            assert_eq!(got, brute_force(&p, &r, &body, skin), "case {case}");
+        }
+    }
 }

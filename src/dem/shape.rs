@@ -120,14 +120,20 @@ impl ClumpTemplate {
         Self::from_spheres("sphere", &[(Vector3::zeros(), radius)])
     }
 
-    /// The study's grain, `jgs-tetra`.
+    /// The study's grain, `jgs-tetra`. Its mass properties (a refined grid integration,
+    /// about a second) are computed once per process.
     pub fn jgs_tetra() -> Self {
-        let a = JGS_CLUMP_RADIUS - JGS_SPHERE_RADIUS;
-        let spheres: Vec<_> = jgs_tetra_directions()
-            .iter()
-            .map(|d| (d * a, JGS_SPHERE_RADIUS))
-            .collect();
-        Self::from_spheres("jgs-tetra", &spheres).expect("the study's grain is valid")
+        static GRAIN: std::sync::OnceLock<ClumpTemplate> = std::sync::OnceLock::new();
+        GRAIN
+            .get_or_init(|| {
+                let a = JGS_CLUMP_RADIUS - JGS_SPHERE_RADIUS;
+                let spheres: Vec<_> = jgs_tetra_directions()
+                    .iter()
+                    .map(|d| (d * a, JGS_SPHERE_RADIUS))
+                    .collect();
+                Self::from_spheres("jgs-tetra", &spheres).expect("the study's grain is valid")
+            })
+            .clone()
     }
 
     /// A template by name (`jgs-tetra`; `sphere` is a single sphere of the grain's radius `r_clump`).

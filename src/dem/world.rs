@@ -18,6 +18,11 @@ use nalgebra::{UnitQuaternion, Vector3};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
+mod removal;
+mod sleep;
+use sleep::WakeFlags;
+pub use sleep::{SLEEP_PASS_INTERVAL, SleepRule, SleepStats, is_calm};
+
 /// Every numerical knob of the kernel, in one place.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
@@ -38,6 +43,8 @@ pub struct Params {
     /// Energy gained beyond the balance, as a fraction of the energy scale (dissipated plus
     /// peak mechanical), that stops the run as unstable.
     pub energy_growth_tolerance: f64,
+    /// Sleeping bodies (`None`: every body is integrated every step); see `world::sleep`.
+    pub sleep: Option<SleepRule>,
 }
 
 impl Default for Params {
@@ -52,6 +59,7 @@ impl Default for Params {
             max_overlap_fraction: 0.3,
             check_interval: 100,
             energy_growth_tolerance: 0.1,
+            sleep: None,
         }
     }
 }
@@ -64,11 +72,12 @@ struct ContactOut {
     point: Vector3<f64>,
 }
 
-/// A candidate sphere pair; `a` has the smaller key.
+/// The persistent part of a candidate sphere pair. Its spheres `(a, b)` (`a` has the
+/// smaller key) and whether it touches live in compact arrays beside it (`World::pair_ab`,
+/// `World::pair_live`): the contact pass reads those for every candidate, this only for the
+/// pairs that touch, and most candidates do not.
 #[derive(Clone, Debug)]
 struct PairSlot {
-    a: u32,
-    b: u32,
     key: (u64, u64),
     state: ContactState,
 }
@@ -132,6 +141,9 @@ pub struct World {
     spheres: Spheres,
     walls: Vec<Wall>,
     pairs: Vec<PairSlot>,
+    pair_ab: Vec<(u32, u32)>,
+    /// `pairs[k].state.touching`, mirrored for the contact pass and the gather.
+    pair_live: Vec<bool>,
     pair_out: Vec<ContactOut>,
     wall_slots: Vec<WallSlot>,
     wall_out: Vec<ContactOut>,
@@ -149,6 +161,8 @@ pub struct World {
     stage_times: StageTimes,
     /// Potential-particle contacts; `None` for a clump world (see `potential::set`).
     potential: Option<Box<PotentialSet>>,
+    wake: WakeFlags,
+    sleep_stats: SleepStats,
 }
 
 /// Wall time per stage of the step (as rapier's counters): where a step's time goes.
@@ -172,19 +186,25 @@ pub struct StageTimes {
 impl StageTimes {
     /// `(name, share of the total)` for each stage.
     pub fn shares(&self) -> Vec<(&'static str, f64)> {
-        let parts = [
+        let parts = self.seconds();
+        let total: f64 = parts.iter().map(|p| p.1).sum();
+        parts
+            .iter()
+            .map(|(n, d)| (*n, d / total.max(f64::MIN_POSITIVE)))
+            .collect()
+    }
+
+    /// `(name, seconds)` for each stage.
+    pub fn seconds(&self) -> [(&'static str, f64); 6] {
+        [
             ("broad-phase", self.broad_phase),
             ("pair-law", self.pair_law),
             ("wall-law", self.wall_law),
             ("integrate", self.integrate),
             ("poses", self.poses),
             ("checks", self.checks),
-        ];
-        let total: f64 = parts.iter().map(|p| p.1.as_secs_f64()).sum();
-        parts
-            .iter()
-            .map(|(n, d)| (*n, d.as_secs_f64() / total.max(f64::MIN_POSITIVE)))
-            .collect()
+        ]
+        .map(|(n, d)| (n, d.as_secs_f64()))
     }
 }
 
@@ -197,6 +217,8 @@ impl World {
             spheres: Spheres::default(),
             walls: Vec::new(),
             pairs: Vec::new(),
+            pair_ab: Vec::new(),
+            pair_live: Vec::new(),
             pair_out: Vec::new(),
             wall_slots: Vec::new(),
             wall_out: Vec::new(),
@@ -213,6 +235,8 @@ impl World {
             ledger: Ledger::default(),
             stage_times: StageTimes::default(),
             potential: None,
+            wake: WakeFlags::default(),
+            sleep_stats: SleepStats::default(),
         }
     }
 
@@ -251,6 +275,7 @@ impl World {
     /// Walls may be moved, given velocities or switched off between steps.
     pub fn walls_mut(&mut self) -> &mut Vec<Wall> {
         self.lists_stale = true;
+        self.wake_all();
         &mut self.walls
     }
 
@@ -310,6 +335,8 @@ impl World {
         b.kinetic_at_step
             .push(0.5 * mass * velocity.norm_squared() + 0.5 * angular_velocity.dot(&l));
         b.damping_dissipated.push(0.0);
+        b.asleep.push(false);
+        b.calm_steps.push(0);
         self.layout_dirty = true;
         self.ledger.baseline = None;
         uid
@@ -325,6 +352,8 @@ impl World {
         b.angular_velocity[body] = omega;
         b.kinetic_at_step[body] =
             0.5 * b.mass[body] * v.norm_squared() + 0.5 * omega.dot(&b.angular_momentum[body]);
+        b.asleep[body] = false;
+        b.calm_steps[body] = 0;
         self.ledger.baseline = None;
     }
 
@@ -333,12 +362,14 @@ impl World {
     pub fn set_gravity(&mut self, g: Vector3<f64>) {
         self.params.gravity = g;
         self.ledger.baseline = None;
+        self.wake_all();
     }
 
     /// Replaces the contact model; every existing contact draws its properties again
     /// (the collapse takes the run's values after a generation with `phi_gen`).
     pub fn set_contact_model(&mut self, model: ContactModel) {
         self.params.contact = model;
+        self.wake_all();
         for p in &mut self.pairs {
             p.state.has_props = false;
         }
@@ -369,11 +400,16 @@ impl World {
             return removed;
         }
         let keep: Vec<bool> = remove.iter().map(|r| !r).collect();
-        self.bodies.retain(&keep);
-        self.layout_dirty = true;
-        // Rebuild now, so that contact views never refer to stale sphere indices.
-        self.refresh_layout();
-        self.rebuild_lists();
+        if self.potential.is_some() || self.layout_dirty {
+            self.bodies.retain(&keep);
+            self.layout_dirty = true;
+            // Rebuild now, so that contact views never refer to stale sphere indices.
+            self.refresh_layout();
+            self.rebuild_lists();
+        } else {
+            // Out of the lists at once, without a new broad phase.
+            self.drop_from_lists(&keep);
+        }
         removed
     }
 
@@ -414,6 +450,7 @@ impl World {
             self.rebuild_lists();
         }
         lap(&mut self.stage_times.broad_phase);
+        self.wake.resize(self.bodies.len());
         let dt = self.params.dt;
         let pairs = self.pair_forces();
         lap(&mut self.stage_times.pair_law);
@@ -452,6 +489,7 @@ impl World {
         for w in &mut self.walls {
             w.position += w.velocity * dt;
         }
+        self.sleep_pass();
         lap(&mut self.stage_times.integrate);
         self.update_spheres();
         lap(&mut self.stage_times.poses);
@@ -492,8 +530,8 @@ impl World {
                 self.walls[w.wall as usize].name
             )
         } else {
-            let p = &self.pairs[code as usize];
-            format!("the contact of bodies uid {} and {}", uid(p.a), uid(p.b))
+            let (a, b) = self.pair_ab[code as usize];
+            format!("the contact of bodies uid {} and {}", uid(a), uid(b))
         }
     }
 
@@ -608,15 +646,13 @@ impl World {
         let mut pairs = Vec::with_capacity(candidates.len());
         let mut out = Vec::with_capacity(candidates.len());
         let mut o = 0;
-        for &(ka, kb, a, b) in &candidates {
+        for &(ka, kb, _, _) in &candidates {
             while o < old.len() && old[o].key < (ka, kb) {
                 self.ledger.close(&old[o].state, 0.0);
                 o += 1;
             }
             if o < old.len() && old[o].key == (ka, kb) {
                 pairs.push(PairSlot {
-                    a,
-                    b,
                     key: (ka, kb),
                     state: old[o].state,
                 });
@@ -624,8 +660,6 @@ impl World {
                 o += 1;
             } else {
                 pairs.push(PairSlot {
-                    a,
-                    b,
                     key: (ka, kb),
                     state: ContactState::default(),
                 });
@@ -635,6 +669,8 @@ impl World {
         for slot in &old[o..] {
             self.ledger.close(&slot.state, 0.0);
         }
+        self.pair_ab = candidates.iter().map(|c| (c.2, c.3)).collect();
+        self.pair_live = pairs.iter().map(|p| p.state.touching).collect();
         self.pairs = pairs;
         self.pair_out = out;
 
@@ -683,15 +719,23 @@ impl World {
         }
         self.wall_slots = slots;
         self.wall_out = out;
+        self.build_adjacency();
+        self.built_sphere_pos = self.spheres.position.clone();
+        self.built_wall_pos = self.walls.iter().map(|w| w.position).collect();
+        self.lists_stale = false;
+        self.rebuilds += 1;
+    }
 
+    /// Each body's pair and wall slots, in slot order (the gather order).
+    fn build_adjacency(&mut self) {
         let n_bodies = self.bodies.len();
         let body_of = |sphere: u32| self.spheres.body[sphere as usize];
         self.body_pairs = adjacency(
             n_bodies,
-            self.pairs.iter().enumerate().flat_map(|(k, p)| {
+            self.pair_ab.iter().enumerate().flat_map(|(k, &(a, b))| {
                 [
-                    (body_of(p.a), (k as u32) << 1),
-                    (body_of(p.b), ((k as u32) << 1) | 1),
+                    (body_of(a), (k as u32) << 1),
+                    (body_of(b), ((k as u32) << 1) | 1),
                 ]
             }),
         );
@@ -702,36 +746,52 @@ impl World {
                 .enumerate()
                 .map(|(k, w)| (body_of(w.sphere), k as u32)),
         );
-        self.built_sphere_pos = self.spheres.position.clone();
-        self.built_wall_pos = self.walls.iter().map(|w| w.position).collect();
-        self.lists_stale = false;
-        self.rebuilds += 1;
     }
 
     /// Sphere–sphere contact law over all candidate pairs; returns the largest overlap
     /// ratio and its slot.
     fn pair_forces(&mut self) -> (f64, u64) {
-        let (s, b, p) = (&self.spheres, &self.bodies, &self.params);
+        let (s, b, p, wake) = (&self.spheres, &self.bodies, &self.params, &self.wake);
         let dt = p.dt;
-        self.pairs
-            .par_iter_mut()
-            .zip(self.pair_out.par_iter_mut())
+        (
+            self.pair_ab.par_iter(),
+            self.pair_live.par_iter_mut(),
+            self.pairs.par_iter_mut(),
+            self.pair_out.par_iter_mut(),
+        )
+            .into_par_iter()
             .enumerate()
             .with_min_len(512)
-            .map(|(k, (slot, out))| {
-                let (i, j) = (slot.a as usize, slot.b as usize);
+            .map(|(k, (&(i, j), live, slot, out))| {
+                let (i, j) = (i as usize, j as usize);
                 let d = s.position[j] - s.position[i];
                 let (ri, rj) = (s.radius[i], s.radius[j]);
                 let rsum = ri + rj;
                 let dist2 = d.norm_squared();
                 if dist2 >= rsum * rsum {
-                    slot.state.release(out, dt);
+                    if *live {
+                        slot.state.release(out, dt);
+                        *live = false;
+                    }
                     return (0.0, k as u64);
                 }
+                let (ba, bb) = (s.body[i] as usize, s.body[j] as usize);
+                let (sa, sb) = (b.asleep[ba], b.asleep[bb]);
+                if sa && sb {
+                    // Both frozen: spring and force stay as they were.
+                    return (0.0, k as u64);
+                }
+                *live = true;
                 let dist = dist2.sqrt();
                 let n = d / dist;
                 let un = rsum - dist;
-                let (ba, bb) = (s.body[i] as usize, s.body[j] as usize);
+                if sa != sb {
+                    // A body that moved in the last step wakes the sleeper it touches.
+                    let (sleeper, awake) = if sa { (ba, bb) } else { (bb, ba) };
+                    if b.calm_steps[awake] == 0 {
+                        wake.request(sleeper);
+                    }
+                }
                 if !slot.state.has_props {
                     let m_eff = b.mass[ba] * b.mass[bb] / (b.mass[ba] + b.mass[bb]);
                     slot.state.props =
@@ -757,6 +817,7 @@ impl World {
     /// Sphere–wall contact law; the wall is the first partner.
     fn wall_forces(&mut self) -> (f64, u64) {
         let (s, b, p, walls) = (&self.spheres, &self.bodies, &self.params, &self.walls);
+        let wake = &self.wake;
         let dt = p.dt;
         self.wall_slots
             .par_iter_mut()
@@ -767,11 +828,19 @@ impl World {
                 let i = slot.sphere as usize;
                 let wall = &walls[slot.wall as usize];
                 let r = s.radius[i];
+                let body = s.body[i] as usize;
+                let moving = wall.velocity != Vector3::zeros();
+                if b.asleep[body] && !moving {
+                    // A frozen body on a wall at rest: nothing changes.
+                    return (0.0, u64::MAX / 2 + k as u64);
+                }
                 let Some(touch) = wall.touch(&s.position[i], r) else {
                     slot.state.release(out, dt);
                     return (0.0, u64::MAX / 2 + k as u64);
                 };
-                let body = s.body[i] as usize;
+                if b.asleep[body] {
+                    wake.request(body);
+                }
                 if !slot.state.has_props {
                     slot.state.props = p.contact.draw(
                         p.seed,
@@ -803,9 +872,10 @@ impl World {
     fn integrate(&mut self) -> Option<usize> {
         let p = &self.params;
         let (dt, g, lambda) = (p.dt, p.gravity, p.local_damping);
-        let (pairs, walls) = (&self.pair_out, &self.wall_out);
+        let (pairs, walls, live) = (&self.pair_out, &self.wall_out, &self.pair_live);
         let (adj_p, adj_w) = (&self.body_pairs, &self.body_walls);
         let pp = self.potential.as_deref();
+        let (sleep, wake) = (p.sleep, &self.wake);
         let b = &mut self.bodies;
         let (mass, inertia) = (&b.mass, &b.inertia);
         (
@@ -817,14 +887,27 @@ impl World {
             b.force.par_iter_mut(),
             b.kinetic_at_step.par_iter_mut(),
             b.damping_dissipated.par_iter_mut(),
+            b.asleep.par_iter_mut(),
+            b.calm_steps.par_iter_mut(),
         )
             .into_par_iter()
             .enumerate()
             .with_min_len(256)
-            .map(|(k, (x, q, v, l, w, f_net, kin, diss))| {
+            .map(|(k, (x, q, v, l, w, f_net, kin, diss, asleep, calm))| {
+                if *asleep {
+                    if !wake.take(k) {
+                        *kin = 0.0;
+                        return None;
+                    }
+                    *asleep = false;
+                    *calm = 1;
+                }
                 let mut f = Vector3::zeros();
                 let mut t = Vector3::zeros();
                 for &e in adj_p.of(k) {
+                    if !live[(e >> 1) as usize] {
+                        continue; // apart: its output is zero
+                    }
                     let out = &pairs[(e >> 1) as usize];
                     let fc = if e & 1 == 1 { out.force } else { -out.force };
                     f += fc;
@@ -870,6 +953,13 @@ impl World {
                 };
                 *w = Bodies::omega_of(q, &i, l);
                 *kin = 0.5 * m * v_old.dot(v) + 0.5 * w_old.dot(l);
+                if let Some(rule) = &sleep {
+                    *calm = if is_calm(rule, v, w, l, m) {
+                        calm.saturating_add(1)
+                    } else {
+                        0
+                    };
+                }
                 let finite = x
                     .iter()
                     .chain(v.iter())
@@ -943,13 +1033,14 @@ impl World {
             .pairs
             .iter()
             .zip(&self.pair_out)
-            .filter(|(p, _)| p.state.touching)
-            .map(move |(p, out)| ContactView {
-                body_a: s.body[p.a as usize] as usize,
-                member_a: s.member[p.a as usize],
+            .zip(&self.pair_ab)
+            .filter(|((p, _), _)| p.state.touching)
+            .map(move |((p, out), &(a, b))| ContactView {
+                body_a: s.body[a as usize] as usize,
+                member_a: s.member[a as usize],
                 other: Partner::Body {
-                    index: s.body[p.b as usize] as usize,
-                    member: s.member[p.b as usize],
+                    index: s.body[b as usize] as usize,
+                    member: s.member[b as usize],
                 },
                 point: out.point,
                 force_on_a: -out.force,

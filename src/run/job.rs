@@ -5,7 +5,7 @@
 use crate::dem::{ContactModel, DampingRecipe, Distribution, SurfacePair};
 use crate::measure::MeasureSettings;
 use crate::scene::walls::Release;
-use crate::scene::{DeviceGeometry, DeviceKind, Geometry, StopRules};
+use crate::scene::{DeviceGeometry, DeviceKind, Geometry, SleepSpec, StopRules};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// The shape model of the grains.
@@ -224,6 +224,10 @@ pub struct Job {
     pub stop: StopRules,
     #[serde(default)]
     pub measure: MeasureSettings,
+    /// Sleeping grains in the collapse and repose (off by default; left out of the job's
+    /// JSON, and so of its key, while it is the default).
+    #[serde(default, skip_serializing_if = "SleepSpec::is_default")]
+    pub sleep: SleepSpec,
 }
 
 fn default_rho() -> f64 {
@@ -252,6 +256,7 @@ impl Job {
             geometry: Geometry::default(),
             stop: StopRules::default(),
             measure: MeasureSettings::default(),
+            sleep: SleepSpec::default(),
         }
     }
 
@@ -323,6 +328,12 @@ impl Job {
         validate_geometry(&geometry)?;
         job.geometry = geometry.as_overrides();
         job.stop.validate()?;
+        job.sleep.validate()?;
+        if job.sleep.enabled && job.model == Model::Potential {
+            return Err(
+                "sleep.enabled is implemented for model \"clump\" only: potential-particle contacts cannot wake a sleeping grain yet".into(),
+            );
+        }
         validate_measure(&job.measure)?;
         Ok((job, warnings))
     }

@@ -8,7 +8,7 @@ pub mod snapshot;
 pub mod vtk;
 
 pub use job::{ContactSpec, Job, Model, WallSpeedFactor};
-pub use result::{Diagnostics, RunResult};
+pub use result::{Diagnostics, RunResult, SleepReport};
 pub use snapshot::snapshot_of;
 
 use crate::dem::Params;
@@ -144,6 +144,9 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
             phase: "generation".into(),
             ..Diagnostics::default()
         },
+        stage_s_collapse: Default::default(),
+        rebuilds_collapse: 0,
+        sleep: None,
         notes: Vec::new(),
         warnings,
         measurements: Measurements::default(),
@@ -223,6 +226,9 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         seed: job.seed,
         contact: job.contact.model(),
         local_damping: 0.0,
+        sleep: job
+            .sleep
+            .rule(r_clump, Params::default().gravity.norm(), dt),
         ..Params::default()
     };
     let height = generation_height(&geom, n_part, r_clump);
@@ -253,6 +259,24 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         }
     }
     r.status = outcome.status;
+    r.stage_s_collapse = world
+        .stage_times()
+        .seconds()
+        .iter()
+        .map(|(n, s)| (n.to_string(), *s))
+        .collect();
+    r.rebuilds_collapse = world.rebuild_count();
+    if let Some(rule) = world.params.sleep {
+        let s = world.sleep_stats();
+        r.sleep = Some(SleepReport {
+            asleep_fraction: s.asleep_fraction(),
+            fell_asleep: s.fell_asleep,
+            woken: s.woken,
+            asleep_end: s.asleep_now,
+            speed_m_s: rule.speed,
+            calm_steps: rule.calm_steps,
+        });
+    }
     r.steps_collapse = world.step_count();
     r.sim_time_s = outcome.sim_time_s;
     r.steps_per_s = r.steps_collapse as f64 / r.wall_s_collapse.max(1e-9);

@@ -45,6 +45,16 @@ pub struct RunResult {
     pub sample_from_cache: bool,
     pub sample_file: Option<String>,
     pub diagnostics: Diagnostics,
+    /// Wall time of the collapse by kernel stage, s (broad_phase, pair_law, wall_law,
+    /// integrate, poses, checks).
+    #[serde(default)]
+    pub stage_s_collapse: std::collections::BTreeMap<String, f64>,
+    /// Contact-list rebuilds in the collapse (removals of lost grains included).
+    #[serde(default)]
+    pub rebuilds_collapse: u64,
+    /// The sleeping grains of the collapse (only with `sleep.enabled`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sleep: Option<SleepReport>,
     /// Plain statements about this result (e.g. why it has no angle).
     pub notes: Vec<String>,
     pub warnings: Vec<String>,
@@ -71,4 +81,18 @@ pub struct Diagnostics {
     pub unbalanced: Option<f64>,
     pub unstable_step: Option<u64>,
     pub unstable_reason: Option<String>,
+}
+
+/// What the sleep switch did in the collapse and repose.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SleepReport {
+    /// Share of the grain-steps spent asleep.
+    pub asleep_fraction: f64,
+    pub fell_asleep: u64,
+    pub woken: u64,
+    /// Grains asleep at the end.
+    pub asleep_end: usize,
+    /// The rule's thresholds: calm speed, m/s, and calm steps.
+    pub speed_m_s: f64,
+    pub calm_steps: u32,
 }

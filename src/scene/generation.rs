@@ -147,6 +147,11 @@ fn settle(
                     stop.generation_ke_ratio_unbalanced,
                     stop.generation_min_time_s
                 );
+                tracing::info!(
+                    "generation kernel stages, s: {:?}; {} list rebuilds",
+                    world.stage_times().seconds(),
+                    world.rebuild_count()
+                );
                 return Ok(SettleReport {
                     steps: world.step_count(),
                     sim_time_s: t,

@@ -9,6 +9,7 @@ pub mod grain_model;
 pub mod loss;
 pub mod observer;
 pub mod sample;
+pub mod sleep;
 pub mod stop;
 pub mod walls;
 
@@ -18,6 +19,7 @@ pub use generation::{GenerationError, GenerationSpec, generate, generation_heigh
 pub use grain_model::GrainModel;
 pub use observer::{Observer, Phase, Progress, Silent};
 pub use sample::{Sample, SampleBody, SettleReport};
+pub use sleep::SleepSpec;
 pub use stop::StopRules;
 pub use walls::{Release, Stage, WallDrive, device_walls};
 

@@ -96,12 +96,19 @@ impl PotentialGrain {
 
     /// The study's `jgs-tetra-pp`, tracked by the clump's four sphere centres.
     pub fn jgs_tetra_pp() -> Self {
-        let a = crate::dem::shape::JGS_CLUMP_RADIUS - crate::dem::shape::JGS_SPHERE_RADIUS;
-        let points: Vec<_> = crate::dem::shape::jgs_tetra_directions()
-            .iter()
-            .map(|d| d * a)
-            .collect();
-        Self::new(PotentialShape::jgs_tetra_pp(), &points).expect("the study's grain is valid")
+        // Computed once per process (its mass properties integrate the shape on a grid).
+        static GRAIN: std::sync::OnceLock<PotentialGrain> = std::sync::OnceLock::new();
+        GRAIN
+            .get_or_init(|| {
+                let a = crate::dem::shape::JGS_CLUMP_RADIUS - crate::dem::shape::JGS_SPHERE_RADIUS;
+                let points: Vec<_> = crate::dem::shape::jgs_tetra_directions()
+                    .iter()
+                    .map(|d| d * a)
+                    .collect();
+                Self::new(PotentialShape::jgs_tetra_pp(), &points)
+                    .expect("the study's grain is valid")
+            })
+            .clone()
     }
 
     /// A sphere of radius `big_r` as a potential particle (`k = 1`), tracked by its centre.

@@ -1,0 +1,93 @@
+//! Lost grains leave the contact lists at once (issue 7): their spheres and every slot that
+//! names them are dropped and the rest renumbered in place, in the lists' order, without a
+//! new broad phase (which a removal used to cost: a thousand rebuilds in a plane-strain run).
+
+use super::World;
+
+impl World {
+    /// Keeps the bodies with `keep[k]`: bodies, spheres, pair and wall slots and the
+    /// positions the lists were built at, all in their order. A dropped slot's dissipation
+    /// and spring energy are booked as a rebuild would book them.
+    pub(super) fn drop_from_lists(&mut self, keep: &[bool]) {
+        let sphere_keep: Vec<bool> = self
+            .spheres
+            .body
+            .iter()
+            .map(|&k| keep[k as usize])
+            .collect();
+        let renumber = |mask: &[bool]| -> Vec<u32> {
+            let mut next = 0u32;
+            mask.iter()
+                .map(|&m| {
+                    let i = next;
+                    next += m as u32;
+                    if m { i } else { u32::MAX }
+                })
+                .collect()
+        };
+        let new_body = renumber(keep);
+        let new_sphere = renumber(&sphere_keep);
+        self.bodies.retain(keep);
+
+        let s = &mut self.spheres;
+        let mut i = 0;
+        let mut body = std::mem::take(&mut s.body);
+        body.retain(|_| {
+            i += 1;
+            sphere_keep[i - 1]
+        });
+        for k in &mut body {
+            *k = new_body[*k as usize];
+        }
+        s.body = body;
+        retain_by(&mut s.member, &sphere_keep);
+        retain_by(&mut s.radius, &sphere_keep);
+        retain_by(&mut s.local, &sphere_keep);
+        retain_by(&mut s.key, &sphere_keep);
+        retain_by(&mut s.position, &sphere_keep);
+        retain_by(&mut s.arm, &sphere_keep);
+        if self.built_sphere_pos.len() == sphere_keep.len() {
+            retain_by(&mut self.built_sphere_pos, &sphere_keep);
+        }
+
+        let pair_keep: Vec<bool> = self
+            .pair_ab
+            .iter()
+            .map(|&(a, b)| sphere_keep[a as usize] && sphere_keep[b as usize])
+            .collect();
+        for (p, _) in self.pairs.iter().zip(&pair_keep).filter(|(_, k)| !**k) {
+            self.ledger.close(&p.state, 0.0);
+        }
+        retain_by(&mut self.pairs, &pair_keep);
+        retain_by(&mut self.pair_out, &pair_keep);
+        retain_by(&mut self.pair_live, &pair_keep);
+        retain_by(&mut self.pair_ab, &pair_keep);
+        for (a, b) in &mut self.pair_ab {
+            *a = new_sphere[*a as usize];
+            *b = new_sphere[*b as usize];
+        }
+
+        let wall_keep: Vec<bool> = self
+            .wall_slots
+            .iter()
+            .map(|w| sphere_keep[w.sphere as usize])
+            .collect();
+        for (w, _) in self.wall_slots.iter().zip(&wall_keep).filter(|(_, k)| !**k) {
+            self.ledger.close(&w.state, w.work);
+        }
+        retain_by(&mut self.wall_slots, &wall_keep);
+        retain_by(&mut self.wall_out, &wall_keep);
+        for w in &mut self.wall_slots {
+            w.sphere = new_sphere[w.sphere as usize];
+        }
+        self.build_adjacency();
+    }
+}
+
+fn retain_by<T>(v: &mut Vec<T>, keep: &[bool]) {
+    let mut i = 0;
+    v.retain(|_| {
+        i += 1;
+        keep[i - 1]
+    });
+}
