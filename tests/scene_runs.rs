@@ -38,6 +38,7 @@ fn physics_of(r: &RunResult) -> Value {
         "steps_per_s",
         "cundall_number",
         "wall_time_s",
+        "stage_s_collapse",
         "sample_from_cache",
         "sample_file",
     ] {

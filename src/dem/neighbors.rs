@@ -171,7 +171,7 @@ pub fn candidate_pairs(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::{Rng, SeedableRng};
+    use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
     fn brute_force(p: &[Vector3<f64>], r: &[f64], body: &[u32], skin: f64) -> Vec<(u32, u32)> {

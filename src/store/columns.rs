@@ -50,6 +50,7 @@ pub const SCALAR_COLUMNS: &[&str] = &[
     "rattlers_final",
     "mean_stress_pa",
     "phi_mob_deg",
+    "rebuilds_collapse",
 ];
 
 /// Structured fields, stored as JSON text in a column of the same name.
@@ -65,6 +66,8 @@ pub const JSON_COLUMNS: &[&str] = &[
     "notes",
     "warnings",
     "errors",
+    "stage_s_collapse",
+    "sleep",
 ];
 
 /// Numeric columns a report can average: the scalar ones that are numbers, and

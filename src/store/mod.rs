@@ -42,6 +42,7 @@ pub type Result<T> = std::result::Result<T, StoreError>;
 const MIGRATIONS: &[M<'static>] = &[
     M::up(include_str!("../../migrations/0001_init.sql")),
     M::up(include_str!("../../migrations/0002_slurm.sql")),
+    M::up(include_str!("../../migrations/0003_kernel_counters.sql")),
 ];
 
 /// A connection to the database file. One per thread or process; SQLite's WAL lets
