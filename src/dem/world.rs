@@ -480,7 +480,9 @@ impl World {
         if self.ledger.baseline.is_none() {
             self.ledger.baseline = Some(self.energy().total);
         }
-        if let Some(k) = self.integrate() {
+        let (bad, woken) = self.integrate();
+        self.sleep_stats.woken += woken;
+        if let Some(k) = bad {
             return Err(self.unstable(format!(
                 "non-finite state of body {} (uid {})",
                 k, self.bodies.uid[k]
@@ -868,8 +870,9 @@ impl World {
     }
 
     /// Gathers each body's contact forces in slot order, adds gravity and local damping, and
-    /// advances it one leapfrog step. Returns the first body whose state became non-finite.
-    fn integrate(&mut self) -> Option<usize> {
+    /// advances it one leapfrog step. Returns the first body whose state became non-finite,
+    /// and how many sleeping bodies woke.
+    fn integrate(&mut self) -> (Option<usize>, u64) {
         let p = &self.params;
         let (dt, g, lambda) = (p.dt, p.gravity, p.local_damping);
         let (pairs, walls, live) = (&self.pair_out, &self.wall_out, &self.pair_live);
@@ -894,13 +897,15 @@ impl World {
             .enumerate()
             .with_min_len(256)
             .map(|(k, (x, q, v, l, w, f_net, kin, diss, asleep, calm))| {
+                let mut woke = 0u64;
                 if *asleep {
                     if !wake.take(k) {
                         *kin = 0.0;
-                        return None;
+                        return (None, 0);
                     }
                     *asleep = false;
                     *calm = 1;
+                    woke = 1;
                 }
                 let mut f = Vector3::zeros();
                 let mut t = Vector3::zeros();
@@ -965,9 +970,12 @@ impl World {
                     .chain(v.iter())
                     .chain(w.iter())
                     .all(|c| c.is_finite());
-                (!finite).then_some(k)
+                ((!finite).then_some(k), woke)
             })
-            .reduce(|| None, |a, b| a.min(b).or(a).or(b))
+            .reduce(
+                || (None, 0),
+                |a, b| (a.0.min(b.0).or(a.0).or(b.0), a.1 + b.1),
+            )
     }
 
     fn check_energy(&mut self) -> Result<(), Unstable> {
