@@ -53,10 +53,7 @@ fn a_settled_pile_sleeps_keeps_its_balance_and_wakes_where_it_is_hit() {
     let error_before = w.energy().error;
     in_pool(2, || w.run(1500)).unwrap();
     let s = w.sleep_stats();
-    assert!(
-        s.asleep_now > N / 2,
-        "most of a settled pile sleeps: {s:?}"
-    );
+    assert!(s.asleep_now > N / 2, "most of a settled pile sleeps: {s:?}");
     // Sleeping removes only the (tiny) kinetic energy of the grains put to sleep, and books
     // it: the balance's error (1 % of the settling's dissipation, the leapfrog's contact
     // onsets at 0.3 t_ref) does not move by more than 1e-9 of it.

@@ -153,6 +153,9 @@ pub fn yade_like_job(seed: u64) -> Job {
     job.contact.damping = DampingRecipe::Ratio;
     job.stop.generation_damping = 0.2;
     job.stop.check_interval_steps = 1000;
+    // YADE's script measures the angle, the lost grains and Z; the tetrahedra void ratio
+    // (a Delaunay triangulation of the heap) is not asked for, so not computed.
+    job.measure.tetrahedra = false;
     job
 }
 

@@ -26,6 +26,10 @@ pub struct KernelArgs {
     /// Repetitions (the median is printed).
     #[arg(long, default_value_t = 3)]
     repeat: usize,
+    /// After timing, run this many steps from the same state on 1 and on 2 threads and
+    /// compare every body's position and velocity bit for bit (0: skip).
+    #[arg(long, default_value_t = 0)]
+    check_threads: u64,
 }
 
 pub fn run(cmd: &BenchCommand) -> anyhow::Result<ExitCode> {
@@ -70,6 +74,52 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
                 split.join(", ")
             );
         }
+        if let Some(kib) = peak_rss_kib() {
+            // The process's peak so far: the largest packing's, when sizes grow.
+            println!(
+                "peak RSS {:.1} MiB: {:.0} bytes per sphere ({} spheres, {} candidate pairs, {} contacts)",
+                kib as f64 / 1024.0,
+                kib as f64 * 1024.0 / spheres as f64,
+                spheres,
+                w.candidate_pair_count(),
+                w.contacts().count()
+            );
+        }
+        if a.check_threads > 0 {
+            let same = same_on_1_and_2_threads(&w, a.check_threads)?;
+            println!(
+                "{} steps on 1 and on 2 threads from the same state: {}",
+                a.check_threads,
+                if same {
+                    "identical positions and velocities"
+                } else {
+                    "DIFFERENT"
+                }
+            );
+            if !same {
+                return Ok(ExitCode::FAILURE);
+            }
+        }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The process's peak resident set (`VmHWM` of /proc/self/status), KiB; `None` elsewhere.
+fn peak_rss_kib() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+fn same_on_1_and_2_threads(w: &crate::dem::World, steps: u64) -> anyhow::Result<bool> {
+    let run = |threads: usize| -> anyhow::Result<crate::dem::Bodies> {
+        let mut copy = w.clone();
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?
+            .install(|| copy.run(steps))?;
+        Ok(copy.bodies().clone())
+    };
+    let (one, two) = (run(1)?, run(2)?);
+    Ok(one.position == two.position && one.velocity == two.velocity)
 }

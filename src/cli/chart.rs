@@ -91,6 +91,10 @@ pub struct TradeoffArgs {
     /// Plot the deviation from the faithful setting's mean instead of the AOR.
     #[arg(long)]
     pub deviation: bool,
+    /// The wall-time column on the x axis (wall_s_collapse leaves out the generation, which
+    /// only the first run on each sample pays).
+    #[arg(long, default_value = "wall_s_total")]
+    pub time: String,
 }
 
 #[derive(Debug, clap::Args)]
@@ -205,7 +209,15 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
         }
         ChartCommand::Tradeoff(a) => {
             let (c, rows) = chart::load(&open(&a.c.db)?, &a.c.campaign)?;
-            let fig = chart::tradeoff::figure(&c, &rows, &a.x, a.faithful.as_deref(), a.deviation);
+            check_metrics(std::slice::from_ref(&a.time)).map_err(anyhow::Error::msg)?;
+            let fig = chart::tradeoff::figure(
+                &c,
+                &rows,
+                &a.x,
+                a.faithful.as_deref(),
+                a.deviation,
+                &a.time,
+            );
             write(fig, &a.c.out)
         }
         ChartCommand::Window(a) => {

@@ -155,13 +155,13 @@ impl ContactState {
         // keeping its length, as YADE's ScGeom does.
         let mut ut = self.ut;
         if self.touching {
-            let len = ut.norm();
-            if len > 0.0 {
+            let len2 = ut.norm_squared();
+            if len2 > 0.0 {
                 ut -= n * n.dot(&ut);
                 ut += n.cross(&ut) * (spin * dt);
-                let new_len = ut.norm();
-                if new_len > 0.0 {
-                    ut *= len / new_len;
+                let new_len2 = ut.norm_squared();
+                if new_len2 > 0.0 {
+                    ut *= (len2 / new_len2).sqrt();
                 }
             }
         } else {
@@ -170,8 +170,10 @@ impl ContactState {
         let vt = vrel - n * vrel.dot(&n);
         let trial = ut + vt * dt;
         let limit = p.mu * fn_;
-        let trial_force = p.kt * trial.norm();
-        let ut_new = if trial_force > limit {
+        // Compared squared: a sticking contact (most of them) takes no square root.
+        let trial2 = p.kt * p.kt * trial.norm_squared();
+        let ut_new = if trial2 > limit * limit {
+            let trial_force = trial2.sqrt();
             let kept = if trial_force > 0.0 {
                 trial * (limit / trial_force)
             } else {

@@ -134,6 +134,9 @@ pub struct RemovedBody {
     pub velocity: Vector3<f64>,
 }
 
+/// Cloning gives an independent world in the same state (the benchmark runs one packing
+/// on 1 and on 2 threads and compares the bits).
+#[derive(Clone)]
 pub struct World {
     pub params: Params,
     templates: Vec<ClumpTemplate>,
@@ -788,9 +791,11 @@ impl World {
                 let n = d / dist;
                 let un = rsum - dist;
                 if sa != sb {
-                    // A body that moved in the last step wakes the sleeper it touches.
+                    // A body faster than the wake speed wakes the sleeper it touches.
                     let (sleeper, awake) = if sa { (ba, bb) } else { (bb, ba) };
-                    if b.calm_steps[awake] == 0 {
+                    if let Some(rule) = &p.sleep
+                        && rule.wakes(&b.velocity[awake])
+                    {
                         wake.request(sleeper);
                     }
                 }
@@ -933,6 +938,14 @@ impl World {
                 *f_net = f;
                 let i = inertia[k];
                 let isotropic = i.x == i.y && i.y == i.z;
+                // An isotropic body needs no frame change: omega = L / I.
+                let omega = |q: &UnitQuaternion<f64>, l: &Vector3<f64>| {
+                    if isotropic {
+                        *l / i.x
+                    } else {
+                        Bodies::omega_of(q, &i, l)
+                    }
+                };
                 let (v_old, w_old) = (*v, *w);
                 if lambda > 0.0 {
                     // Cundall: -lambda |F| sign(v) per degree of freedom, v estimated at t.
@@ -942,7 +955,7 @@ impl World {
                     let td = damp(&t, &w_t, lambda);
                     let v_new = *v + (f + fd) * (dt / m);
                     let l_new = *l + (t + td) * dt;
-                    let w_new = Bodies::omega_of(q, &i, &l_new);
+                    let w_new = omega(q, &l_new);
                     *diss -= fd.dot(&(*v + v_new)) * 0.5 * dt + td.dot(&(*w + w_new)) * 0.5 * dt;
                     *v = v_new;
                     *l = l_new;
@@ -956,7 +969,7 @@ impl World {
                 } else {
                     rotate_free(*q, l, &i, dt)
                 };
-                *w = Bodies::omega_of(q, &i, l);
+                *w = omega(q, l);
                 *kin = 0.5 * m * v_old.dot(v) + 0.5 * w_old.dot(l);
                 if let Some(rule) = &sleep {
                     *calm = if is_calm(rule, v, w, l, m) {

@@ -99,6 +99,20 @@ pub fn measure_heap(
     out
 }
 
+/// The tetrahedra method, or an error that says it was not asked for.
+fn tetrahedra_if_asked(
+    bodies: &[super::snapshot::Body],
+    settings: &MeasureSettings,
+) -> Result<super::tetrahedra::TetrahedraResult, MeasureError> {
+    if !settings.tetrahedra {
+        return Err(MeasureError::Undefined {
+            what: "tetrahedra void ratio",
+            reason: "not asked for (measure.tetrahedra is false)".into(),
+        });
+    }
+    tetrahedra_void_ratio(bodies, settings.tet_n_mc, settings.seed)
+}
+
 fn measure_initial(snapshot: &Snapshot, settings: &MeasureSettings, out: &mut Measurements) {
     let mut rec = Recorder {
         state: "initial",
@@ -121,9 +135,7 @@ fn measure_initial(snapshot: &Snapshot, settings: &MeasureSettings, out: &mut Me
             settings.seed,
         )
     });
-    let tet = rec.run("void_ratio_tet", || {
-        tetrahedra_void_ratio(bodies, settings.tet_n_mc, settings.seed)
-    });
+    let tet = rec.run("void_ratio_tet", || tetrahedra_if_asked(bodies, settings));
     let z = rec.run("coordination", || coordination(snapshot));
     out.void_ratio_initial_reference = reference;
     out.void_ratio_initial = sub.map(|s| s.void_ratio);
@@ -173,9 +185,7 @@ fn measure_final(snapshot: &Snapshot, settings: &MeasureSettings, out: &mut Meas
             settings.seed,
         )
     });
-    let tet = rec.run("void_ratio_tet", || {
-        tetrahedra_void_ratio(bodies, settings.tet_n_mc, settings.seed)
-    });
+    let tet = rec.run("void_ratio_tet", || tetrahedra_if_asked(bodies, settings));
     let z = rec.run("coordination", || coordination(snapshot));
     let stress = rec.run("stress", || stress_state(snapshot));
     let phi = stress

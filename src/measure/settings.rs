@@ -28,6 +28,10 @@ pub struct MeasureSettings {
     pub n_mc: usize,
     /// Monte Carlo points per tetrahedron in the tetrahedra method.
     pub tet_n_mc: usize,
+    /// Whether to run the tetrahedra method at all (its Delaunay triangulation is most of
+    /// the measuring time); left out of the job's JSON, and so of its key, while true.
+    #[serde(skip_serializing_if = "is_true")]
+    pub tetrahedra: bool,
     /// Azimuths of the axisymmetric JGS method.
     pub jgs_directions: usize,
     /// Base seed of every Monte Carlo estimate (results do not depend on the thread count).
@@ -43,8 +47,13 @@ impl Default for MeasureSettings {
             subvolume_c: 0.8,
             n_mc: 100,
             tet_n_mc: 100,
+            tetrahedra: true,
             jgs_directions: 360,
             seed: 0,
         }
     }
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }

@@ -230,6 +230,21 @@ pub struct Job {
     pub sleep: SleepSpec,
 }
 
+/// A stored job's JSON with the blocks that are left out while they hold their defaults
+/// (`sleep`, `measure.tetrahedra`: left out so that older jobs keep their keys) put back,
+/// so that reports and charts can select on them (`sleep.enabled=false`).
+pub fn with_defaults_shown(mut job: serde_json::Value) -> serde_json::Value {
+    if let Some(o) = job.as_object_mut() {
+        o.entry("sleep")
+            .or_insert_with(|| serde_json::to_value(SleepSpec::default()).expect("plain data"));
+        if let Some(m) = o.get_mut("measure").and_then(|m| m.as_object_mut()) {
+            m.entry("tetrahedra")
+                .or_insert(serde_json::Value::Bool(true));
+        }
+    }
+    job
+}
+
 fn default_rho() -> f64 {
     1111.0
 }

@@ -20,7 +20,7 @@ impl Default for SleepSpec {
     fn default() -> Self {
         Self {
             enabled: false,
-            speed_ratio: 1e-4,
+            speed_ratio: 3e-3,
             calm_time_s: 0.02,
         }
     }
@@ -69,7 +69,7 @@ mod tests {
             ..SleepSpec::default()
         };
         let r = on.rule(0.005, -9.81, 1e-4).unwrap();
-        assert!((r.speed - 1e-4 * (9.81f64 * 0.01).sqrt()).abs() < 1e-15);
+        assert!((r.speed - 3e-3 * (9.81f64 * 0.01).sqrt()).abs() < 1e-15);
         assert_eq!(r.calm_steps, 200);
         assert_eq!(SleepSpec::default().rule(0.005, 9.81, 1e-4), None);
     }

@@ -103,6 +103,7 @@ impl Closed {
     }
 }
 
+#[derive(Clone)]
 pub struct PotentialSet {
     /// One grain per template of the world.
     grains: Vec<PotentialGrain>,

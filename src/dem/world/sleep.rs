@@ -2,8 +2,8 @@
 //! calm for `calm_steps`, with every body it touches calm as long (or asleep) and no moving
 //! wall touching it, is frozen. A frozen body is not integrated, and a contact between two
 //! frozen bodies is not evaluated (its spring and force stay as they were); a contact with
-//! an awake body is evaluated as against a fixed wall. It wakes at once when an awake body
-//! that moved in the last step, or a moving wall, touches it; any change to the walls, the
+//! an awake body is evaluated as against a fixed wall. It wakes at once when a moving body
+//! (faster than `WAKE_SPEED_FACTOR` times the calm speed) or a moving wall touches it; any change to the walls, the
 //! gravity or the contact model wakes every body.
 //!
 //! Deterministic for any thread count: each decision reads only per-body and per-slot data,
@@ -22,6 +22,19 @@ pub struct SleepRule {
     /// Steps a body, and every body it touches, must have been calm before it may sleep.
     pub calm_steps: u32,
 }
+
+impl SleepRule {
+    /// Whether a body moving at `v` wakes a sleeping body it touches: above
+    /// [`WAKE_SPEED_FACTOR`] times the calm speed (a margin, so that grains creeping about
+    /// the calm speed do not wake and put their neighbours to sleep over and over).
+    #[inline]
+    pub fn wakes(&self, v: &nalgebra::Vector3<f64>) -> bool {
+        v.norm_squared() > (WAKE_SPEED_FACTOR * self.speed).powi(2)
+    }
+}
+
+/// The wake speed over the calm speed.
+pub const WAKE_SPEED_FACTOR: f64 = 3.0;
 
 /// Steps between two passes that put calm bodies to sleep (waking is immediate).
 pub const SLEEP_PASS_INTERVAL: u64 = 10;
@@ -66,6 +79,15 @@ pub fn is_calm(
 /// Wake requests, one flag per body.
 #[derive(Debug, Default)]
 pub(super) struct WakeFlags(Vec<AtomicBool>);
+
+impl Clone for WakeFlags {
+    /// Requests never outlive a step: a clone starts with none.
+    fn clone(&self) -> Self {
+        let mut w = Self::default();
+        w.resize(self.0.len());
+        w
+    }
+}
 
 impl WakeFlags {
     pub fn resize(&mut self, n: usize) {

@@ -139,9 +139,10 @@ fn range(values: impl Iterator<Item = f64>, room_top: f64, room_bottom: f64) -> 
 /// A tick label: plain numbers, powers of ten on a log axis.
 fn tick(v: f64, log: bool) -> String {
     if log && (v - v.round()).abs() > 1e-9 {
-        // Between decades: two significant figures.
+        // Between decades: three significant figures (two made neighbouring ticks of a
+        // narrow range read the same).
         let x = 10f64.powf(v);
-        let digits = (1 - x.log10().floor() as i32).max(0) as usize;
+        let digits = (2 - x.log10().floor() as i32).max(0) as usize;
         return format!("{x:.digits$}");
     }
     let v = if log { 10f64.powf(v) } else { v };

@@ -14,15 +14,18 @@ use serde_json::Value;
 
 /// `faithful`: the parameter value taken as the reference; `None`: the most expensive
 /// (largest mean wall time) of each series. `deviation`: plot `alpha - alpha_faithful`.
+/// `time`: the wall-time column (`wall_s_total`, or `wall_s_collapse` where some runs
+/// generated their samples and others read them from the cache).
 pub fn figure(
     campaign: &CampaignRow,
     rows: &[JobRow],
     x: &str,
     faithful: Option<&str>,
     deviation: bool,
+    time: &str,
 ) -> Figure {
     let by = series_params(campaign, &[x]);
-    let metrics = vec!["aor_deg".to_string(), "wall_s_total".to_string()];
+    let metrics = vec!["aor_deg".to_string(), time.to_string()];
     let mut layers = Vec::new();
     let mut bands = Vec::new();
     let mut left = LeftOut::default();
@@ -83,7 +86,7 @@ pub fn figure(
         title: format!("speed against accuracy: {}", name(x)),
         panels: vec![Panel {
             caption: None,
-            x: Axis::log(label("wall_s_total")),
+            x: Axis::log(label(time)),
             y: Axis::linear(y),
             layers: bands,
             legend_low: false,
