@@ -30,11 +30,29 @@ pub fn packing_params(seed: u64) -> Params {
     }
 }
 
-/// `n` grains dropped from a loose lattice into a square box and settled (kinetic energy
-/// below 1e-5 of its peak); local damping is switched off at the end, as in a collapse.
+/// How far [`dense_packing`] settles: until the kinetic energy is below `ke_ratio` of its
+/// peak (after 0.3 s), or `max_time_s` of simulated time.
+#[derive(Clone, Copy, Debug)]
+pub struct Settle {
+    pub ke_ratio: f64,
+    pub max_time_s: f64,
+}
+
+impl Default for Settle {
+    fn default() -> Self {
+        Self {
+            ke_ratio: 1e-7,
+            max_time_s: 3.0,
+        }
+    }
+}
+
+/// `n` grains dropped from a loose lattice into a square box and settled by `settle`;
+/// local damping is switched off at the end, as in a collapse.
 pub fn dense_packing(
     n: usize,
     seed: u64,
+    settle: Settle,
     mut progress: impl FnMut(u64, f64),
 ) -> Result<World, Unstable> {
     let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
@@ -57,7 +75,7 @@ pub fn dense_packing(
         let ke = w.energy().kinetic();
         peak = peak.max(ke);
         progress(w.step_count(), ke / peak.max(f64::MIN_POSITIVE));
-        if w.time() > 0.3 && ke < 1e-7 * peak || w.time() > 3.0 {
+        if w.time() > 0.3 && ke < settle.ke_ratio * peak || w.time() > settle.max_time_s {
             break;
         }
     }

@@ -26,6 +26,12 @@ pub struct KernelArgs {
     /// Repetitions (the median is printed).
     #[arg(long, default_value_t = 3)]
     repeat: usize,
+    /// Settle each packing until its kinetic energy is below this fraction of its peak...
+    #[arg(long, default_value_t = 1e-7)]
+    settle_ratio: f64,
+    /// ...or for at most this much simulated time, s.
+    #[arg(long, default_value_t = 3.0)]
+    settle_max_time: f64,
     /// After timing, run this many steps from the same state on 1 and on 2 threads and
     /// compare every body's position and velocity bit for bit (0: skip).
     #[arg(long, default_value_t = 0)]
@@ -45,7 +51,11 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
         a.repeat
     );
     for &n in &a.sizes {
-        let mut w = dense_packing(n, 1, |step, ratio| {
+        let settle = crate::bench::Settle {
+            ke_ratio: a.settle_ratio,
+            max_time_s: a.settle_max_time,
+        };
+        let mut w = dense_packing(n, 1, settle, |step, ratio| {
             eprint!("\rsettling {n} grains: step {step}, KE/peak {ratio:.1e}   ");
             let _ = std::io::stderr().flush();
         })?;

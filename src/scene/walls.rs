@@ -39,13 +39,18 @@ pub fn device_walls(geom: &DeviceGeometry, height: f64, stage: Stage) -> Vec<Wal
             ..
         } => {
             let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+            // The side walls end at x = L. In the run their end edge (+u) is a line contact:
+            // a grain past the end (x > L, still before the loss line) that overlaps the
+            // side wall's plane is pushed off the edge, so a member sphere swinging back to
+            // x < L meets the face gradually instead of at a deep overlap (that jump once
+            // stopped a run as unstable).
             let side = |name: &str, normal: Vector3<f64>, at_y: f64| {
                 let shape = WallShape::Rect {
                     normal,
                     u: x,
                     half_u: l / 2.0,
                     half_v: height / 2.0,
-                    edges: [false; 4],
+                    edges: [false, run, false, false],
                 };
                 Wall::new(name, shape, Vector3::new(l / 2.0, at_y, height / 2.0))
             };
