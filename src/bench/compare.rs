@@ -138,7 +138,9 @@ pub fn yade_run(yade_dir: &Path, work: &Path, seed: u64) -> anyhow::Result<serde
 
 /// Our plane-strain run set as the YADE script is (its README): fixed contact properties,
 /// `c_n` by the damping ratio, dt `0.5 sqrt(m_sphere/K_n)` = 0.306 t_ref, instant release,
-/// deposition with the run's friction and local damping 0.2, checks every 1,000 steps.
+/// deposition with the run's friction and local damping 0.2, checks every 1,000 steps,
+/// grains lost past `L + 1 cm`, side walls reaching 1 cm past the ridge (campaigns/
+/// yade-compare.json is the same job).
 pub fn yade_like_job(seed: u64) -> Job {
     let mut job = Job::new(DeviceKind::PlaneStrain);
     job.seed = seed;
@@ -156,6 +158,9 @@ pub fn yade_like_job(seed: u64) -> Job {
     // YADE's script measures the angle, the lost grains and Z; the tetrahedra void ratio
     // (a Delaunay triangulation of the heap) is not asked for, so not computed.
     job.measure.tetrahedra = false;
+    // Its loss line at L + 1 cm and its side walls reaching 1 cm past the ridge.
+    job.geometry.loss_margin = Some(0.01);
+    job.geometry.side_wall_extension = Some(0.01);
     job
 }
 

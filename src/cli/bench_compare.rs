@@ -71,11 +71,13 @@ pub fn run(a: &CompareArgs) -> anyhow::Result<ExitCode> {
                 .yade
                 .push(f("wall_seconds_generation") + f("wall_seconds_collapse"));
             physics.push(format!(
-                "YADE seed {round}: AOR {:.2} ± {:.2}°, lost {}, Z clump pairs {:.3}",
+                "YADE seed {round}: AOR {:.2} ± {:.2}°, lost {}, Z clump pairs {:.3}; generation {:.1} s, collapse {:.1} s",
                 f("aor_deg"),
                 f("aor_std_deg"),
                 y["lost_particles"],
-                f("coordination_number")
+                f("coordination_number"),
+                f("wall_seconds_generation"),
+                f("wall_seconds_collapse")
             ));
         }
         if !a.skip_runs {
@@ -87,14 +89,18 @@ pub fn run(a: &CompareArgs) -> anyhow::Result<ExitCode> {
             figs[3].ours.push(r.wall_s_collapse);
             figs[4].ours.push(total);
             physics.push(format!(
-                "ours seed {round}: {:?}, AOR {:.2} ± {:.2}°, lost {}, Z clump pairs {}",
+                "ours seed {round}: {:?}, AOR {:.2} ± {:.2}°, lost {}, Z clump pairs {}; generation {:.1} s ({} steps), collapse {:.1} s ({} steps), whole {total:.1} s",
                 r.status,
                 r.measurements.aor_deg.unwrap_or(f64::NAN),
                 r.measurements.aor_std_deg.unwrap_or(f64::NAN),
                 r.lost_particles,
                 r.measurements
                     .coordination_final_pairs
-                    .map_or("-".into(), |z| format!("{z:.3}"))
+                    .map_or("-".into(), |z| format!("{z:.3}")),
+                r.wall_s_generation,
+                r.steps_generation,
+                r.wall_s_collapse,
+                r.steps_collapse
             ));
         }
     }

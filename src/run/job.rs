@@ -384,6 +384,8 @@ fn reject_other_device_lengths(device: DeviceKind, g: &Geometry) -> Result<(), S
             ("w_par", g.w_par),
             ("h_par", g.h_par),
             ("ridge_height", g.ridge_height),
+            ("loss_margin", g.loss_margin),
+            ("side_wall_extension", g.side_wall_extension),
         ],
     };
     match foreign.iter().find(|(_, v)| v.is_some()) {
@@ -401,6 +403,23 @@ fn validate_geometry(g: &DeviceGeometry) -> Result<(), String> {
             return Err(format!(
                 "geometry.{name} must be a positive length, got {v}"
             ));
+        }
+    }
+    if let DeviceGeometry::PlaneStrain {
+        loss_margin,
+        side_wall_extension,
+        ..
+    } = *g
+    {
+        for (name, v) in [
+            ("loss_margin", loss_margin),
+            ("side_wall_extension", side_wall_extension),
+        ] {
+            if let Some(v) = v.filter(|v| !(v.is_finite() && *v >= 0.0)) {
+                return Err(format!(
+                    "geometry.{name} must be a length >= 0, got {v}"
+                ));
+            }
         }
     }
     match *g {

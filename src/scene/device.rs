@@ -71,6 +71,14 @@ pub struct Geometry {
     /// spheres fill in the initial random cloud (it sets the container's height).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cloud_fraction: Option<f64>,
+    /// Plane strain: a grain is lost past `x > l_par + loss_margin` (default: `r_clump`,
+    /// the spec's rule; YADE's reference script uses 0.01 m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub loss_margin: Option<f64>,
+    /// Plane strain: how far the side walls reach past `x = l_par` in the run (default 0,
+    /// the spec's box; YADE's reference script's walls reach 0.01 m further).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub side_wall_extension: Option<f64>,
 }
 
 /// Resolved lengths of one device, m.
@@ -84,6 +92,10 @@ pub enum DeviceGeometry {
         ridge_height: f64,
         wall_travel: Option<f64>,
         cloud_fraction: f64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        loss_margin: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        side_wall_extension: Option<f64>,
     },
     Axisymmetric {
         r_cyl: f64,
@@ -112,6 +124,8 @@ impl DeviceGeometry {
                 ridge_height: o.ridge_height.unwrap_or(0.005),
                 wall_travel: o.wall_travel,
                 cloud_fraction,
+                loss_margin: o.loss_margin,
+                side_wall_extension: o.side_wall_extension,
             },
             DeviceKind::Axisymmetric => Self::Axisymmetric {
                 r_cyl: o.r_cyl.unwrap_or(0.08 * s),
@@ -140,6 +154,8 @@ impl DeviceGeometry {
                 ridge_height,
                 wall_travel,
                 cloud_fraction,
+                loss_margin,
+                side_wall_extension,
             } => Geometry {
                 l_par: Some(l_par),
                 w_par: Some(w_par),
@@ -147,6 +163,8 @@ impl DeviceGeometry {
                 ridge_height: Some(ridge_height),
                 wall_travel,
                 cloud_fraction: Some(cloud_fraction),
+                loss_margin,
+                side_wall_extension,
                 ..Geometry::default()
             },
             Self::Axisymmetric {

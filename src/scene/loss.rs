@@ -4,13 +4,15 @@ use super::device::DeviceGeometry;
 use nalgebra::Vector3;
 
 /// Whether a grain of centre `p` and circumscribed radius `r_clump` has left the device:
-/// past the ridge (`x > L_par + r`) or the rim (`r_xy > R_cyl + r`), or below the floor.
+/// past the ridge (`x > L_par + r`, or the geometry's `loss_margin`) or the rim (`r_xy > R_cyl + r`), or below the floor.
 pub fn is_lost(geom: &DeviceGeometry, p: &Vector3<f64>, r_clump: f64) -> bool {
     if p.z < -r_clump {
         return true;
     }
     match *geom {
-        DeviceGeometry::PlaneStrain { l_par, .. } => p.x > l_par + r_clump,
+        DeviceGeometry::PlaneStrain {
+            l_par, loss_margin, ..
+        } => p.x > l_par + loss_margin.unwrap_or(r_clump),
         DeviceGeometry::Axisymmetric { r_cyl, .. } => p.x.hypot(p.y) > r_cyl + r_clump,
     }
 }

@@ -36,8 +36,15 @@ pub fn device_walls(geom: &DeviceGeometry, height: f64, stage: Stage) -> Vec<Wal
             l_par: l,
             w_par: w,
             ridge_height: hr,
+            side_wall_extension,
             ..
         } => {
+            // In the run the side walls may reach past the ridge (YADE's reference scene).
+            let side_l = if run {
+                l + side_wall_extension.unwrap_or(0.0)
+            } else {
+                l
+            };
             let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
             // The side walls end at x = L. In the run their end edge (+u) is a line contact:
             // a grain past the end (x > L, still before the loss line) that overlaps the
@@ -48,11 +55,11 @@ pub fn device_walls(geom: &DeviceGeometry, height: f64, stage: Stage) -> Vec<Wal
                 let shape = WallShape::Rect {
                     normal,
                     u: x,
-                    half_u: l / 2.0,
+                    half_u: side_l / 2.0,
                     half_v: height / 2.0,
                     edges: [false, run, false, false],
                 };
-                Wall::new(name, shape, Vector3::new(l / 2.0, at_y, height / 2.0))
+                Wall::new(name, shape, Vector3::new(side_l / 2.0, at_y, height / 2.0))
             };
             let floor = WallShape::Rect {
                 normal: z,
