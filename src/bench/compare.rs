@@ -139,7 +139,8 @@ pub fn yade_run(yade_dir: &Path, work: &Path, seed: u64) -> anyhow::Result<serde
 /// Our plane-strain run set as the YADE script is (its README): fixed contact properties,
 /// `c_n` by the damping ratio, dt `0.5 sqrt(m_sphere/K_n)` = 0.306 t_ref, instant release,
 /// deposition with the run's friction and local damping 0.2, checks every 1,000 steps,
-/// grains lost past `L + 1 cm`, side walls reaching 1 cm past the ridge (campaigns/
+/// grains lost past `L + 1 cm`, side walls reaching 1 cm past the ridge, a 2 mm ridge
+/// block (campaigns/
 /// yade-compare.json is the same job).
 pub fn yade_like_job(seed: u64) -> Job {
     let mut job = Job::new(DeviceKind::PlaneStrain);
@@ -158,9 +159,11 @@ pub fn yade_like_job(seed: u64) -> Job {
     // YADE's script measures the angle, the lost grains and Z; the tetrahedra void ratio
     // (a Delaunay triangulation of the heap) is not asked for, so not computed.
     job.measure.tetrahedra = false;
-    // Its loss line at L + 1 cm and its side walls reaching 1 cm past the ridge.
+    // Its loss line at L + 1 cm, its side walls reaching 1 cm past the ridge, its ridge a
+    // 2 mm block.
     job.geometry.loss_margin = Some(0.01);
     job.geometry.side_wall_extension = Some(0.01);
+    job.geometry.ridge_thickness = Some(0.002);
     job
 }
 

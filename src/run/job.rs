@@ -386,6 +386,7 @@ fn reject_other_device_lengths(device: DeviceKind, g: &Geometry) -> Result<(), S
             ("ridge_height", g.ridge_height),
             ("loss_margin", g.loss_margin),
             ("side_wall_extension", g.side_wall_extension),
+            ("ridge_thickness", g.ridge_thickness),
         ],
     };
     match foreign.iter().find(|(_, v)| v.is_some()) {
@@ -408,17 +409,17 @@ fn validate_geometry(g: &DeviceGeometry) -> Result<(), String> {
     if let DeviceGeometry::PlaneStrain {
         loss_margin,
         side_wall_extension,
+        ridge_thickness,
         ..
     } = *g
     {
         for (name, v) in [
             ("loss_margin", loss_margin),
             ("side_wall_extension", side_wall_extension),
+            ("ridge_thickness", ridge_thickness),
         ] {
             if let Some(v) = v.filter(|v| !(v.is_finite() && *v >= 0.0)) {
-                return Err(format!(
-                    "geometry.{name} must be a length >= 0, got {v}"
-                ));
+                return Err(format!("geometry.{name} must be a length >= 0, got {v}"));
             }
         }
     }

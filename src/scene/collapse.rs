@@ -1,13 +1,13 @@
 //! Collapse and repose (method.md §4, steps 2–3): the run's contact properties and no local
 //! damping, the moving wall driven by its schedule, lost grains counted and deleted, and the
 //! stopping rule: at least `repose_min_time_s` after the wall finished, the kinetic energy
-//! of the grains left is below `repose_ke_ratio` of its peak, or the unbalanced-force ratio
+//! of the grains left in the container (`loss::is_in_container`) is below `repose_ke_ratio` of its peak, or the unbalanced-force ratio
 //! is below `repose_unbalanced` with the kinetic energy below `repose_ke_ratio_unbalanced`
 //! of its peak; `repose_max_time_s` after the wall finished the run is `not_settled`.
 
 use super::device::DeviceGeometry;
-use super::loss::lost_mask;
-use super::observer::{Observer, Phase, Progress, kinetic_energy};
+use super::loss::{is_in_container, lost_mask};
+use super::observer::{Observer, Phase, Progress, kinetic_energy_of};
 use super::sample::Sample;
 use super::stop::{StopRules, at_rest};
 use super::walls::{Release, Stage, WallDrive, device_walls};
@@ -77,6 +77,10 @@ pub fn collapse(
 ) -> CollapseOutcome {
     let r_clump = super::circumscribed_radius(&world.templates()[0]);
     let mut drive = WallDrive::new(geom, release, world);
+    // The stopping rule watches the grains still in the container.
+    let kinetic_energy = |b: &crate::dem::Bodies| {
+        kinetic_energy_of(b, |k| is_in_container(geom, &b.position[k], r_clump))
+    };
     let start_steps = world.step_count();
     let mut lost = 0usize;
     let mut peak = kinetic_energy(world.bodies());

@@ -79,6 +79,11 @@ pub struct Geometry {
     /// the spec's box; YADE's reference script's walls reach 0.01 m further).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub side_wall_extension: Option<f64>,
+    /// Plane strain: the ridge as a block this thick past `x = l_par` in the run (a top
+    /// face with two live edges and a back face) instead of a thin plate with a live top
+    /// edge (default: the plate; YADE's reference script's ridge is a 2 mm box).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ridge_thickness: Option<f64>,
 }
 
 /// Resolved lengths of one device, m.
@@ -96,6 +101,8 @@ pub enum DeviceGeometry {
         loss_margin: Option<f64>,
         #[serde(default, skip_serializing_if = "Option::is_none")]
         side_wall_extension: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        ridge_thickness: Option<f64>,
     },
     Axisymmetric {
         r_cyl: f64,
@@ -126,6 +133,7 @@ impl DeviceGeometry {
                 cloud_fraction,
                 loss_margin: o.loss_margin,
                 side_wall_extension: o.side_wall_extension,
+                ridge_thickness: o.ridge_thickness,
             },
             DeviceKind::Axisymmetric => Self::Axisymmetric {
                 r_cyl: o.r_cyl.unwrap_or(0.08 * s),
@@ -156,6 +164,7 @@ impl DeviceGeometry {
                 cloud_fraction,
                 loss_margin,
                 side_wall_extension,
+                ridge_thickness,
             } => Geometry {
                 l_par: Some(l_par),
                 w_par: Some(w_par),
@@ -165,6 +174,7 @@ impl DeviceGeometry {
                 cloud_fraction: Some(cloud_fraction),
                 loss_margin,
                 side_wall_extension,
+                ridge_thickness,
                 ..Geometry::default()
             },
             Self::Axisymmetric {

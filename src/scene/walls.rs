@@ -37,8 +37,12 @@ pub fn device_walls(geom: &DeviceGeometry, height: f64, stage: Stage) -> Vec<Wal
             w_par: w,
             ridge_height: hr,
             side_wall_extension,
+            ridge_thickness,
             ..
         } => {
+            // A ridge block (YADE's scene) in the run: its top face carries both line
+            // contacts, the plate's own top edge goes quiet (one push per line).
+            let block = ridge_thickness.filter(|&t| run && t > 0.0);
             // In the run the side walls may reach past the ridge (YADE's reference scene).
             let side_l = if run {
                 l + side_wall_extension.unwrap_or(0.0)
@@ -76,7 +80,7 @@ pub fn device_walls(geom: &DeviceGeometry, height: f64, stage: Stage) -> Vec<Wal
                 u: z,
                 half_u: hr / 2.0,
                 half_v: w / 2.0,
-                edges: [false, run, false, false],
+                edges: [false, run && block.is_none(), false, false],
             };
             let plate_h = height - hr;
             let plate = WallShape::Rect {
@@ -86,14 +90,41 @@ pub fn device_walls(geom: &DeviceGeometry, height: f64, stage: Stage) -> Vec<Wal
                 half_v: w / 2.0,
                 edges: [run, false, false, false],
             };
-            vec![
+            let mut walls = vec![
                 Wall::new("floor", floor, Vector3::new(l / 2.0, w / 2.0, 0.0)),
                 Wall::new("x0", WallShape::Plane { normal: x }, Vector3::zeros()),
                 side("y0", y, 0.0),
                 side("y1", -y, w),
                 Wall::new("ridge", ridge, Vector3::new(l, w / 2.0, hr / 2.0)),
                 Wall::new("plate", plate, Vector3::new(l, w / 2.0, hr + plate_h / 2.0)),
-            ]
+            ];
+            if let Some(t) = block {
+                let top = WallShape::Rect {
+                    normal: z,
+                    u: x,
+                    half_u: t / 2.0,
+                    half_v: w / 2.0,
+                    edges: [true, true, false, false],
+                };
+                let back = WallShape::Rect {
+                    normal: x,
+                    u: z,
+                    half_u: hr / 2.0,
+                    half_v: w / 2.0,
+                    edges: [false; 4],
+                };
+                walls.push(Wall::new(
+                    "ridge_top",
+                    top,
+                    Vector3::new(l + t / 2.0, w / 2.0, hr),
+                ));
+                walls.push(Wall::new(
+                    "ridge_back",
+                    back,
+                    Vector3::new(l + t, w / 2.0, hr / 2.0),
+                ));
+            }
+            walls
         }
         DeviceGeometry::Axisymmetric { r_cyl, h_cyl, .. } => {
             let base = WallShape::Disc {
