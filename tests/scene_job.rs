@@ -140,6 +140,26 @@ fn validation_messages_name_the_field() {
             r#"{"device": "plane-strain", "geometry": {"r_cyl": 0.05}}"#,
             "geometry.r_cyl is not a length of the plane-strain device",
         ),
+        (
+            r#"{"device": "plane-strain", "geometry": {"loss_margin": -0.01}}"#,
+            "geometry.loss_margin must be a length >= 0, got -0.01",
+        ),
+        (
+            r#"{"device": "plane-strain", "geometry": {"ridge_thickness": -1}}"#,
+            "geometry.ridge_thickness must be a length >= 0",
+        ),
+        (
+            r#"{"device": "axisymmetric", "geometry": {"side_wall_extension": 0.01}}"#,
+            "geometry.side_wall_extension is not a length of the axisymmetric device",
+        ),
+        (
+            r#"{"device": "plane-strain", "sleep": {"speed_ratio": 0}}"#,
+            "sleep.speed_ratio must be a positive number",
+        ),
+        (
+            r#"{"device": "plane-strain", "model": "potential", "sleep": {"enabled": true}}"#,
+            "sleep.enabled is implemented for model \"clump\" only",
+        ),
         (r#"{"device": "sideways"}"#, "unknown variant `sideways`"),
         (r#"{"seed": 1}"#, "missing field `device`"),
     ];
@@ -212,4 +232,40 @@ fn grains_are_lost_past_the_ridge_or_rim_or_below_the_floor() {
     assert!(is_lost(&ax, &Vector3::new(out, out, 0.01), r));
     let inside = (0.08 + 0.9 * r) / 2f64.sqrt();
     assert!(!is_lost(&ax, &Vector3::new(inside, inside, 0.01), r));
+    // YADE's loss line, 1 cm past the ridge.
+    let yade = DeviceGeometry::resolve(
+        DeviceKind::PlaneStrain,
+        2150,
+        &Geometry {
+            loss_margin: Some(0.01),
+            ..Geometry::default()
+        },
+    );
+    assert!(!is_lost(&yade, &Vector3::new(0.1 + 1.9 * r, 0.05, 0.02), r));
+    assert!(is_lost(&yade, &Vector3::new(0.1 + 2.1 * r, 0.05, 0.02), r));
+}
+
+#[test]
+fn default_valued_switches_leave_the_job_and_its_key_unchanged() {
+    // `sleep`, `measure.tetrahedra` and the YADE-matching lengths are left out of a job's
+    // JSON while they hold their defaults: the jobs of existing campaigns keep their keys.
+    let (job, _) = Job::from_json(r#"{"device": "plane-strain"}"#)
+        .unwrap()
+        .filled()
+        .unwrap();
+    let text = serde_json::to_string(&job).unwrap();
+    for key in [
+        "sleep",
+        "tetrahedra",
+        "loss_margin",
+        "side_wall_extension",
+        "ridge_thickness",
+    ] {
+        assert!(!text.contains(key), "{key} in {text}");
+    }
+    let (on, _) = Job::from_json(r#"{"device": "plane-strain", "sleep": {"enabled": true}}"#)
+        .unwrap()
+        .filled()
+        .unwrap();
+    assert!(serde_json::to_string(&on).unwrap().contains("\"sleep\""));
 }

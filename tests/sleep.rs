@@ -50,18 +50,21 @@ fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
 #[test]
 fn a_settled_pile_sleeps_keeps_its_balance_and_wakes_where_it_is_hit() {
     let mut w = in_pool(2, settled_pile);
-    let error_before = w.energy().error;
+    let before = w.energy();
     in_pool(2, || w.run(1500)).unwrap();
     let s = w.sleep_stats();
     assert!(s.asleep_now > N / 2, "most of a settled pile sleeps: {s:?}");
     // Sleeping removes only the (tiny) kinetic energy of the grains put to sleep, and books
-    // it: the balance's error (1 % of the settling's dissipation, the leapfrog's contact
-    // onsets at 0.3 t_ref) does not move by more than 1e-9 of it.
+    // it: over these steps the balance's error moves by under a tenth of that energy (were
+    // it not booked, by all of it); what moves is the leapfrog's own error on the pile's
+    // last small motions.
     let e = w.energy();
-    assert!(e.slept >= 0.0 && e.slept < 1e-6 * e.dissipated(), "{e:?}");
+    assert!(e.slept > 0.0 && e.slept < 1e-6 * e.dissipated(), "{e:?}");
     assert!(
-        (e.error - error_before).abs() < 1e-9 * e.dissipated(),
-        "{e:?}"
+        (e.error - before.error).abs() < 0.1 * e.slept,
+        "error moved {} against {} put to sleep: {e:?}",
+        e.error - before.error,
+        e.slept
     );
 
     // A sleeping grain does not move.

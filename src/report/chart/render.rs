@@ -417,9 +417,10 @@ mod tests {
         assert_eq!(tick(3.0, true), "1000");
         assert_eq!(tick(-2.0, true), "0.01");
         assert_eq!(tick(6.0, true), "1e6");
-        // Between decades: two significant figures.
-        assert_eq!(tick(0.5, true), "3.2");
-        assert_eq!(tick(1.5, true), "32");
+        // Between decades: three significant figures.
+        assert_eq!(tick(0.5, true), "3.16");
+        assert_eq!(tick(1.5, true), "31.6");
+        assert_eq!(tick(22.4f64.log10(), true), "22.4");
     }
 
     #[test]
