@@ -8,6 +8,7 @@
 //! above, so a wrongly large error estimate cannot make the test pass.
 
 mod common;
+use common::in_pool;
 
 use aor_campaign::measure::particles::{body_aabb, body_contains};
 use aor_campaign::measure::{
@@ -209,14 +210,6 @@ fn clump_inside_test_is_the_union_of_its_spheres() {
         .count();
     let v = bb.volume() * hits as f64 / n as f64;
     assert!((v / CLUMP_VOLUME - 1.0).abs() < 0.01, "{v}");
-}
-
-fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(f)
 }
 
 #[test]

@@ -2,8 +2,11 @@
 //! balance, wakes where something moving touches it, and does so identically on any number
 //! of threads.
 
+mod common;
+
 use aor_campaign::bench::lattice::Lattice;
 use aor_campaign::dem::{ClumpTemplate, Params, SleepRule, World, walls::open_box};
+use common::in_pool;
 use nalgebra::{UnitQuaternion, Vector3};
 
 const RHO: f64 = 10_000.0;
@@ -37,14 +40,6 @@ fn settled_pile() -> World {
         calm_steps: 200,
     });
     w
-}
-
-fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(f)
 }
 
 #[test]

@@ -55,28 +55,20 @@ impl Bodies {
 
     /// Keeps the bodies for which `keep[i]` is true, in their order.
     pub fn retain(&mut self, keep: &[bool]) {
-        fn filter<T: Clone>(v: &mut Vec<T>, keep: &[bool]) {
-            let mut i = 0;
-            v.retain(|_| {
-                let k = keep[i];
-                i += 1;
-                k
-            });
-        }
-        filter(&mut self.uid, keep);
-        filter(&mut self.template, keep);
-        filter(&mut self.position, keep);
-        filter(&mut self.orientation, keep);
-        filter(&mut self.velocity, keep);
-        filter(&mut self.angular_momentum, keep);
-        filter(&mut self.angular_velocity, keep);
-        filter(&mut self.mass, keep);
-        filter(&mut self.inertia, keep);
-        filter(&mut self.force, keep);
-        filter(&mut self.kinetic_at_step, keep);
-        filter(&mut self.damping_dissipated, keep);
-        filter(&mut self.asleep, keep);
-        filter(&mut self.calm_steps, keep);
+        retain_by(&mut self.uid, keep);
+        retain_by(&mut self.template, keep);
+        retain_by(&mut self.position, keep);
+        retain_by(&mut self.orientation, keep);
+        retain_by(&mut self.velocity, keep);
+        retain_by(&mut self.angular_momentum, keep);
+        retain_by(&mut self.angular_velocity, keep);
+        retain_by(&mut self.mass, keep);
+        retain_by(&mut self.inertia, keep);
+        retain_by(&mut self.force, keep);
+        retain_by(&mut self.kinetic_at_step, keep);
+        retain_by(&mut self.damping_dissipated, keep);
+        retain_by(&mut self.asleep, keep);
+        retain_by(&mut self.calm_steps, keep);
     }
 }
 
@@ -107,4 +99,13 @@ impl Spheres {
     pub fn key_of(uid: u32, member: u32) -> u64 {
         ((uid as u64) << 8) | member as u64
     }
+}
+
+/// Keeps the items `v[i]` with `keep[i]`, in their order.
+pub(crate) fn retain_by<T>(v: &mut Vec<T>, keep: &[bool]) {
+    let mut i = 0;
+    v.retain(|_| {
+        i += 1;
+        keep[i - 1]
+    });
 }

@@ -11,6 +11,7 @@ pub mod neighbors;
 pub mod potential;
 pub mod shape;
 pub mod shape_metrics;
+mod slots;
 pub mod walls;
 pub mod world;
 

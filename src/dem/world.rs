@@ -13,6 +13,7 @@ use super::material::{ContactModel, pair_identity, wall_identity};
 use super::neighbors::candidate_pairs;
 use super::potential::{DetectionStats, PotentialGrain, PotentialSet};
 use super::shape::ClumpTemplate;
+use super::slots::merge;
 use super::walls::Wall;
 use nalgebra::{UnitQuaternion, Vector3};
 use rayon::prelude::*;
@@ -630,102 +631,68 @@ impl World {
         }
         let spheres_interact = self.potential.is_none();
         let s = &self.spheres;
-        let mut candidates: Vec<(u64, u64, u32, u32)> =
+        let mut candidates: Vec<((u64, u64), u32, u32)> =
             candidate_pairs(&s.position, &s.radius, &s.body, skin)
                 .into_iter()
                 .filter(|_| spheres_interact)
                 .map(|(i, j)| {
                     let (ki, kj) = (s.key[i as usize], s.key[j as usize]);
                     if ki < kj {
-                        (ki, kj, i, j)
+                        ((ki, kj), i, j)
                     } else {
-                        (kj, ki, j, i)
+                        ((kj, ki), j, i)
                     }
                 })
                 .collect();
-        candidates.par_sort_unstable_by_key(|c| (c.0, c.1));
-
-        // Merge with the old slots (both sorted by key) to keep the persistent state.
-        let old = std::mem::take(&mut self.pairs);
-        let old_out = std::mem::take(&mut self.pair_out);
-        let mut pairs = Vec::with_capacity(candidates.len());
-        let mut out = Vec::with_capacity(candidates.len());
-        let mut o = 0;
-        for &(ka, kb, _, _) in &candidates {
-            while o < old.len() && old[o].key < (ka, kb) {
-                self.ledger.close(&old[o].state, 0.0);
-                o += 1;
-            }
-            if o < old.len() && old[o].key == (ka, kb) {
-                pairs.push(PairSlot {
-                    key: (ka, kb),
-                    state: old[o].state,
-                });
-                out.push(old_out[o]);
-                o += 1;
-            } else {
-                pairs.push(PairSlot {
-                    key: (ka, kb),
-                    state: ContactState::default(),
-                });
-                out.push(ContactOut::default());
-            }
-        }
-        for slot in &old[o..] {
-            self.ledger.close(&slot.state, 0.0);
-        }
-        self.pair_ab = candidates.iter().map(|c| (c.2, c.3)).collect();
+        candidates.par_sort_unstable_by_key(|c| c.0);
+        let ledger = &mut self.ledger;
+        let (pairs, out) = merge(
+            std::mem::take(&mut self.pairs),
+            std::mem::take(&mut self.pair_out),
+            &candidates,
+            |p| p.key,
+            |key, _, _, old| PairSlot {
+                key,
+                state: old.map_or_else(ContactState::default, |o| o.state),
+            },
+            |p| ledger.close(&p.state, 0.0),
+        );
+        self.pair_ab = candidates.iter().map(|c| (c.1, c.2)).collect();
         self.pair_live = pairs.iter().map(|p| p.state.touching).collect();
         self.pairs = pairs;
         self.pair_out = out;
 
-        let mut wall_candidates: Vec<(u32, u64, u32)> = Vec::new();
+        let mut wall_candidates: Vec<((u32, u64), u32, u32)> = Vec::new();
         for (w, wall) in self.walls.iter().enumerate() {
             if !wall.active || !spheres_interact {
                 continue;
             }
             for i in 0..s.len() {
                 if wall.support_distance(&s.position[i]) < s.radius[i] + skin {
-                    wall_candidates.push((w as u32, s.key[i], i as u32));
+                    wall_candidates.push(((w as u32, s.key[i]), i as u32, w as u32));
                 }
             }
         }
-        wall_candidates.sort_unstable_by_key(|c| (c.0, c.1));
-        let old = std::mem::take(&mut self.wall_slots);
-        let old_out = std::mem::take(&mut self.wall_out);
-        let mut slots = Vec::with_capacity(wall_candidates.len());
-        let mut out = Vec::with_capacity(wall_candidates.len());
-        let mut o = 0;
-        for &(w, key, i) in &wall_candidates {
-            while o < old.len() && (old[o].wall, old[o].key) < (w, key) {
-                self.ledger.close(&old[o].state, old[o].work);
-                o += 1;
-            }
-            if o < old.len() && (old[o].wall, old[o].key) == (w, key) {
-                slots.push(WallSlot {
-                    sphere: i,
-                    ..old[o].clone()
-                });
-                out.push(old_out[o]);
-                o += 1;
-            } else {
-                slots.push(WallSlot {
-                    sphere: i,
-                    wall: w,
-                    key,
-                    state: ContactState::default(),
-                    work: 0.0,
-                });
-                out.push(ContactOut::default());
-            }
-        }
-        for slot in &old[o..] {
-            self.ledger.close(&slot.state, slot.work);
-        }
+        wall_candidates.sort_unstable_by_key(|c| c.0);
+        let (slots, out) = merge(
+            std::mem::take(&mut self.wall_slots),
+            std::mem::take(&mut self.wall_out),
+            &wall_candidates,
+            |w| (w.wall, w.key),
+            |(wall, key), sphere, _, old| WallSlot {
+                sphere,
+                wall,
+                key,
+                state: old.map_or_else(ContactState::default, |o| o.state),
+                work: old.map_or(0.0, |o| o.work),
+            },
+            |w| self.ledger.close(&w.state, w.work),
+        );
         self.wall_slots = slots;
         self.wall_out = out;
         self.build_adjacency();
-        self.built_sphere_pos = self.spheres.position.clone();
+        // clone_from keeps the old allocation: a rebuild comes every few steps.
+        self.built_sphere_pos.clone_from(&self.spheres.position);
         self.built_wall_pos = self.walls.iter().map(|w| w.position).collect();
         self.lists_stale = false;
         self.rebuilds += 1;

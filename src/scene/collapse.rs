@@ -104,8 +104,7 @@ pub fn collapse(
                 unstable = Some(e);
                 break 'run RunStatus::Unstable;
             }
-            let mask = lost_mask(geom, &world.bodies().position, r_clump);
-            if mask.iter().any(|&m| m) {
+            if let Some(mask) = lost_mask(geom, &world.bodies().position, r_clump) {
                 lost += world.remove_bodies(&mask).len();
             }
             peak = peak.max(kinetic_energy(world.bodies()));

@@ -1,4 +1,5 @@
-//! Synthetic states for the measurement tests: lattices, clumps, devices.
+//! Synthetic states for the measurement tests (lattices, clumps, devices) and a thread-pool
+//! helper for the thread-count invariance tests.
 // Each test file uses a different part of this module.
 #![allow(dead_code)]
 
@@ -157,4 +158,13 @@ pub fn packed_clumps(cells: usize, spacing: f64, seed: u64) -> Vec<Body> {
         }
     }
     bodies
+}
+
+/// Runs `f` on a rayon pool of `threads` threads (the thread-count invariance tests).
+pub fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
 }

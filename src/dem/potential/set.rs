@@ -23,6 +23,7 @@ use crate::dem::contact_law::ContactState;
 use crate::dem::energy::EnergyReport;
 use crate::dem::material::{pair_identity, wall_identity};
 use crate::dem::neighbors::candidate_pairs;
+use crate::dem::slots::merge;
 use crate::dem::walls::Wall;
 use crate::dem::world::{ContactView, Params, Partner};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -233,8 +234,7 @@ impl PotentialSet {
                 state: old.map_or_else(ContactState::default, |o| o.state),
                 warm: old.and_then(|o| o.warm),
             },
-            |s, closed| closed.book(&s.state, 0.0),
-            &mut self.closed,
+            |s| self.closed.book(&s.state, 0.0),
         );
         self.pairs = pairs;
         self.pair_out = out;
@@ -264,8 +264,7 @@ impl PotentialSet {
                 warm: old.and_then(|o| o.warm),
                 work: old.map_or(0.0, |o| o.work),
             },
-            |s, closed| closed.book(&s.state, s.work),
-            &mut self.closed,
+            |s| self.closed.book(&s.state, s.work),
         );
         self.walls = slots;
         self.wall_out = out;
@@ -624,39 +623,4 @@ fn max_ratio(a: (f64, u64), b: (f64, u64)) -> (f64, u64) {
     } else {
         a
     }
-}
-
-/// Merges sorted candidates `(key, i, j)` with the old slots (sorted by key), keeping the
-/// state of persisting keys and booking the dropped ones.
-#[allow(clippy::too_many_arguments)]
-fn merge<S, K: Ord + Copy>(
-    old: Vec<S>,
-    old_out: Vec<SlotOut>,
-    cand: &[(K, u32, u32)],
-    key: impl Fn(&S) -> K,
-    make: impl Fn(K, u32, u32, Option<&S>) -> S,
-    close: impl Fn(&S, &mut Closed),
-    closed: &mut Closed,
-) -> (Vec<S>, Vec<SlotOut>) {
-    let mut slots = Vec::with_capacity(cand.len());
-    let mut out = Vec::with_capacity(cand.len());
-    let mut o = 0;
-    for &(k, i, j) in cand {
-        while o < old.len() && key(&old[o]) < k {
-            close(&old[o], closed);
-            o += 1;
-        }
-        if o < old.len() && key(&old[o]) == k {
-            slots.push(make(k, i, j, Some(&old[o])));
-            out.push(old_out[o]);
-            o += 1;
-        } else {
-            slots.push(make(k, i, j, None));
-            out.push(SlotOut::default());
-        }
-    }
-    for s in &old[o..] {
-        close(s, closed);
-    }
-    (slots, out)
 }

@@ -3,6 +3,7 @@
 //! new broad phase (which a removal used to cost: a thousand rebuilds in a plane-strain run).
 
 use super::World;
+use crate::dem::bodies::retain_by;
 
 impl World {
     /// Keeps the bodies with `keep[k]`: bodies, spheres, pair and wall slots and the
@@ -30,16 +31,10 @@ impl World {
         self.bodies.retain(keep);
 
         let s = &mut self.spheres;
-        let mut i = 0;
-        let mut body = std::mem::take(&mut s.body);
-        body.retain(|_| {
-            i += 1;
-            sphere_keep[i - 1]
-        });
-        for k in &mut body {
+        retain_by(&mut s.body, &sphere_keep);
+        for k in &mut s.body {
             *k = new_body[*k as usize];
         }
-        s.body = body;
         retain_by(&mut s.member, &sphere_keep);
         retain_by(&mut s.radius, &sphere_keep);
         retain_by(&mut s.local, &sphere_keep);
@@ -82,12 +77,4 @@ impl World {
         }
         self.build_adjacency();
     }
-}
-
-fn retain_by<T>(v: &mut Vec<T>, keep: &[bool]) {
-    let mut i = 0;
-    v.retain(|_| {
-        i += 1;
-        keep[i - 1]
-    });
 }
