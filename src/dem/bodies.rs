@@ -70,6 +70,24 @@ impl Bodies {
         retain_by(&mut self.asleep, keep);
         retain_by(&mut self.calm_steps, keep);
     }
+
+    /// Renumbers the bodies: body `k` becomes what body `order[k]` was.
+    pub fn permute(&mut self, order: &[u32]) {
+        permute(&mut self.uid, order);
+        permute(&mut self.template, order);
+        permute(&mut self.position, order);
+        permute(&mut self.orientation, order);
+        permute(&mut self.velocity, order);
+        permute(&mut self.angular_momentum, order);
+        permute(&mut self.angular_velocity, order);
+        permute(&mut self.mass, order);
+        permute(&mut self.inertia, order);
+        permute(&mut self.force, order);
+        permute(&mut self.kinetic_at_step, order);
+        permute(&mut self.damping_dissipated, order);
+        permute(&mut self.asleep, order);
+        permute(&mut self.calm_steps, order);
+    }
 }
 
 /// Member spheres in world coordinates, laid out body after body.
@@ -108,4 +126,56 @@ pub(crate) fn retain_by<T>(v: &mut Vec<T>, keep: &[bool]) {
         i += 1;
         keep[i - 1]
     });
+}
+
+/// New indices of the items kept by `mask` (in order), `u32::MAX` for the others.
+pub(crate) fn renumber(mask: &[bool]) -> Vec<u32> {
+    let mut next = 0u32;
+    mask.iter()
+        .map(|&m| {
+            let i = next;
+            next += m as u32;
+            if m { i } else { u32::MAX }
+        })
+        .collect()
+}
+
+/// Reorders `v` in place so that item `k` is what item `order[k]` was (`order` a
+/// permutation): one swap per item along each cycle, no second copy of `v`.
+pub(crate) fn permute<T>(v: &mut [T], order: &[u32]) {
+    assert_eq!(v.len(), order.len());
+    let mut done = vec![false; v.len()];
+    for start in 0..v.len() {
+        let mut k = start;
+        while !done[k] {
+            done[k] = true;
+            let from = order[k] as usize;
+            if from == start {
+                break;
+            }
+            v.swap(k, from);
+            k = from;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand::seq::SliceRandom;
+
+    #[test]
+    fn permute_in_place_matches_a_gather() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for n in [0usize, 1, 2, 3, 10, 257] {
+            let mut order: Vec<u32> = (0..n as u32).collect();
+            order.shuffle(&mut rng);
+            let original: Vec<u64> = (0..n as u64).map(|k| 100 + k).collect();
+            let mut v = original.clone();
+            permute(&mut v, &order);
+            let expect: Vec<u64> = order.iter().map(|&o| original[o as usize]).collect();
+            assert_eq!(v, expect, "n = {n}");
+        }
+    }
 }

@@ -9,6 +9,7 @@ pub mod error;
 pub mod material;
 pub mod neighbors;
 pub mod potential;
+mod rows;
 pub mod shape;
 pub mod shape_metrics;
 mod slots;

@@ -6,28 +6,12 @@
 //! and each cell is paired with itself and its 13 forward neighbours only (each pair of
 //! cells once): the scan is the broad phase's cost, and both halve it.
 
+use super::rows::csr;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
 /// Cells handled per parallel task; fixed, so the output order never depends on threads.
 const CELL_CHUNK: usize = 2048;
-
-/// The 13 neighbour offsets `(dx, dy, dz)` after `(0, 0, 0)` in z-major order.
-const FORWARD: [[i64; 3]; 13] = [
-    [1, 0, 0],
-    [-1, 1, 0],
-    [0, 1, 0],
-    [1, 1, 0],
-    [-1, -1, 1],
-    [0, -1, 1],
-    [1, -1, 1],
-    [-1, 0, 1],
-    [0, 0, 1],
-    [1, 0, 1],
-    [-1, 1, 1],
-    [0, 1, 1],
-    [1, 1, 1],
-];
 
 /// A sphere as the scan reads it: centre, radius, body, index.
 #[derive(Clone, Copy)]
@@ -39,7 +23,7 @@ struct Packed {
 }
 
 /// Candidate pairs `(i, j)`, `i < j`, of spheres of different bodies with
-/// `|p_i - p_j| < r_i + r_j + skin`, in no particular order (each pair once).
+/// `|p_i - p_j| < r_i + r_j + skin`, each pair once, sorted by `(i, j)`.
 pub fn candidate_pairs(
     position: &[Vector3<f64>],
     radius: &[f64],
@@ -72,8 +56,12 @@ pub fn candidate_pairs(
     let cell_of = |p: &Vector3<f64>| -> [usize; 3] {
         [0, 1, 2].map(|k| (((p[k] - lo[k]) / h) as usize).min(dims[k] - 1))
     };
-    let linear = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
-    let n_cells = dims[0] * dims[1] * dims[2];
+    // The grid has a layer of empty cells on every side, so that a cell's neighbours need no
+    // bounds test; in z-major order the cells dx = -1, 0, 1 of a row are consecutive, and so
+    // are their spheres in the packed copy.
+    let (nx, ny) = (dims[0] + 2, dims[1] + 2);
+    let linear = |c: [usize; 3]| ((c[2] + 1) * ny + c[1] + 1) * nx + c[0] + 1;
+    let n_cells = nx * ny * (dims[2] + 2);
 
     // Counting sort of the spheres by cell, into a packed copy.
     let cells: Vec<u32> = position.iter().map(|p| linear(cell_of(p)) as u32).collect();
@@ -105,7 +93,18 @@ pub fn candidate_pairs(
         fill[c as usize] += 1;
     }
     drop(fill);
+    drop(cells);
 
+    // The 13 forward neighbours as runs of consecutive cells: (+1, 0, 0), then the rows
+    // (dy, dz) = (1, 0), (-1, 1), (0, 1), (1, 1), each dx = -1..1.
+    let row = |dy: isize, dz: isize| dz * (nx * ny) as isize + dy * nx as isize - 1;
+    let runs: [(isize, usize); 5] = [
+        (1, 1),
+        (row(1, 0), 3),
+        (row(-1, 1), 3),
+        (row(0, 1), 3),
+        (row(1, 1), 3),
+    ];
     let near = |a: &Packed, b: &Packed| {
         let d = [b.p[0] - a.p[0], b.p[1] - a.p[1], b.p[2] - a.p[2]];
         let cut = a.r + b.r + skin;
@@ -122,6 +121,7 @@ pub fn candidate_pairs(
         .into_par_iter()
         .map(|chunk| {
             let mut out = Vec::new();
+            let mut hits: Vec<u32> = Vec::new();
             let first = chunk * CELL_CHUNK;
             for cell in first..(first + CELL_CHUNK).min(n_cells) {
                 let own = &packed[start[cell] as usize..start[cell + 1] as usize];
@@ -135,37 +135,59 @@ pub fn candidate_pairs(
                         }
                     }
                 }
-                let c = [
-                    cell % dims[0],
-                    (cell / dims[0]) % dims[1],
-                    cell / (dims[0] * dims[1]),
-                ];
-                for off in &FORWARD {
-                    let mut nc = [0usize; 3];
-                    let mut inside = true;
-                    for k in 0..3 {
-                        let v = c[k] as i64 + off[k];
-                        inside &= v >= 0 && v < dims[k] as i64;
-                        nc[k] = v.max(0) as usize;
+                for &(offset, count) in &runs {
+                    // Inside the padded grid: an occupied cell is never on its border.
+                    let c0 = (cell as isize + offset) as usize;
+                    let theirs = &packed[start[c0] as usize..start[c0 + count] as usize];
+                    if hits.len() < theirs.len() {
+                        hits.resize(theirs.len(), 0);
                     }
-                    if !inside {
-                        continue;
-                    }
-                    let other = linear(nc);
-                    let theirs = &packed[start[other] as usize..start[other + 1] as usize];
                     for a in own {
+                        // Branch-free: most tests fail, and unpredictably.
+                        let mut m = 0;
                         for b in theirs {
-                            if near(a, b) {
-                                out.push(ordered(a, b));
-                            }
+                            hits[m] = b.id;
+                            m += near(a, b) as usize;
                         }
+                        out.extend(
+                            hits[..m]
+                                .iter()
+                                .map(|&j| if a.id < j { (a.id, j) } else { (j, a.id) }),
+                        );
                     }
                 }
             }
             out
         })
         .collect();
-    chunks.concat()
+    // Counting sort by the first sphere (linear, where a comparison sort of all pairs was a
+    // third of the broad phase), then each short row by the second.
+    let (start, mut second) = csr(n, chunks.iter().flatten().copied());
+    drop(chunks);
+    let mut sorted = Vec::with_capacity(second.len());
+    for i in 0..n {
+        let row = &mut second[start[i] as usize..start[i + 1] as usize];
+        row.sort_unstable();
+        sorted.extend(row.iter().map(|&j| (i as u32, j)));
+    }
+    sorted
+}
+
+/// The pairs `(i, j)` of [`candidate_pairs`] reordered by the partners' keys: each pair
+/// with the smaller key first, the list sorted by `(key[i], key[j])`. Where the keys grow
+/// with the index (spheres are laid out body after body in uid order, so in a world they do)
+/// that is the order they already have.
+pub fn in_key_order<K: Ord + Copy>(mut pairs: Vec<(u32, u32)>, key: &[K]) -> Vec<(u32, u32)> {
+    if key.windows(2).all(|w| w[0] < w[1]) {
+        return pairs;
+    }
+    for p in &mut pairs {
+        if key[p.1 as usize] < key[p.0 as usize] {
+            *p = (p.1, p.0);
+        }
+    }
+    pairs.sort_unstable_by_key(|&(i, j)| (key[i as usize], key[j as usize]));
+    pairs
 }
 
 #[cfg(test)]
@@ -210,9 +232,20 @@ mod tests {
             let r: Vec<f64> = (0..n).map(|_| rng.random_range(0.001..0.004)).collect();
             let body: Vec<u32> = (0..n as u32).map(|i| i / (1 + case % 4)).collect();
             let skin = 0.0005;
-            let mut got = candidate_pairs(&p, &r, &body, skin);
-            got.sort_unstable();
+            let got = candidate_pairs(&p, &r, &body, skin);
             assert_eq!(got, brute_force(&p, &r, &body, skin), "case {case}");
         }
+    }
+
+    /// Keys that grow with the index leave the order alone; others give the key order.
+    #[test]
+    fn key_order() {
+        let pairs = vec![(0, 1), (0, 2), (1, 2)];
+        assert_eq!(in_key_order(pairs.clone(), &[1u64, 5, 9]), pairs);
+        // Keys 9, 5, 1: pair (1, 2) has keys (5, 1) -> (2, 1) first.
+        assert_eq!(
+            in_key_order(pairs, &[9u64, 5, 1]),
+            vec![(2, 1), (2, 0), (1, 0)]
+        );
     }
 }

@@ -12,6 +12,7 @@ use super::error::Unstable;
 use super::material::{ContactModel, pair_identity, wall_identity};
 use super::neighbors::candidate_pairs;
 use super::potential::{DetectionStats, PotentialGrain, PotentialSet};
+use super::rows::csr;
 use super::shape::ClumpTemplate;
 use super::slots::merge;
 use super::walls::Wall;
@@ -19,6 +20,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
+mod order;
 mod removal;
 mod sleep;
 use sleep::WakeFlags;
@@ -74,16 +76,16 @@ struct ContactOut {
 }
 
 /// The persistent part of a candidate sphere pair. Its spheres `(a, b)` (`a` has the
-/// smaller key) and whether it touches live in compact arrays beside it (`World::pair_ab`,
-/// `World::pair_live`): the contact pass reads those for every candidate, this only for the
-/// pairs that touch, and most candidates do not.
-#[derive(Clone, Debug)]
+/// smaller key; the keys `(key[a], key[b])` are the pair's identity) and whether it touches
+/// live in compact arrays beside it (`World::pair_ab`, `World::pair_live`): the contact pass
+/// reads those for every candidate, this only for the pairs that touch, and most candidates
+/// do not. The list is sorted by `(min(a, b), max(a, b))`, the order the broad phase gives.
+#[derive(Clone, Debug, Default)]
 struct PairSlot {
-    key: (u64, u64),
     state: ContactState,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 struct WallSlot {
     sphere: u32,
     wall: u32,
@@ -404,13 +406,16 @@ impl World {
             return removed;
         }
         let keep: Vec<bool> = remove.iter().map(|r| !r).collect();
-        if self.potential.is_some() || self.layout_dirty {
+        if self.potential.is_some() {
             self.bodies.retain(&keep);
             self.layout_dirty = true;
             // Rebuild now, so that contact views never refer to stale sphere indices.
             self.refresh_layout();
             self.rebuild_lists();
         } else {
+            // Bodies added since the last step get their spheres first (after the existing
+            // ones, whose indices the lists hold).
+            self.refresh_layout();
             // Out of the lists at once, without a new broad phase.
             self.drop_from_lists(&keep);
         }
@@ -629,38 +634,42 @@ impl World {
                 self.params.skin_fraction * pp.grains()[0].shape.r,
             );
         }
+        if self.reorder_due() {
+            self.reorder_bodies();
+        }
         let spheres_interact = self.potential.is_none();
         let s = &self.spheres;
-        let mut candidates: Vec<((u64, u64), u32, u32)> =
+        let pairs = if spheres_interact {
             candidate_pairs(&s.position, &s.radius, &s.body, skin)
-                .into_iter()
-                .filter(|_| spheres_interact)
-                .map(|(i, j)| {
-                    let (ki, kj) = (s.key[i as usize], s.key[j as usize]);
-                    if ki < kj {
-                        ((ki, kj), i, j)
-                    } else {
-                        ((kj, ki), j, i)
-                    }
-                })
-                .collect();
-        candidates.par_sort_unstable_by_key(|c| c.0);
+        } else {
+            Vec::new()
+        };
+        let old_ab = std::mem::take(&mut self.pair_ab);
         let ledger = &mut self.ledger;
-        let (pairs, out) = merge(
-            std::mem::take(&mut self.pairs),
-            std::mem::take(&mut self.pair_out),
-            &candidates,
-            |p| p.key,
-            |key, _, _, old| PairSlot {
-                key,
-                state: old.map_or_else(ContactState::default, |o| o.state),
+        merge(
+            &mut self.pairs,
+            &mut self.pair_out,
+            pairs.len(),
+            |k| (pairs[k], pairs[k].0, pairs[k].1),
+            |o, _| {
+                let (a, b) = old_ab[o];
+                (a.min(b), a.max(b))
             },
+            |_, _, _| PairSlot::default(),
+            |_, _, _| {},
             |p| ledger.close(&p.state, 0.0),
         );
-        self.pair_ab = candidates.iter().map(|c| (c.1, c.2)).collect();
-        self.pair_live = pairs.iter().map(|p| p.state.touching).collect();
-        self.pairs = pairs;
-        self.pair_out = out;
+        drop(old_ab);
+        // The first sphere of each pair is the one with the smaller key.
+        self.pair_ab = pairs;
+        for (a, b) in &mut self.pair_ab {
+            if s.key[*b as usize] < s.key[*a as usize] {
+                std::mem::swap(a, b);
+            }
+        }
+        self.pair_live.clear();
+        self.pair_live
+            .extend(self.pairs.iter().map(|p| p.state.touching));
 
         let mut wall_candidates: Vec<((u32, u64), u32, u32)> = Vec::new();
         for (w, wall) in self.walls.iter().enumerate() {
@@ -674,22 +683,22 @@ impl World {
             }
         }
         wall_candidates.sort_unstable_by_key(|c| c.0);
-        let (slots, out) = merge(
-            std::mem::take(&mut self.wall_slots),
-            std::mem::take(&mut self.wall_out),
-            &wall_candidates,
-            |w| (w.wall, w.key),
-            |(wall, key), sphere, _, old| WallSlot {
+        merge(
+            &mut self.wall_slots,
+            &mut self.wall_out,
+            wall_candidates.len(),
+            |k| wall_candidates[k],
+            |_, w| (w.wall, w.key),
+            |(wall, key), sphere, _| WallSlot {
                 sphere,
                 wall,
                 key,
-                state: old.map_or_else(ContactState::default, |o| o.state),
-                work: old.map_or(0.0, |o| o.work),
+                state: ContactState::default(),
+                work: 0.0,
             },
-            |w| self.ledger.close(&w.state, w.work),
+            |w, sphere, _| w.sphere = sphere,
+            |w| ledger.close(&w.state, w.work),
         );
-        self.wall_slots = slots;
-        self.wall_out = out;
         self.build_adjacency();
         // clone_from keeps the old allocation: a rebuild comes every few steps.
         self.built_sphere_pos.clone_from(&self.spheres.position);
@@ -770,7 +779,7 @@ impl World {
                     let m_eff = b.mass[ba] * b.mass[bb] / (b.mass[ba] + b.mass[bb]);
                     slot.state.props =
                         p.contact
-                            .draw(p.seed, pair_identity(slot.key.0, slot.key.1), false, m_eff);
+                            .draw(p.seed, pair_identity(s.key[i], s.key[j]), false, m_eff);
                     slot.state.has_props = true;
                 }
                 let point = s.position[i] + n * (ri - 0.5 * un);
@@ -1107,26 +1116,4 @@ fn rotate_free(
 fn adjacency(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> Adjacency {
     let (start, entries) = csr(n, items);
     Adjacency { start, entries }
-}
-
-/// Compressed rows `(start, entries)` from `(owner, entry)` pairs, entries in given order:
-/// the fixed gather order that keeps sums independent of the thread count.
-pub(crate) fn csr(
-    n: usize,
-    items: impl Iterator<Item = (u32, u32)> + Clone,
-) -> (Vec<u32>, Vec<u32>) {
-    let mut start = vec![0u32; n + 1];
-    for (owner, _) in items.clone() {
-        start[owner as usize + 1] += 1;
-    }
-    for k in 0..n {
-        start[k + 1] += start[k];
-    }
-    let mut fill = start.clone();
-    let mut entries = vec![0u32; start[n] as usize];
-    for (owner, e) in items {
-        entries[fill[owner as usize] as usize] = e;
-        fill[owner as usize] += 1;
-    }
-    (start, entries)
 }

@@ -22,7 +22,7 @@ use crate::dem::bodies::{Bodies, Spheres};
 use crate::dem::contact_law::ContactState;
 use crate::dem::energy::EnergyReport;
 use crate::dem::material::{pair_identity, wall_identity};
-use crate::dem::neighbors::candidate_pairs;
+use crate::dem::neighbors::{candidate_pairs, in_key_order};
 use crate::dem::slots::merge;
 use crate::dem::walls::Wall;
 use crate::dem::world::{ContactView, Params, Partner};
@@ -67,7 +67,7 @@ struct Warm {
     lambda_a: f64,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 struct PairSlot {
     a: u32,
     b: u32,
@@ -76,7 +76,7 @@ struct PairSlot {
     warm: Option<Warm>,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 struct WallSlot {
     body: u32,
     wall: u32,
@@ -209,35 +209,30 @@ impl PotentialSet {
         let n = bodies.len();
         let radius: Vec<f64> = (0..n).map(|k| self.bound(bodies, k)).collect();
         let ids: Vec<u32> = (0..n as u32).collect();
-        let mut cand: Vec<((u32, u32), u32, u32)> =
-            candidate_pairs(&bodies.position, &radius, &ids, skin)
-                .into_iter()
-                .map(|(i, j)| {
-                    let (ui, uj) = (bodies.uid[i as usize], bodies.uid[j as usize]);
-                    if ui < uj {
-                        ((ui, uj), i, j)
-                    } else {
-                        ((uj, ui), j, i)
-                    }
-                })
-                .collect();
-        cand.sort_unstable_by_key(|c| c.0);
-        let (pairs, out) = merge(
-            std::mem::take(&mut self.pairs),
-            std::mem::take(&mut self.pair_out),
-            &cand,
-            |s| s.key,
-            |key, a, b, old| PairSlot {
+        let cand = in_key_order(
+            candidate_pairs(&bodies.position, &radius, &ids, skin),
+            &bodies.uid,
+        );
+        let uid = |k: u32| bodies.uid[k as usize];
+        let closed = &mut self.closed;
+        merge(
+            &mut self.pairs,
+            &mut self.pair_out,
+            cand.len(),
+            |k| {
+                let (a, b) = cand[k];
+                ((uid(a), uid(b)), a, b)
+            },
+            |_, s| s.key,
+            |key, a, b| PairSlot {
                 a,
                 b,
                 key,
-                state: old.map_or_else(ContactState::default, |o| o.state),
-                warm: old.and_then(|o| o.warm),
+                ..PairSlot::default()
             },
-            |s| self.closed.book(&s.state, 0.0),
+            |s, a, b| (s.a, s.b) = (a, b),
+            |s| closed.book(&s.state, 0.0),
         );
-        self.pairs = pairs;
-        self.pair_out = out;
 
         let mut wall_cand = Vec::new();
         for (w, wall) in walls.iter().enumerate() {
@@ -251,32 +246,30 @@ impl PotentialSet {
             }
         }
         wall_cand.sort_unstable_by_key(|c| c.0);
-        let (slots, out) = merge(
-            std::mem::take(&mut self.walls),
-            std::mem::take(&mut self.wall_out),
-            &wall_cand,
-            |s| s.key,
-            |key, body, wall, old| WallSlot {
+        merge(
+            &mut self.walls,
+            &mut self.wall_out,
+            wall_cand.len(),
+            |k| wall_cand[k],
+            |_, s| s.key,
+            |key, body, wall| WallSlot {
                 body,
                 wall,
                 key,
-                state: old.map_or_else(ContactState::default, |o| o.state),
-                warm: old.and_then(|o| o.warm),
-                work: old.map_or(0.0, |o| o.work),
+                ..WallSlot::default()
             },
-            |s| self.closed.book(&s.state, s.work),
+            |s, body, _| s.body = body,
+            |s| closed.book(&s.state, s.work),
         );
-        self.walls = slots;
-        self.wall_out = out;
 
-        self.body_pairs = crate::dem::world::csr(
+        self.body_pairs = crate::dem::rows::csr(
             n,
             self.pairs
                 .iter()
                 .enumerate()
                 .flat_map(|(s, p)| [(p.a, (s as u32) << 1), (p.b, ((s as u32) << 1) | 1)]),
         );
-        self.body_walls = crate::dem::world::csr(
+        self.body_walls = crate::dem::rows::csr(
             n,
             self.walls
                 .iter()

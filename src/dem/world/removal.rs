@@ -3,7 +3,7 @@
 //! new broad phase (which a removal used to cost: a thousand rebuilds in a plane-strain run).
 
 use super::World;
-use crate::dem::bodies::retain_by;
+use crate::dem::bodies::{renumber, retain_by};
 
 impl World {
     /// Keeps the bodies with `keep[k]`: bodies, spheres, pair and wall slots and the
@@ -16,16 +16,6 @@ impl World {
             .iter()
             .map(|&k| keep[k as usize])
             .collect();
-        let renumber = |mask: &[bool]| -> Vec<u32> {
-            let mut next = 0u32;
-            mask.iter()
-                .map(|&m| {
-                    let i = next;
-                    next += m as u32;
-                    if m { i } else { u32::MAX }
-                })
-                .collect()
-        };
         let new_body = renumber(keep);
         let new_sphere = renumber(&sphere_keep);
         self.bodies.retain(keep);

@@ -1,0 +1,142 @@
+//! Bodies renumbered along a space-filling curve (issue 7's linear cost). The contact pass
+//! reads both spheres of every candidate pair and the gather every pair of a body; with
+//! bodies numbered in the order they were placed, a large packing's neighbours lie
+//! thousands of entries apart and every such read leaves the caches. In Morton order of
+//! their cells, neighbours in space are mostly neighbours in memory.
+//!
+//! Only large worlds are renumbered (a small one fits in the caches in any order, and the
+//! study's reference runs keep their bits); the order is a function of the positions and
+//! the current order, so the same on any number of threads.
+
+use super::World;
+use crate::dem::bodies::permute;
+
+/// Worlds with fewer bodies keep their order.
+pub const REORDER_MIN_BODIES: usize = 8192;
+/// Contact-list rebuilds between two renumberings.
+pub const REORDER_INTERVAL: u64 = 50;
+
+impl World {
+    pub(super) fn reorder_due(&self) -> bool {
+        self.potential.is_none()
+            && self.bodies.len() >= REORDER_MIN_BODIES
+            && self.rebuilds.is_multiple_of(REORDER_INTERVAL)
+    }
+
+    /// Renumbers the bodies (and so their spheres) in Morton order of the cells of a grid
+    /// one sphere diameter wide; every list that names a body or a sphere follows, and the
+    /// pair list is sorted again by its spheres. Called at a rebuild, with the layout current.
+    pub(super) fn reorder_bodies(&mut self) {
+        let b = &self.bodies;
+        let n = b.len();
+        let h = 2.0
+            * self
+                .spheres
+                .radius
+                .iter()
+                .copied()
+                .fold(f64::MIN_POSITIVE, f64::max);
+        let lo = b
+            .position
+            .iter()
+            .fold(nalgebra::Vector3::repeat(f64::INFINITY), |lo, p| lo.inf(p));
+        let code = |k: usize| {
+            let c = (b.position[k] - lo) / h;
+            morton(c.map(|v| (v.max(0.0) as u64).min(MORTON_MAX)))
+        };
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        order.sort_by_cached_key(|&k| (code(k as usize), k));
+        if order.iter().enumerate().all(|(k, &o)| o as usize == k) {
+            return;
+        }
+
+        // Spheres: body after body in the new order, members in their order.
+        let s = &mut self.spheres;
+        let mut first = vec![0u32; n + 1];
+        for &k in &s.body {
+            first[k as usize + 1] += 1;
+        }
+        for k in 0..n {
+            first[k + 1] += first[k];
+        }
+        let sphere_order: Vec<u32> = order
+            .iter()
+            .flat_map(|&k| first[k as usize]..first[k as usize + 1])
+            .collect();
+        let mut new_sphere = vec![0u32; sphere_order.len()];
+        for (new, &old) in sphere_order.iter().enumerate() {
+            new_sphere[old as usize] = new as u32;
+        }
+        let mut new_body = vec![0u32; n];
+        for (new, &old) in order.iter().enumerate() {
+            new_body[old as usize] = new as u32;
+        }
+
+        self.bodies.permute(&order);
+        permute(&mut s.body, &sphere_order);
+        for k in &mut s.body {
+            *k = new_body[*k as usize];
+        }
+        permute(&mut s.member, &sphere_order);
+        permute(&mut s.radius, &sphere_order);
+        permute(&mut s.local, &sphere_order);
+        permute(&mut s.key, &sphere_order);
+        permute(&mut s.position, &sphere_order);
+        permute(&mut s.arm, &sphere_order);
+        if self.built_sphere_pos.len() == sphere_order.len() {
+            permute(&mut self.built_sphere_pos, &sphere_order);
+        }
+
+        // Pairs keep their orientation (smaller key first) and are sorted by their spheres'
+        // new indices, the order the merge with the next candidates needs.
+        for (a, b) in &mut self.pair_ab {
+            (*a, *b) = (new_sphere[*a as usize], new_sphere[*b as usize]);
+        }
+        let ab = &self.pair_ab;
+        let mut slot_order: Vec<u32> = (0..ab.len() as u32).collect();
+        slot_order.sort_unstable_by_key(|&k| {
+            let (a, b) = ab[k as usize];
+            (a.min(b), a.max(b))
+        });
+        permute(&mut self.pairs, &slot_order);
+        permute(&mut self.pair_out, &slot_order);
+        permute(&mut self.pair_live, &slot_order);
+        permute(&mut self.pair_ab, &slot_order);
+        // Wall slots are sorted by (wall, sphere key): only the index changes.
+        for w in &mut self.wall_slots {
+            w.sphere = new_sphere[w.sphere as usize];
+        }
+        self.build_adjacency();
+    }
+}
+
+/// Largest cell coordinate a 64-bit Morton code holds (21 bits per axis).
+const MORTON_MAX: u64 = (1 << 21) - 1;
+
+/// Interleaves the bits of the three coordinates (x lowest).
+fn morton(c: nalgebra::Vector3<u64>) -> u64 {
+    let spread = |mut v: u64| {
+        v &= MORTON_MAX;
+        v = (v | (v << 32)) & 0x001f_0000_0000_ffff;
+        v = (v | (v << 16)) & 0x001f_0000_ff00_00ff;
+        v = (v | (v << 8)) & 0x100f_00f0_0f00_f00f;
+        v = (v | (v << 4)) & 0x10c3_0c30_c30c_30c3;
+        (v | (v << 2)) & 0x1249_2492_4924_9249
+    };
+    spread(c.x) | (spread(c.y) << 1) | (spread(c.z) << 2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn morton_interleaves_bits() {
+        let m = |x, y, z| morton(nalgebra::Vector3::new(x, y, z));
+        assert_eq!(m(1, 0, 0), 0b001);
+        assert_eq!(m(0, 1, 0), 0b010);
+        assert_eq!(m(0, 0, 1), 0b100);
+        assert_eq!(m(3, 0, 0), 0b001_001);
+        assert_eq!(m(MORTON_MAX, MORTON_MAX, MORTON_MAX), (1u64 << 63) - 1);
+    }
+}
