@@ -21,8 +21,10 @@ use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 mod order;
+mod pairs;
 mod removal;
 mod sleep;
+use pairs::{NO_CONTACT, SpherePairs};
 use sleep::WakeFlags;
 pub use sleep::{SLEEP_PASS_INTERVAL, SleepRule, SleepStats, is_calm};
 
@@ -73,16 +75,6 @@ struct ContactOut {
     /// Force on the second partner (the sphere, for a wall contact).
     force: Vector3<f64>,
     point: Vector3<f64>,
-}
-
-/// The persistent part of a candidate sphere pair. Its spheres `(a, b)` (`a` has the
-/// smaller key; the keys `(key[a], key[b])` are the pair's identity) and whether it touches
-/// live in compact arrays beside it (`World::pair_ab`, `World::pair_live`): the contact pass
-/// reads those for every candidate, this only for the pairs that touch, and most candidates
-/// do not. The list is sorted by `(min(a, b), max(a, b))`, the order the broad phase gives.
-#[derive(Clone, Debug, Default)]
-struct PairSlot {
-    state: ContactState,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -146,11 +138,8 @@ pub struct World {
     bodies: Bodies,
     spheres: Spheres,
     walls: Vec<Wall>,
-    pairs: Vec<PairSlot>,
-    pair_ab: Vec<(u32, u32)>,
-    /// `pairs[k].state.touching`, mirrored for the contact pass and the gather.
-    pair_live: Vec<bool>,
-    pair_out: Vec<ContactOut>,
+    /// Sphere–sphere candidates and contacts (`world::pairs`).
+    pairs: SpherePairs,
     wall_slots: Vec<WallSlot>,
     wall_out: Vec<ContactOut>,
     body_pairs: Adjacency,
@@ -222,10 +211,7 @@ impl World {
             bodies: Bodies::default(),
             spheres: Spheres::default(),
             walls: Vec::new(),
-            pairs: Vec::new(),
-            pair_ab: Vec::new(),
-            pair_live: Vec::new(),
-            pair_out: Vec::new(),
+            pairs: SpherePairs::default(),
             wall_slots: Vec::new(),
             wall_out: Vec::new(),
             body_pairs: Adjacency::default(),
@@ -376,8 +362,8 @@ impl World {
     pub fn set_contact_model(&mut self, model: ContactModel) {
         self.params.contact = model;
         self.wake_all();
-        for p in &mut self.pairs {
-            p.state.has_props = false;
+        for p in &mut self.pairs.state {
+            p.has_props = false;
         }
         for w in &mut self.wall_slots {
             w.state.has_props = false;
@@ -541,7 +527,7 @@ impl World {
                 self.walls[w.wall as usize].name
             )
         } else {
-            let (a, b) = self.pair_ab[code as usize];
+            let (a, b) = self.pairs.ab[code as usize];
             format!("the contact of bodies uid {} and {}", uid(a), uid(b))
         }
     }
@@ -644,32 +630,8 @@ impl World {
         } else {
             Vec::new()
         };
-        let old_ab = std::mem::take(&mut self.pair_ab);
         let ledger = &mut self.ledger;
-        merge(
-            &mut self.pairs,
-            &mut self.pair_out,
-            pairs.len(),
-            |k| (pairs[k], pairs[k].0, pairs[k].1),
-            |o, _| {
-                let (a, b) = old_ab[o];
-                (a.min(b), a.max(b))
-            },
-            |_, _, _| PairSlot::default(),
-            |_, _, _| {},
-            |p| ledger.close(&p.state, 0.0),
-        );
-        drop(old_ab);
-        // The first sphere of each pair is the one with the smaller key.
-        self.pair_ab = pairs;
-        for (a, b) in &mut self.pair_ab {
-            if s.key[*b as usize] < s.key[*a as usize] {
-                std::mem::swap(a, b);
-            }
-        }
-        self.pair_live.clear();
-        self.pair_live
-            .extend(self.pairs.iter().map(|p| p.state.touching));
+        self.pairs.rebuild(pairs, &s.key, |p| ledger.close(p, 0.0));
 
         let mut wall_candidates: Vec<((u32, u64), u32, u32)> = Vec::new();
         for (w, wall) in self.walls.iter().enumerate() {
@@ -713,7 +675,7 @@ impl World {
         let body_of = |sphere: u32| self.spheres.body[sphere as usize];
         self.body_pairs = adjacency(
             n_bodies,
-            self.pair_ab.iter().enumerate().flat_map(|(k, &(a, b))| {
+            self.pairs.ab.iter().enumerate().flat_map(|(k, &(a, b))| {
                 [
                     (body_of(a), (k as u32) << 1),
                     (body_of(b), ((k as u32) << 1) | 1),
@@ -734,16 +696,39 @@ impl World {
     fn pair_forces(&mut self) -> (f64, u64) {
         let (s, b, p, wake) = (&self.spheres, &self.bodies, &self.params, &self.wake);
         let dt = p.dt;
-        (
-            self.pair_ab.par_iter(),
-            self.pair_live.par_iter_mut(),
-            self.pairs.par_iter_mut(),
-            self.pair_out.par_iter_mut(),
-        )
+        let pairs = &mut self.pairs;
+        // Candidates without a contact that start touching get one (the contact pass below
+        // repeats the test); frozen pairs stay as they are.
+        let (ab, contact) = (&pairs.ab, &pairs.contact);
+        let opening: Vec<u32> = (ab.par_iter(), contact.par_iter())
             .into_par_iter()
             .enumerate()
-            .with_min_len(512)
-            .map(|(k, (&(i, j), live, slot, out))| {
+            .with_min_len(1024)
+            .filter_map(|(k, (&(i, j), &c))| {
+                if c != NO_CONTACT {
+                    return None;
+                }
+                let (i, j) = (i as usize, j as usize);
+                let rsum = s.radius[i] + s.radius[j];
+                let touch = (s.position[j] - s.position[i]).norm_squared() < rsum * rsum;
+                let frozen = b.asleep[s.body[i] as usize] && b.asleep[s.body[j] as usize];
+                (touch && !frozen).then_some(k as u32)
+            })
+            .collect();
+        for k in opening {
+            pairs.open(k);
+        }
+        let ab = &pairs.ab;
+        (
+            pairs.state.par_iter_mut(),
+            pairs.out.par_iter_mut(),
+            pairs.live.par_iter_mut(),
+            pairs.owner.par_iter(),
+        )
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|(state, out, live, &k)| {
+                let (i, j) = ab[k as usize];
                 let (i, j) = (i as usize, j as usize);
                 let d = s.position[j] - s.position[i];
                 let (ri, rj) = (s.radius[i], s.radius[j]);
@@ -751,7 +736,7 @@ impl World {
                 let dist2 = d.norm_squared();
                 if dist2 >= rsum * rsum {
                     if *live {
-                        slot.state.release(out, dt);
+                        state.release(out, dt);
                         *live = false;
                     }
                     return (0.0, k as u64);
@@ -775,19 +760,19 @@ impl World {
                         wake.request(sleeper);
                     }
                 }
-                if !slot.state.has_props {
+                if !state.has_props {
                     let m_eff = b.mass[ba] * b.mass[bb] / (b.mass[ba] + b.mass[bb]);
-                    slot.state.props =
+                    state.props =
                         p.contact
                             .draw(p.seed, pair_identity(s.key[i], s.key[j]), false, m_eff);
-                    slot.state.has_props = true;
+                    state.has_props = true;
                 }
                 let point = s.position[i] + n * (ri - 0.5 * un);
                 let (wa, wb) = (b.angular_velocity[ba], b.angular_velocity[bb]);
                 let va = b.velocity[ba] + wa.cross(&(point - b.position[ba]));
                 let vb = b.velocity[bb] + wb.cross(&(point - b.position[bb]));
                 let spin = 0.5 * (wa + wb).dot(&n);
-                let law = slot.state.evaluate(n, un, vb - va, spin, dt);
+                let law = state.evaluate(n, un, vb - va, spin, dt);
                 *out = ContactOut {
                     force: law.force,
                     point,
@@ -856,7 +841,7 @@ impl World {
     fn integrate(&mut self) -> (Option<usize>, u64) {
         let p = &self.params;
         let (dt, g, lambda) = (p.dt, p.gravity, p.local_damping);
-        let (pairs, walls, live) = (&self.pair_out, &self.wall_out, &self.pair_live);
+        let (pairs, walls) = (&self.pairs, &self.wall_out);
         let (adj_p, adj_w) = (&self.body_pairs, &self.body_walls);
         let pp = self.potential.as_deref();
         let (sleep, wake) = (p.sleep, &self.wake);
@@ -891,10 +876,9 @@ impl World {
                 let mut f = Vector3::zeros();
                 let mut t = Vector3::zeros();
                 for &e in adj_p.of(k) {
-                    if !live[(e >> 1) as usize] {
-                        continue; // apart: its output is zero
-                    }
-                    let out = &pairs[(e >> 1) as usize];
+                    let Some(out) = pairs.touching_out((e >> 1) as usize) else {
+                        continue; // apart: no force
+                    };
                     let fc = if e & 1 == 1 { out.force } else { -out.force };
                     f += fc;
                     t += (out.point - *x).cross(&fc);
@@ -992,8 +976,8 @@ impl World {
             r.gravitational -= b.mass[k] * self.params.gravity.dot(&b.position[k]);
             r.dissipated_damping += b.damping_dissipated[k];
         }
-        for slot in &self.pairs {
-            r.add_contact(&slot.state, 0.0);
+        for state in &self.pairs.state {
+            r.add_contact(state, 0.0);
         }
         for slot in &self.wall_slots {
             r.add_contact(&slot.state, slot.work);
@@ -1026,13 +1010,14 @@ impl World {
     /// The touching contacts with their forces (pairs in key order, then walls).
     pub fn contacts(&self) -> impl Iterator<Item = ContactView> + '_ {
         let s = &self.spheres;
-        let pairs = self
-            .pairs
-            .iter()
-            .zip(&self.pair_out)
-            .zip(&self.pair_ab)
-            .filter(|((p, _), _)| p.state.touching)
-            .map(move |((p, out), &(a, b))| ContactView {
+        let pp = &self.pairs;
+        let pairs = (0..pp.len()).filter_map(move |k| {
+            let c = pp.contact[k];
+            if c == NO_CONTACT || !pp.state[c as usize].touching {
+                return None;
+            }
+            let (state, out, (a, b)) = (&pp.state[c as usize], &pp.out[c as usize], pp.ab[k]);
+            Some(ContactView {
                 body_a: s.body[a as usize] as usize,
                 member_a: s.member[a as usize],
                 other: Partner::Body {
@@ -1041,9 +1026,10 @@ impl World {
                 },
                 point: out.point,
                 force_on_a: -out.force,
-                overlap: p.state.overlap,
-                normal_force: out.force.dot(&p.state.normal),
-            });
+                overlap: state.overlap,
+                normal_force: out.force.dot(&state.normal),
+            })
+        });
         let walls = self
             .wall_slots
             .iter()

@@ -87,21 +87,9 @@ impl World {
             permute(&mut self.built_sphere_pos, &sphere_order);
         }
 
-        // Pairs keep their orientation (smaller key first) and are sorted by their spheres'
-        // new indices, the order the merge with the next candidates needs.
-        for (a, b) in &mut self.pair_ab {
-            (*a, *b) = (new_sphere[*a as usize], new_sphere[*b as usize]);
-        }
-        let ab = &self.pair_ab;
-        let mut slot_order: Vec<u32> = (0..ab.len() as u32).collect();
-        slot_order.sort_unstable_by_key(|&k| {
-            let (a, b) = ab[k as usize];
-            (a.min(b), a.max(b))
-        });
-        permute(&mut self.pairs, &slot_order);
-        permute(&mut self.pair_out, &slot_order);
-        permute(&mut self.pair_live, &slot_order);
-        permute(&mut self.pair_ab, &slot_order);
+        // Pairs keep their orientation (smaller key first) and are sorted again by their
+        // spheres' new indices, the order the merge with the next candidates needs.
+        self.pairs.renumber_spheres(&new_sphere);
         // Wall slots are sorted by (wall, sphere key): only the index changes.
         for w in &mut self.wall_slots {
             w.sphere = new_sphere[w.sphere as usize];

@@ -35,22 +35,9 @@ impl World {
             retain_by(&mut self.built_sphere_pos, &sphere_keep);
         }
 
-        let pair_keep: Vec<bool> = self
-            .pair_ab
-            .iter()
-            .map(|&(a, b)| sphere_keep[a as usize] && sphere_keep[b as usize])
-            .collect();
-        for (p, _) in self.pairs.iter().zip(&pair_keep).filter(|(_, k)| !**k) {
-            self.ledger.close(&p.state, 0.0);
-        }
-        retain_by(&mut self.pairs, &pair_keep);
-        retain_by(&mut self.pair_out, &pair_keep);
-        retain_by(&mut self.pair_live, &pair_keep);
-        retain_by(&mut self.pair_ab, &pair_keep);
-        for (a, b) in &mut self.pair_ab {
-            *a = new_sphere[*a as usize];
-            *b = new_sphere[*b as usize];
-        }
+        let ledger = &mut self.ledger;
+        self.pairs
+            .retain(&sphere_keep, &new_sphere, |p| ledger.close(p, 0.0));
 
         let wall_keep: Vec<bool> = self
             .wall_slots

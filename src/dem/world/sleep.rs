@@ -142,7 +142,7 @@ impl World {
         if !self.step.is_multiple_of(SLEEP_PASS_INTERVAL) {
             return;
         }
-        let (pairs, ab, spheres, walls) = (&self.pairs, &self.pair_ab, &self.spheres, &self.walls);
+        let (pairs, spheres, walls) = (&self.pairs, &self.spheres, &self.walls);
         let (adj_p, adj_w, slots) = (&self.body_pairs, &self.body_walls, &self.wall_slots);
         let settled = |k: usize| b.asleep[k] || b.calm_steps[k] >= rule.calm_steps;
         let falling: Vec<usize> = (0..b.len())
@@ -153,9 +153,12 @@ impl World {
                     return false;
                 }
                 let partners_settled = adj_p.of(k).iter().all(|&e| {
-                    let (p, (a, b)) = (&pairs[(e >> 1) as usize], ab[(e >> 1) as usize]);
+                    let (a, b) = pairs.ab[(e >> 1) as usize];
                     let other = if e & 1 == 1 { a } else { b };
-                    !p.state.touching || settled(spheres.body[other as usize] as usize)
+                    let touching = pairs
+                        .state_of((e >> 1) as usize)
+                        .is_some_and(|p| p.touching);
+                    !touching || settled(spheres.body[other as usize] as usize)
                 });
                 let no_moving_wall = adj_w.of(k).iter().all(|&e| {
                     let w = &slots[e as usize];

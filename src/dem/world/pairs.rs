@@ -1,0 +1,231 @@
+//! The sphere–sphere contact set of a clump world: the broad phase's candidate pairs, and
+//! contact state only for the pairs that touch.
+//!
+//! Most candidates (two per sphere) never touch (0.6 contacts per sphere in a dense
+//! packing). The contact pass reads every candidate's spheres, but the state (spring,
+//! properties, energy books: 128 bytes) and output of the touching ones only; kept in their
+//! own dense arrays, those are read in order instead of scattered over a list three times
+//! as long, which in a large packing no longer fits in the caches (issue 7's linear cost).
+//!
+//! Contacts are stored in candidate order at each rebuild; a pair that starts touching in
+//! between gets a contact appended at the end (in candidate order, so the same on any
+//! number of threads). A contact whose pair has parted keeps its state until the next
+//! rebuild (it may touch again), and is then closed: a parted state holds nothing the law
+//! reads again except the drawn properties, which are drawn again from the same seed.
+
+use super::ContactOut;
+use crate::dem::bodies::{renumber, retain_by};
+use crate::dem::contact_law::ContactState;
+
+/// `SpherePairs::contact` of a candidate without contact state.
+pub(super) const NO_CONTACT: u32 = u32::MAX;
+
+#[derive(Clone, Debug, Default)]
+pub(super) struct SpherePairs {
+    /// Candidate pairs `(a, b)`, `a` the sphere with the smaller key (the keys are the
+    /// pair's identity), sorted by `(min(a, b), max(a, b))`, the broad phase's order.
+    pub ab: Vec<(u32, u32)>,
+    /// Each candidate's contact, or [`NO_CONTACT`].
+    pub contact: Vec<u32>,
+    /// Per contact: its state, its output (read by the gather), whether it touches now,
+    /// and its candidate.
+    pub state: Vec<ContactState>,
+    pub out: Vec<ContactOut>,
+    pub live: Vec<bool>,
+    pub owner: Vec<u32>,
+}
+
+impl SpherePairs {
+    pub fn len(&self) -> usize {
+        self.ab.len()
+    }
+
+    /// Candidate `k`'s output, if it touches.
+    #[inline]
+    pub fn touching_out(&self, k: usize) -> Option<&ContactOut> {
+        let c = self.contact[k];
+        (c != NO_CONTACT && self.live[c as usize]).then(|| &self.out[c as usize])
+    }
+
+    /// Candidate `k`'s contact state, if it has one.
+    pub fn state_of(&self, k: usize) -> Option<&ContactState> {
+        let c = self.contact[k];
+        (c != NO_CONTACT).then(|| &self.state[c as usize])
+    }
+
+    /// Candidate `k` starts touching: a fresh contact, appended.
+    pub fn open(&mut self, k: u32) {
+        self.contact[k as usize] = self.state.len() as u32;
+        self.state.push(ContactState::default());
+        self.out.push(ContactOut::default());
+        self.live.push(false);
+        self.owner.push(k);
+    }
+
+    /// Replaces the candidates by `pairs` (`(i, j)`, `i < j`, sorted, from the broad phase).
+    /// A pair that persists and touches keeps its contact; every other contact is handed to
+    /// `close` (to book what it dissipated and stored). `key` orients each pair.
+    pub fn rebuild(
+        &mut self,
+        pairs: Vec<(u32, u32)>,
+        key: &[u64],
+        mut close: impl FnMut(&ContactState),
+    ) {
+        let old_ab = std::mem::replace(&mut self.ab, pairs);
+        let old_contact = std::mem::take(&mut self.contact);
+        let old_state = std::mem::take(&mut self.state);
+        let old_out = std::mem::take(&mut self.out);
+        self.live.clear();
+        self.owner.clear();
+        self.contact = vec![NO_CONTACT; self.ab.len()];
+        let mut carried = vec![false; old_state.len()];
+        let sorted = |(a, b): (u32, u32)| (a.min(b), a.max(b));
+        let mut o = 0;
+        for (k, &pair) in self.ab.iter().enumerate() {
+            while o < old_ab.len() && sorted(old_ab[o]) < pair {
+                o += 1;
+            }
+            if o < old_ab.len() && sorted(old_ab[o]) == pair {
+                let c = old_contact[o];
+                if c != NO_CONTACT && old_state[c as usize].touching {
+                    self.contact[k] = self.state.len() as u32;
+                    self.state.push(old_state[c as usize]);
+                    self.out.push(old_out[c as usize]);
+                    self.live.push(true);
+                    self.owner.push(k as u32);
+                    carried[c as usize] = true;
+                }
+                o += 1;
+            }
+        }
+        for (s, _) in old_state.iter().zip(&carried).filter(|(_, c)| !**c) {
+            close(s);
+        }
+        for (a, b) in &mut self.ab {
+            if key[*b as usize] < key[*a as usize] {
+                std::mem::swap(a, b);
+            }
+        }
+    }
+
+    /// Keeps the candidates whose spheres both stay (`keep`), their spheres renumbered by
+    /// `new_sphere`; the contacts of the others go to `close`.
+    pub fn retain(
+        &mut self,
+        keep: &[bool],
+        new_sphere: &[u32],
+        mut close: impl FnMut(&ContactState),
+    ) {
+        let keep_pair: Vec<bool> = self
+            .ab
+            .iter()
+            .map(|&(a, b)| keep[a as usize] && keep[b as usize])
+            .collect();
+        let keep_contact: Vec<bool> = self.owner.iter().map(|&k| keep_pair[k as usize]).collect();
+        for (s, _) in self.state.iter().zip(&keep_contact).filter(|(_, k)| !**k) {
+            close(s);
+        }
+        let (new_pair, new_contact) = (renumber(&keep_pair), renumber(&keep_contact));
+        retain_by(&mut self.ab, &keep_pair);
+        for (a, b) in &mut self.ab {
+            (*a, *b) = (new_sphere[*a as usize], new_sphere[*b as usize]);
+        }
+        retain_by(&mut self.contact, &keep_pair);
+        for c in &mut self.contact {
+            if *c != NO_CONTACT {
+                *c = new_contact[*c as usize];
+            }
+        }
+        retain_by(&mut self.state, &keep_contact);
+        retain_by(&mut self.out, &keep_contact);
+        retain_by(&mut self.live, &keep_contact);
+        retain_by(&mut self.owner, &keep_contact);
+        for k in &mut self.owner {
+            *k = new_pair[*k as usize];
+        }
+    }
+
+    /// Renumbers the spheres (`new_sphere[old]`) and sorts the candidates again.
+    pub fn renumber_spheres(&mut self, new_sphere: &[u32]) {
+        for (a, b) in &mut self.ab {
+            (*a, *b) = (new_sphere[*a as usize], new_sphere[*b as usize]);
+        }
+        let ab = &self.ab;
+        let mut order: Vec<u32> = (0..ab.len() as u32).collect();
+        order.sort_unstable_by_key(|&k| {
+            let (a, b) = ab[k as usize];
+            (a.min(b), a.max(b))
+        });
+        crate::dem::bodies::permute(&mut self.ab, &order);
+        crate::dem::bodies::permute(&mut self.contact, &order);
+        let mut new_pair = vec![0u32; order.len()];
+        for (new, &old) in order.iter().enumerate() {
+            new_pair[old as usize] = new as u32;
+        }
+        for k in &mut self.owner {
+            *k = new_pair[*k as usize];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state(touching: bool, overlap: f64, dissipated: f64) -> ContactState {
+        let mut s = ContactState::default();
+        (s.touching, s.overlap, s.dissipated_normal) = (touching, overlap, dissipated);
+        s
+    }
+
+    /// A touching pair that persists keeps its state; a parted one and a gone one are
+    /// closed; a new one starts without state; pairs are oriented by key.
+    #[test]
+    fn rebuild_carries_touching_contacts_only() {
+        let mut p = SpherePairs {
+            ab: vec![(0, 1), (0, 2), (1, 3)],
+            ..SpherePairs::default()
+        };
+        p.contact = vec![NO_CONTACT; 3];
+        for k in [0, 1, 2] {
+            p.open(k);
+        }
+        p.state[0] = state(true, 1.0, 0.0);
+        p.state[1] = state(false, 0.0, 2.0); // parted
+        p.state[2] = state(true, 0.0, 3.0); // its pair leaves the list
+        let mut closed = Vec::new();
+        let key = [10u64, 20, 30, 5];
+        p.rebuild(vec![(0, 1), (0, 2), (2, 3)], &key, |s| {
+            closed.push(s.dissipated_normal)
+        });
+        assert_eq!(p.ab, vec![(0, 1), (0, 2), (3, 2)]);
+        assert_eq!(p.contact, vec![0, NO_CONTACT, NO_CONTACT]);
+        assert_eq!(p.state.len(), 1);
+        assert_eq!(p.state[0].overlap, 1.0);
+        assert_eq!(p.owner, vec![0]);
+        closed.sort_by(f64::total_cmp);
+        assert_eq!(closed, vec![2.0, 3.0]);
+    }
+
+    #[test]
+    fn retain_drops_the_pairs_of_removed_spheres() {
+        let mut p = SpherePairs {
+            ab: vec![(0, 1), (0, 2), (1, 2)],
+            ..SpherePairs::default()
+        };
+        p.contact = vec![NO_CONTACT; 3];
+        p.open(2);
+        p.open(0);
+        p.state[0].overlap = 12.0;
+        p.state[1].overlap = 1.0;
+        let mut closed = Vec::new();
+        // Sphere 1 goes: pairs (0, 1) and (1, 2) with it, and both contacts.
+        p.retain(&[true, false, true], &[0, u32::MAX, 1], |s| {
+            closed.push(s.overlap)
+        });
+        assert_eq!(p.ab, vec![(0, 1)]);
+        assert_eq!(p.contact, vec![NO_CONTACT]);
+        assert!(p.state.is_empty() && p.owner.is_empty());
+        assert_eq!(closed, vec![12.0, 1.0]);
+    }
+}
