@@ -120,10 +120,14 @@ pub fn candidate_pairs(
     let chunks: Vec<Vec<(u32, u32)>> = (0..n_cells.div_ceil(CELL_CHUNK))
         .into_par_iter()
         .map(|chunk| {
-            let mut out = Vec::new();
-            let mut hits: Vec<u32> = Vec::new();
             let first = chunk * CELL_CHUNK;
-            for cell in first..(first + CELL_CHUNK).min(n_cells) {
+            let last = (first + CELL_CHUNK).min(n_cells);
+            // About 2 pairs per sphere in a dense packing: room for that, so that the
+            // list is not grown (and copied, and left behind) step by step.
+            let own_spheres = (start[last] - start[first]) as usize;
+            let mut out = Vec::with_capacity(3 * own_spheres);
+            let mut hits: Vec<u32> = Vec::new();
+            for cell in first..last {
                 let own = &packed[start[cell] as usize..start[cell + 1] as usize];
                 if own.is_empty() {
                     continue;

@@ -14,7 +14,7 @@
 //! reads again except the drawn properties, which are drawn again from the same seed.
 
 use super::ContactOut;
-use crate::dem::bodies::{renumber, retain_by};
+use crate::dem::bodies::{permute, renumber, retain_by};
 use crate::dem::contact_law::ContactState;
 
 /// `SpherePairs::contact` of a candidate without contact state.
@@ -72,13 +72,12 @@ impl SpherePairs {
         mut close: impl FnMut(&ContactState),
     ) {
         let old_ab = std::mem::replace(&mut self.ab, pairs);
-        let old_contact = std::mem::take(&mut self.contact);
-        let old_state = std::mem::take(&mut self.state);
-        let old_out = std::mem::take(&mut self.out);
-        self.live.clear();
-        self.owner.clear();
-        self.contact = vec![NO_CONTACT; self.ab.len()];
-        let mut carried = vec![false; old_state.len()];
+        let old_contact = std::mem::replace(&mut self.contact, vec![NO_CONTACT; self.ab.len()]);
+        // Where each old contact goes: the carried ones to 0, 1, ... in the new candidate
+        // order, the others after them; then one permutation in place (no second copy).
+        let n_old = self.state.len();
+        let mut goes_to = vec![NO_CONTACT; n_old];
+        let mut carried = 0u32;
         let sorted = |(a, b): (u32, u32)| (a.min(b), a.max(b));
         let mut o = 0;
         for (k, &pair) in self.ab.iter().enumerate() {
@@ -87,20 +86,40 @@ impl SpherePairs {
             }
             if o < old_ab.len() && sorted(old_ab[o]) == pair {
                 let c = old_contact[o];
-                if c != NO_CONTACT && old_state[c as usize].touching {
-                    self.contact[k] = self.state.len() as u32;
-                    self.state.push(old_state[c as usize]);
-                    self.out.push(old_out[c as usize]);
-                    self.live.push(true);
-                    self.owner.push(k as u32);
-                    carried[c as usize] = true;
+                if c != NO_CONTACT && self.state[c as usize].touching {
+                    self.contact[k] = carried;
+                    self.owner[c as usize] = k as u32;
+                    goes_to[c as usize] = carried;
+                    carried += 1;
                 }
                 o += 1;
             }
         }
-        for (s, _) in old_state.iter().zip(&carried).filter(|(_, c)| !**c) {
-            close(s);
+        drop(old_ab);
+        drop(old_contact);
+        let mut next = carried;
+        for (c, g) in goes_to.iter_mut().enumerate() {
+            if *g == NO_CONTACT {
+                close(&self.state[c]);
+                *g = next;
+                next += 1;
+            }
         }
+        // `permute` takes, for each new place, the old item that goes there.
+        let mut order = vec![0u32; n_old];
+        for (c, &g) in goes_to.iter().enumerate() {
+            order[g as usize] = c as u32;
+        }
+        drop(goes_to);
+        let m = carried as usize;
+        permute(&mut self.state, &order);
+        permute(&mut self.out, &order);
+        permute(&mut self.owner, &order);
+        self.state.truncate(m);
+        self.out.truncate(m);
+        self.owner.truncate(m);
+        self.live.clear();
+        self.live.resize(m, true);
         for (a, b) in &mut self.ab {
             if key[*b as usize] < key[*a as usize] {
                 std::mem::swap(a, b);
@@ -156,8 +175,8 @@ impl SpherePairs {
             let (a, b) = ab[k as usize];
             (a.min(b), a.max(b))
         });
-        crate::dem::bodies::permute(&mut self.ab, &order);
-        crate::dem::bodies::permute(&mut self.contact, &order);
+        permute(&mut self.ab, &order);
+        permute(&mut self.contact, &order);
         let mut new_pair = vec![0u32; order.len()];
         for (new, &old) in order.iter().enumerate() {
             new_pair[old as usize] = new as u32;
