@@ -1,8 +1,10 @@
-//! Persistent contact slots across list rebuilds: the one merge every contact set uses
-//! (clump pairs and walls in `world`, potential-particle pairs and walls in `potential`).
+//! Persistent contact slots across list rebuilds: the merge of the contact sets that keep a
+//! slot per candidate (sphere–wall in `world`, potential-particle pairs and walls in
+//! `potential`; the clump world's sphere pairs keep state only where they touch, see
+//! `world::pairs`).
 //!
 //! The merge works in the old lists' storage: the new list never lives beside the old one,
-//! so a rebuild needs no second copy of the contact state (the largest array of a run).
+//! so a rebuild needs no second copy of the contact state.
 
 /// Slot index meaning "no old slot".
 const NONE: u32 = u32::MAX;
