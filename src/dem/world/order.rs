@@ -117,6 +117,81 @@ fn morton(c: nalgebra::Vector3<u64>) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bench::{RHO, lattice::Lattice, packing_params};
+    use crate::dem::{ClumpTemplate, walls::open_box};
+    use std::collections::BTreeMap;
+
+    /// `(uid a, member a, uid b or -1 - wall, member b)`.
+    type Partners = (u32, u32, i64, u32);
+
+    /// Contacts keyed by their partners: (force on a, overlap).
+    fn contacts_by_uid(w: &World) -> BTreeMap<Partners, ([f64; 3], f64)> {
+        let uid = |k: usize| w.bodies().uid[k];
+        w.contacts()
+            .map(|c| {
+                let (other, member) = match c.other {
+                    crate::dem::Partner::Body { index, member } => (uid(index) as i64, member),
+                    crate::dem::Partner::Wall(k) => (-(k as i64) - 1, 0),
+                };
+                let f = c.force_on_a;
+                (
+                    (uid(c.body_a), c.member_a, other, member),
+                    ([f.x, f.y, f.z], c.overlap),
+                )
+            })
+            .collect()
+    }
+
+    /// Renumbering changes no body and no contact: the same bodies by uid, the same
+    /// contacts with the same springs, and the next step's contact forces (computed from the
+    /// same positions) bit for bit the same; the contact list stays sorted by its spheres.
+    #[test]
+    fn renumbering_keeps_every_body_and_contact() {
+        let mut w = World::new(packing_params(3), vec![ClumpTemplate::jgs_tetra()]);
+        for wall in open_box(0.05) {
+            w.add_wall(wall);
+        }
+        Lattice {
+            per_side: 4,
+            spacing: 2.05 * 5e-3,
+            z0: 0.001,
+            jitter: 2e-4,
+            speed: 0.0,
+        }
+        .fill(&mut w, 300, RHO, 3);
+        w.run(1500).unwrap();
+        let mut renumbered = w.clone();
+        renumbered.reorder_bodies();
+        assert_ne!(renumbered.bodies().uid, w.bodies().uid, "the order changed");
+        let by_uid = |w: &World| {
+            let b = w.bodies();
+            let mut v: Vec<_> = (0..b.len())
+                .map(|k| {
+                    (
+                        b.uid[k],
+                        b.position[k],
+                        b.velocity[k],
+                        b.angular_momentum[k],
+                    )
+                })
+                .collect();
+            v.sort_by_key(|e| e.0);
+            v
+        };
+        assert_eq!(by_uid(&renumbered), by_uid(&w));
+        assert_eq!(contacts_by_uid(&renumbered), contacts_by_uid(&w));
+        assert!(!contacts_by_uid(&w).is_empty());
+        let ab = &renumbered.pairs.ab;
+        assert!(ab.windows(2).all(|p| {
+            let s = |(a, b): (u32, u32)| (a.min(b), a.max(b));
+            s(p[0]) < s(p[1])
+        }));
+        w.step().unwrap();
+        renumbered.step().unwrap();
+        assert_eq!(contacts_by_uid(&renumbered), contacts_by_uid(&w));
+        let (e1, e2) = (w.energy(), renumbered.energy());
+        assert!((e1.total - e2.total).abs() <= 1e-12 * e1.total.abs().max(1e-12));
+    }
 
     #[test]
     fn morton_interleaves_bits() {
