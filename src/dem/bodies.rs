@@ -55,38 +55,36 @@ impl Bodies {
 
     /// Keeps the bodies for which `keep[i]` is true, in their order.
     pub fn retain(&mut self, keep: &[bool]) {
-        retain_by(&mut self.uid, keep);
-        retain_by(&mut self.template, keep);
-        retain_by(&mut self.position, keep);
-        retain_by(&mut self.orientation, keep);
-        retain_by(&mut self.velocity, keep);
-        retain_by(&mut self.angular_momentum, keep);
-        retain_by(&mut self.angular_velocity, keep);
-        retain_by(&mut self.mass, keep);
-        retain_by(&mut self.inertia, keep);
-        retain_by(&mut self.force, keep);
-        retain_by(&mut self.kinetic_at_step, keep);
-        retain_by(&mut self.damping_dissipated, keep);
-        retain_by(&mut self.asleep, keep);
-        retain_by(&mut self.calm_steps, keep);
+        for c in self.columns() {
+            c.retain_by(keep);
+        }
     }
 
     /// Renumbers the bodies: body `k` becomes what body `order[k]` was.
     pub fn permute(&mut self, order: &[u32]) {
-        permute(&mut self.uid, order);
-        permute(&mut self.template, order);
-        permute(&mut self.position, order);
-        permute(&mut self.orientation, order);
-        permute(&mut self.velocity, order);
-        permute(&mut self.angular_momentum, order);
-        permute(&mut self.angular_velocity, order);
-        permute(&mut self.mass, order);
-        permute(&mut self.inertia, order);
-        permute(&mut self.force, order);
-        permute(&mut self.kinetic_at_step, order);
-        permute(&mut self.damping_dissipated, order);
-        permute(&mut self.asleep, order);
-        permute(&mut self.calm_steps, order);
+        for c in self.columns() {
+            c.permute(order);
+        }
+    }
+
+    /// Every per-body array, so that removal and renumbering cannot miss one.
+    fn columns(&mut self) -> [&mut dyn Column; 14] {
+        [
+            &mut self.uid,
+            &mut self.template,
+            &mut self.position,
+            &mut self.orientation,
+            &mut self.velocity,
+            &mut self.angular_momentum,
+            &mut self.angular_velocity,
+            &mut self.mass,
+            &mut self.inertia,
+            &mut self.force,
+            &mut self.kinetic_at_step,
+            &mut self.damping_dissipated,
+            &mut self.asleep,
+            &mut self.calm_steps,
+        ]
     }
 }
 
@@ -117,6 +115,57 @@ impl Spheres {
     pub fn key_of(uid: u32, member: u32) -> u64 {
         ((uid as u64) << 8) | member as u64
     }
+
+    /// Keeps the spheres with `keep[i]`, in their order; their bodies renumbered by
+    /// `new_body[old]`.
+    pub fn retain(&mut self, keep: &[bool], new_body: &[u32]) {
+        for c in self.columns() {
+            c.retain_by(keep);
+        }
+        self.renumber_bodies(new_body);
+    }
+
+    /// Sphere `i` becomes what sphere `order[i]` was; bodies renumbered by `new_body[old]`.
+    pub fn permute(&mut self, order: &[u32], new_body: &[u32]) {
+        for c in self.columns() {
+            c.permute(order);
+        }
+        self.renumber_bodies(new_body);
+    }
+
+    fn renumber_bodies(&mut self, new_body: &[u32]) {
+        for k in &mut self.body {
+            *k = new_body[*k as usize];
+        }
+    }
+
+    fn columns(&mut self) -> [&mut dyn Column; 7] {
+        [
+            &mut self.body,
+            &mut self.member,
+            &mut self.radius,
+            &mut self.local,
+            &mut self.key,
+            &mut self.position,
+            &mut self.arm,
+        ]
+    }
+}
+
+/// One struct-of-arrays column, reordered with its siblings.
+pub(crate) trait Column {
+    fn retain_by(&mut self, keep: &[bool]);
+    fn permute(&mut self, order: &[u32]);
+}
+
+impl<T> Column for Vec<T> {
+    fn retain_by(&mut self, keep: &[bool]) {
+        retain_by(self, keep);
+    }
+
+    fn permute(&mut self, order: &[u32]) {
+        permute(self, order);
+    }
 }
 
 /// Keeps the items `v[i]` with `keep[i]`, in their order.
@@ -138,6 +187,15 @@ pub(crate) fn renumber(mask: &[bool]) -> Vec<u32> {
             if m { i } else { u32::MAX }
         })
         .collect()
+}
+
+/// The inverse of a permutation: `inverse(order)[order[k]] == k`.
+pub(crate) fn inverse(order: &[u32]) -> Vec<u32> {
+    let mut inv = vec![0u32; order.len()];
+    for (new, &old) in order.iter().enumerate() {
+        inv[old as usize] = new as u32;
+    }
+    inv
 }
 
 /// Reorders `v` in place so that item `k` is what item `order[k]` was (`order` a

@@ -110,13 +110,7 @@ pub fn candidate_pairs(
         let cut = a.r + b.r + skin;
         a.body != b.body && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut
     };
-    let ordered = |a: &Packed, b: &Packed| {
-        if a.id < b.id {
-            (a.id, b.id)
-        } else {
-            (b.id, a.id)
-        }
-    };
+    let ordered = |a: u32, b: u32| if a < b { (a, b) } else { (b, a) };
     let chunks: Vec<Vec<(u32, u32)>> = (0..n_cells.div_ceil(CELL_CHUNK))
         .into_par_iter()
         .map(|chunk| {
@@ -135,7 +129,7 @@ pub fn candidate_pairs(
                 for (k, a) in own.iter().enumerate() {
                     for b in &own[k + 1..] {
                         if near(a, b) {
-                            out.push(ordered(a, b));
+                            out.push(ordered(a.id, b.id));
                         }
                     }
                 }
@@ -153,11 +147,7 @@ pub fn candidate_pairs(
                             hits[m] = b.id;
                             m += near(a, b) as usize;
                         }
-                        out.extend(
-                            hits[..m]
-                                .iter()
-                                .map(|&j| if a.id < j { (a.id, j) } else { (j, a.id) }),
-                        );
+                        out.extend(hits[..m].iter().map(|&j| ordered(a.id, j)));
                     }
                 }
             }

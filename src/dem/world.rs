@@ -24,7 +24,7 @@ mod order;
 mod pairs;
 mod removal;
 mod sleep;
-use pairs::{NO_CONTACT, SpherePairs};
+use pairs::{NO_CONTACT, OPENING, SpherePairs};
 use sleep::WakeFlags;
 pub use sleep::{SLEEP_PASS_INTERVAL, SleepRule, SleepStats, is_calm};
 
@@ -699,24 +699,28 @@ impl World {
         let pairs = &mut self.pairs;
         // Candidates without a contact that start touching get one (the contact pass below
         // repeats the test); frozen pairs stay as they are.
-        let (ab, contact) = (&pairs.ab, &pairs.contact);
-        let opening: Vec<u32> = (ab.par_iter(), contact.par_iter())
+        let ab = &pairs.ab;
+        let opening: usize = (ab.par_iter(), pairs.contact.par_iter_mut())
             .into_par_iter()
-            .enumerate()
             .with_min_len(1024)
-            .filter_map(|(k, (&(i, j), &c))| {
-                if c != NO_CONTACT {
-                    return None;
+            .map(|(&(i, j), c)| {
+                if *c != NO_CONTACT {
+                    return 0;
                 }
                 let (i, j) = (i as usize, j as usize);
                 let rsum = s.radius[i] + s.radius[j];
                 let touch = (s.position[j] - s.position[i]).norm_squared() < rsum * rsum;
                 let frozen = b.asleep[s.body[i] as usize] && b.asleep[s.body[j] as usize];
-                (touch && !frozen).then_some(k as u32)
+                if touch && !frozen {
+                    *c = OPENING;
+                    1
+                } else {
+                    0
+                }
             })
-            .collect();
-        for k in opening {
-            pairs.open(k);
+            .sum();
+        if opening > 0 {
+            pairs.open_marked();
         }
         let ab = &pairs.ab;
         (
@@ -1012,11 +1016,9 @@ impl World {
         let s = &self.spheres;
         let pp = &self.pairs;
         let pairs = (0..pp.len()).filter_map(move |k| {
-            let c = pp.contact[k];
-            if c == NO_CONTACT || !pp.state[c as usize].touching {
-                return None;
-            }
-            let (state, out, (a, b)) = (&pp.state[c as usize], &pp.out[c as usize], pp.ab[k]);
+            let c = pp.contact[k] as usize;
+            let state = pp.state_of(k).filter(|state| state.touching)?;
+            let (out, (a, b)) = (&pp.out[c], pp.ab[k]);
             Some(ContactView {
                 body_a: s.body[a as usize] as usize,
                 member_a: s.member[a as usize],

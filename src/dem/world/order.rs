@@ -9,7 +9,8 @@
 //! the current order, so the same on any number of threads.
 
 use super::World;
-use crate::dem::bodies::permute;
+use crate::dem::bodies::{inverse, permute};
+use crate::dem::rows::csr;
 
 /// Worlds with fewer bodies keep their order.
 pub const REORDER_MIN_BODIES: usize = 8192;
@@ -51,38 +52,22 @@ impl World {
         }
 
         // Spheres: body after body in the new order, members in their order.
-        let s = &mut self.spheres;
-        let mut first = vec![0u32; n + 1];
-        for &k in &s.body {
-            first[k as usize + 1] += 1;
-        }
-        for k in 0..n {
-            first[k + 1] += first[k];
-        }
+        let (first, members) = csr(
+            n,
+            self.spheres
+                .body
+                .iter()
+                .enumerate()
+                .map(|(i, &k)| (k, i as u32)),
+        );
         let sphere_order: Vec<u32> = order
             .iter()
-            .flat_map(|&k| first[k as usize]..first[k as usize + 1])
+            .flat_map(|&k| &members[first[k as usize] as usize..first[k as usize + 1] as usize])
+            .copied()
             .collect();
-        let mut new_sphere = vec![0u32; sphere_order.len()];
-        for (new, &old) in sphere_order.iter().enumerate() {
-            new_sphere[old as usize] = new as u32;
-        }
-        let mut new_body = vec![0u32; n];
-        for (new, &old) in order.iter().enumerate() {
-            new_body[old as usize] = new as u32;
-        }
-
+        let new_sphere = inverse(&sphere_order);
         self.bodies.permute(&order);
-        permute(&mut s.body, &sphere_order);
-        for k in &mut s.body {
-            *k = new_body[*k as usize];
-        }
-        permute(&mut s.member, &sphere_order);
-        permute(&mut s.radius, &sphere_order);
-        permute(&mut s.local, &sphere_order);
-        permute(&mut s.key, &sphere_order);
-        permute(&mut s.position, &sphere_order);
-        permute(&mut s.arm, &sphere_order);
+        self.spheres.permute(&sphere_order, &inverse(&order));
         if self.built_sphere_pos.len() == sphere_order.len() {
             permute(&mut self.built_sphere_pos, &sphere_order);
         }

@@ -14,11 +14,15 @@
 //! reads again except the drawn properties, which are drawn again from the same seed.
 
 use super::ContactOut;
-use crate::dem::bodies::{permute, renumber, retain_by};
+use crate::dem::bodies::{inverse, permute, renumber, retain_by};
 use crate::dem::contact_law::ContactState;
 
 /// `SpherePairs::contact` of a candidate without contact state.
 pub(super) const NO_CONTACT: u32 = u32::MAX;
+/// `SpherePairs::contact` of a candidate the contact pass found touching, until
+/// [`SpherePairs::open_marked`] gives it a contact (a mark, where a list of them would be
+/// allocated every step).
+pub(super) const OPENING: u32 = u32::MAX - 1;
 
 #[derive(Clone, Debug, Default)]
 pub(super) struct SpherePairs {
@@ -51,6 +55,16 @@ impl SpherePairs {
     pub fn state_of(&self, k: usize) -> Option<&ContactState> {
         let c = self.contact[k];
         (c != NO_CONTACT).then(|| &self.state[c as usize])
+    }
+
+    /// Gives a fresh contact, appended in candidate order, to every candidate the contact
+    /// pass marked [`OPENING`] (it starts touching).
+    pub fn open_marked(&mut self) {
+        for k in 0..self.ab.len() {
+            if self.contact[k] == OPENING {
+                self.open(k as u32);
+            }
+        }
     }
 
     /// Candidate `k` starts touching: a fresh contact, appended.
@@ -177,10 +191,7 @@ impl SpherePairs {
         });
         permute(&mut self.ab, &order);
         permute(&mut self.contact, &order);
-        let mut new_pair = vec![0u32; order.len()];
-        for (new, &old) in order.iter().enumerate() {
-            new_pair[old as usize] = new as u32;
-        }
+        let new_pair = inverse(&order);
         for k in &mut self.owner {
             *k = new_pair[*k as usize];
         }
@@ -190,6 +201,19 @@ impl SpherePairs {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Candidates `ab`, with contacts opened for `open` in that order.
+    fn with_contacts(ab: &[(u32, u32)], open: &[u32]) -> SpherePairs {
+        let mut p = SpherePairs {
+            ab: ab.to_vec(),
+            contact: vec![NO_CONTACT; ab.len()],
+            ..SpherePairs::default()
+        };
+        for &k in open {
+            p.open(k);
+        }
+        p
+    }
 
     fn state(touching: bool, overlap: f64, dissipated: f64) -> ContactState {
         let mut s = ContactState::default();
@@ -201,14 +225,7 @@ mod tests {
     /// closed; a new one starts without state; pairs are oriented by key.
     #[test]
     fn rebuild_carries_touching_contacts_only() {
-        let mut p = SpherePairs {
-            ab: vec![(0, 1), (0, 2), (1, 3)],
-            ..SpherePairs::default()
-        };
-        p.contact = vec![NO_CONTACT; 3];
-        for k in [0, 1, 2] {
-            p.open(k);
-        }
+        let mut p = with_contacts(&[(0, 1), (0, 2), (1, 3)], &[0, 1, 2]);
         p.state[0] = state(true, 1.0, 0.0);
         p.state[1] = state(false, 0.0, 2.0); // parted
         p.state[2] = state(true, 0.0, 3.0); // its pair leaves the list
@@ -228,13 +245,7 @@ mod tests {
 
     #[test]
     fn retain_drops_the_pairs_of_removed_spheres() {
-        let mut p = SpherePairs {
-            ab: vec![(0, 1), (0, 2), (1, 2)],
-            ..SpherePairs::default()
-        };
-        p.contact = vec![NO_CONTACT; 3];
-        p.open(2);
-        p.open(0);
+        let mut p = with_contacts(&[(0, 1), (0, 2), (1, 2)], &[2, 0]);
         p.state[0].overlap = 12.0;
         p.state[1].overlap = 1.0;
         let mut closed = Vec::new();

@@ -20,17 +20,7 @@ impl World {
         let new_sphere = renumber(&sphere_keep);
         self.bodies.retain(keep);
 
-        let s = &mut self.spheres;
-        retain_by(&mut s.body, &sphere_keep);
-        for k in &mut s.body {
-            *k = new_body[*k as usize];
-        }
-        retain_by(&mut s.member, &sphere_keep);
-        retain_by(&mut s.radius, &sphere_keep);
-        retain_by(&mut s.local, &sphere_keep);
-        retain_by(&mut s.key, &sphere_keep);
-        retain_by(&mut s.position, &sphere_keep);
-        retain_by(&mut s.arm, &sphere_keep);
+        self.spheres.retain(&sphere_keep, &new_body);
         if self.built_sphere_pos.len() == sphere_keep.len() {
             retain_by(&mut self.built_sphere_pos, &sphere_keep);
         }
