@@ -1,5 +1,6 @@
 //! `aor-campaign bench kernel`: sphere-steps per second on dense settled packings.
 
+use crate::bench::compare::median;
 use crate::bench::{dense_packing, time_steps};
 use std::io::Write;
 use std::process::ExitCode;
@@ -20,10 +21,12 @@ pub struct KernelArgs {
     /// Thread counts.
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
     threads: Vec<usize>,
-    /// Timed steps per measurement.
+    /// Timed steps per measurement of the largest packing; smaller ones run as many more
+    /// steps as make the same sphere-steps.
     #[arg(long, default_value_t = 2000)]
     steps: u64,
-    /// Repetitions (the median is printed).
+    /// Rounds: each times every packing on every thread count in turn; the medians are
+    /// printed, and the ratios between sizes and between thread counts per round.
     #[arg(long, default_value_t = 3)]
     repeat: usize,
     /// Settle each packing until its kinetic energy is below this fraction of its peak...
@@ -45,60 +48,100 @@ pub fn run(cmd: &BenchCommand) -> anyhow::Result<ExitCode> {
     }
 }
 
+/// One packing's figures across the rounds.
+struct Timed {
+    world: crate::dem::World,
+    spheres: usize,
+    contacts: f64,
+    candidates: f64,
+    /// Per thread count (in `--threads` order): the rate of each round, and the stage split
+    /// of the last round.
+    rates: Vec<Vec<f64>>,
+    split: Vec<String>,
+}
+
 fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
-    println!(
-        "grains  spheres  contacts/sphere  candidates/sphere  threads  sphere-steps/s (median of {})",
-        a.repeat
-    );
+    let settle = crate::bench::Settle {
+        ke_ratio: a.settle_ratio,
+        max_time_s: a.settle_max_time,
+    };
+    let mut packings = Vec::new();
     for &n in &a.sizes {
-        let settle = crate::bench::Settle {
-            ke_ratio: a.settle_ratio,
-            max_time_s: a.settle_max_time,
-        };
         let mut w = dense_packing(n, 1, settle, |step, ratio| {
             eprint!("\rsettling {n} grains: step {step}, KE/peak {ratio:.1e}   ");
             let _ = std::io::stderr().flush();
         })?;
         eprintln!();
         let spheres = w.spheres().len();
-        let contacts = w.contacts().count() as f64 / spheres as f64;
-        let candidates = w.candidate_pair_count() as f64 / spheres as f64;
-        for &t in &a.threads {
-            let mut rates = Vec::new();
-            for _ in 1..a.repeat.max(1) {
-                rates.push(time_steps(&mut w, a.steps, t)?);
+        packings.push(Timed {
+            contacts: w.contacts().count() as f64 / spheres as f64,
+            candidates: w.candidate_pair_count() as f64 / spheres as f64,
+            spheres,
+            world: w,
+            rates: vec![Vec::new(); a.threads.len()],
+            split: vec![String::new(); a.threads.len()],
+        });
+    }
+    // Rounds over every packing and thread count in turn, so that a ratio between two of
+    // them is measured side by side: this machine's speed drifts by 10-20 % over minutes.
+    // Every measurement does the same sphere-steps (`--steps` of the largest packing), so
+    // that each one spans about the same wall time.
+    let rounds = a.repeat.max(1);
+    let most = packings.iter().map(|p| p.spheres).max().unwrap_or(1);
+    let steps: Vec<u64> = packings
+        .iter()
+        .map(|p| (a.steps * most as u64).div_ceil(p.spheres.max(1) as u64))
+        .collect();
+    for round in 0..rounds {
+        eprint!("\rtiming: round {} of {rounds}   ", round + 1);
+        let _ = std::io::stderr().flush();
+        for (p, &steps) in packings.iter_mut().zip(&steps) {
+            for (t, &threads) in a.threads.iter().enumerate() {
+                p.world.reset_stage_times();
+                p.rates[t].push(time_steps(&mut p.world, steps, threads)?);
+                p.split[t] = stage_split(&p.world);
             }
-            w.reset_stage_times();
-            rates.push(time_steps(&mut w, a.steps, t)?);
-            rates.sort_by(f64::total_cmp);
-            let split: Vec<String> = w
-                .stage_times()
-                .shares()
-                .iter()
-                .map(|(n, s)| format!("{n} {:.0}%", 100.0 * s))
-                .chain(std::iter::once(format!("{} rebuilds", w.rebuild_count())))
-                .collect();
+        }
+    }
+    eprintln!();
+    println!(
+        "grains  spheres  contacts/sphere  candidates/sphere  threads  sphere-steps/s (median of {rounds})"
+    );
+    for (p, &n) in packings.iter().zip(&a.sizes) {
+        for (t, &threads) in a.threads.iter().enumerate() {
             println!(
-                "{n:>6}  {spheres:>7}  {contacts:>15.2}  {candidates:>17.2}  {t:>7}  {:>14.3e}   {}",
-                rates[rates.len() / 2],
-                split.join(", ")
+                "{n:>6}  {:>7}  {:>15.2}  {:>17.2}  {threads:>7}  {:>14.3e}   {}",
+                p.spheres,
+                p.contacts,
+                p.candidates,
+                median(&p.rates[t]),
+                p.split[t]
             );
         }
-        if let Some(kib) = peak_rss_kib() {
-            // The process's peak so far: the largest packing's, when sizes grow.
+    }
+    let per_size: Vec<String> = (a.sizes.iter().zip(&steps))
+        .map(|(n, s)| format!("{s} for {n} grains"))
+        .collect();
+    println!("timed steps per measurement: {}", per_size.join(", "));
+    print_ratios(a, &packings);
+    if let (Some(kib), Some(p)) = (peak_rss_kib(), packings.last()) {
+        // The process's peak: the last packing's when sizes grow (the smaller ones are
+        // still held, a few per cent of it).
+        let w = &p.world;
+        println!(
+            "peak RSS {:.1} MiB: {:.0} bytes per sphere of the last packing ({} spheres, {} candidate pairs, {} contacts)",
+            kib as f64 / 1024.0,
+            kib as f64 * 1024.0 / p.spheres as f64,
+            p.spheres,
+            w.candidate_pair_count(),
+            w.contacts().count()
+        );
+    }
+    if a.check_threads > 0 {
+        for (p, &n) in packings.iter().zip(&a.sizes) {
+            let same = same_on_1_and_2_threads(&p.world, a.check_threads)?;
             println!(
-                "peak RSS {:.1} MiB: {:.0} bytes per sphere ({} spheres, {} candidate pairs, {} contacts)",
-                kib as f64 / 1024.0,
-                kib as f64 * 1024.0 / spheres as f64,
-                spheres,
-                w.candidate_pair_count(),
-                w.contacts().count()
-            );
-        }
-        if a.check_threads > 0 {
-            let same = same_on_1_and_2_threads(&w, a.check_threads)?;
-            println!(
-                "{} steps on 1 and on 2 threads from the same state: {}",
+                "{n} grains, {} steps on 1 and on 2 threads from the same state: {}",
                 a.check_threads,
                 if same {
                     "identical positions and velocities"
@@ -112,6 +155,55 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The ratios issue 7 sets targets on, each the median of its per-round ratios: the last
+/// packing against the first on the first thread count (linear cost), and every other
+/// thread count against the first on the last packing (parallel gain).
+fn print_ratios(a: &KernelArgs, packings: &[Timed]) {
+    let per_round =
+        |x: &[f64], y: &[f64]| -> Vec<f64> { x.iter().zip(y).map(|(x, y)| x / y).collect() };
+    let show = |what: String, r: Vec<f64>| {
+        let rounds: Vec<String> = r.iter().map(|v| format!("{v:.2}")).collect();
+        println!("{what}: {:.2} (rounds {})", median(&r), rounds.join(", "));
+    };
+    if let (Some(first), Some(last)) = (packings.first(), packings.last())
+        && packings.len() > 1
+    {
+        show(
+            format!(
+                "{} against {} grains, {} thread(s)",
+                a.sizes[a.sizes.len() - 1],
+                a.sizes[0],
+                a.threads[0]
+            ),
+            per_round(&last.rates[0], &first.rates[0]),
+        );
+    }
+    if let Some(last) = packings.last() {
+        for t in 1..a.threads.len() {
+            show(
+                format!(
+                    "{} against {} thread(s), {} grains",
+                    a.threads[t],
+                    a.threads[0],
+                    a.sizes[a.sizes.len() - 1]
+                ),
+                per_round(&last.rates[t], &last.rates[0]),
+            );
+        }
+    }
+}
+
+fn stage_split(w: &crate::dem::World) -> String {
+    let split: Vec<String> = w
+        .stage_times()
+        .shares()
+        .iter()
+        .map(|(n, s)| format!("{n} {:.0}%", 100.0 * s))
+        .chain(std::iter::once(format!("{} rebuilds", w.rebuild_count())))
+        .collect();
+    split.join(", ")
 }
 
 /// The process's peak resident set (`VmHWM` of /proc/self/status), KiB; `None` elsewhere.
