@@ -704,14 +704,16 @@ impl World {
             .into_par_iter()
             .with_min_len(1024)
             .map(|(&(i, j), c)| {
-                if *c != NO_CONTACT {
-                    return 0;
-                }
+                // The distance of every candidate, so that the rare branch is the only one
+                // (testing for a contact first mispredicted for a third of them).
                 let (i, j) = (i as usize, j as usize);
                 let rsum = s.radius[i] + s.radius[j];
                 let touch = (s.position[j] - s.position[i]).norm_squared() < rsum * rsum;
+                if !(touch & (*c == NO_CONTACT)) {
+                    return 0;
+                }
                 let frozen = b.asleep[s.body[i] as usize] && b.asleep[s.body[j] as usize];
-                if touch && !frozen {
+                if !frozen {
                     *c = OPENING;
                     1
                 } else {
@@ -880,10 +882,10 @@ impl World {
                 let mut f = Vector3::zeros();
                 let mut t = Vector3::zeros();
                 for &e in adj_p.of(k) {
-                    let Some(out) = pairs.touching_out((e >> 1) as usize) else {
-                        continue; // apart: no force
-                    };
-                    let fc = if e & 1 == 1 { out.force } else { -out.force };
+                    // No branch per candidate: one apart reads a zero output.
+                    let out = pairs.gather_out((e >> 1) as usize);
+                    let sign = if e & 1 == 1 { 1.0 } else { -1.0 };
+                    let fc = out.force * sign;
                     f += fc;
                     t += (out.point - *x).cross(&fc);
                 }

@@ -37,6 +37,8 @@ pub(super) struct SpherePairs {
     pub out: Vec<ContactOut>,
     pub live: Vec<bool>,
     pub owner: Vec<u32>,
+    /// A zero output, read by the gather for the candidates without a contact.
+    no_force: ContactOut,
 }
 
 impl SpherePairs {
@@ -44,11 +46,17 @@ impl SpherePairs {
         self.ab.len()
     }
 
-    /// Candidate `k`'s output, if it touches.
+    /// Candidate `k`'s output for the gather: its contact's, or [`SpherePairs::no_force`]'s
+    /// where it has none. A contact that is not live has a zero output too (released, or
+    /// opened and not touching), so no flag needs testing. The gather adds every candidate's
+    /// output instead of branching on each (a branch it mispredicted for a third of them);
+    /// a sum that starts at +0.0 and only adds can never be -0.0, so adding zeros changes
+    /// no bit of it.
     #[inline]
-    pub fn touching_out(&self, k: usize) -> Option<&ContactOut> {
-        let c = self.contact[k];
-        (c != NO_CONTACT && self.live[c as usize]).then(|| &self.out[c as usize])
+    pub fn gather_out(&self, k: usize) -> &ContactOut {
+        self.out
+            .get(self.contact[k] as usize)
+            .unwrap_or(&self.no_force)
     }
 
     /// Candidate `k`'s contact state, if it has one.
