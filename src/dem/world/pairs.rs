@@ -251,6 +251,52 @@ mod tests {
         assert_eq!(closed, vec![2.0, 3.0]);
     }
 
+    /// The gather adds every candidate's output without testing for a live contact: in a
+    /// packing that is settling (contacts opening and parting every step, lists rebuilt),
+    /// every candidate without a live contact must read zero force at a finite point.
+    #[test]
+    fn candidates_without_a_live_contact_read_no_force() {
+        use crate::bench::{RHO, lattice::Lattice, packing_params};
+        use crate::dem::{ClumpTemplate, World, walls::open_box};
+        let mut w = World::new(packing_params(5), vec![ClumpTemplate::jgs_tetra()]);
+        for wall in open_box(0.05) {
+            w.add_wall(wall);
+        }
+        Lattice {
+            per_side: 4,
+            spacing: 2.05 * 5e-3,
+            z0: 0.001,
+            jitter: 2e-4,
+            speed: 0.0,
+        }
+        .fill(&mut w, 300, RHO, 5);
+        let (mut parted, mut live) = (0, 0);
+        for _ in 0..60 {
+            w.run(25).unwrap();
+            let p = &w.pairs;
+            for k in 0..p.len() {
+                let c = p.contact[k];
+                let is_live = c != NO_CONTACT && p.live[c as usize];
+                let out = p.gather_out(k);
+                assert!(out.point.iter().all(|x| x.is_finite()));
+                if is_live {
+                    live += 1;
+                } else {
+                    parted += (c != NO_CONTACT) as usize;
+                    assert_eq!(
+                        out.force,
+                        nalgebra::Vector3::zeros(),
+                        "candidate {k}, contact {c}"
+                    );
+                }
+            }
+        }
+        assert!(
+            parted > 0 && live > 0,
+            "both cases seen: {parted} parted, {live} live"
+        );
+    }
+
     #[test]
     fn retain_drops_the_pairs_of_removed_spheres() {
         let mut p = with_contacts(&[(0, 1), (0, 2), (1, 2)], &[2, 0]);
