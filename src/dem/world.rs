@@ -77,6 +77,12 @@ struct ContactOut {
     point: Vector3<f64>,
 }
 
+/// The output of a pair apart: no force (at a finite point, so that its torque is zero).
+const NO_FORCE: ContactOut = ContactOut {
+    force: Vector3::new(0.0, 0.0, 0.0),
+    point: Vector3::new(0.0, 0.0, 0.0),
+};
+
 #[derive(Clone, Debug, Default)]
 struct WallSlot {
     sphere: u32,
@@ -728,12 +734,11 @@ impl World {
         (
             pairs.state.par_iter_mut(),
             pairs.out.par_iter_mut(),
-            pairs.live.par_iter_mut(),
             pairs.owner.par_iter(),
         )
             .into_par_iter()
             .with_min_len(256)
-            .map(|(state, out, live, &k)| {
+            .map(|(state, out, &k)| {
                 let (i, j) = ab[k as usize];
                 let (i, j) = (i as usize, j as usize);
                 let d = s.position[j] - s.position[i];
@@ -741,10 +746,7 @@ impl World {
                 let rsum = ri + rj;
                 let dist2 = d.norm_squared();
                 if dist2 >= rsum * rsum {
-                    if *live {
-                        state.release(out, dt);
-                        *live = false;
-                    }
+                    state.release(out, dt); // nothing for a contact already apart
                     return (0.0, k as u64);
                 }
                 let (ba, bb) = (s.body[i] as usize, s.body[j] as usize);
@@ -753,7 +755,6 @@ impl World {
                     // Both frozen: spring and force stay as they were.
                     return (0.0, k as u64);
                 }
-                *live = true;
                 let dist = dist2.sqrt();
                 let n = d / dist;
                 let un = rsum - dist;
@@ -1106,4 +1107,24 @@ fn rotate_free(
 fn adjacency(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> Adjacency {
     let (start, entries) = csr(n, items);
     Adjacency { start, entries }
+}
+
+/// A small scene for the kernel's tests: 300 grains on a jittered lattice in an open box,
+/// about to fall and settle.
+#[cfg(test)]
+fn lattice_box(seed: u64) -> World {
+    use crate::bench::{RHO, lattice::Lattice, packing_params};
+    let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
+    for wall in super::walls::open_box(0.05) {
+        w.add_wall(wall);
+    }
+    Lattice {
+        per_side: 4,
+        spacing: 2.05 * 5e-3,
+        z0: 0.001,
+        jitter: 2e-4,
+        speed: 0.0,
+    }
+    .fill(&mut w, 300, RHO, seed);
+    w
 }

@@ -102,8 +102,6 @@ fn morton(c: nalgebra::Vector3<u64>) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bench::{RHO, lattice::Lattice, packing_params};
-    use crate::dem::{ClumpTemplate, walls::open_box};
     use std::collections::BTreeMap;
 
     /// `(uid a, member a, uid b or -1 - wall, member b)`.
@@ -132,18 +130,7 @@ mod tests {
     /// same positions) bit for bit the same; the contact list stays sorted by its spheres.
     #[test]
     fn renumbering_keeps_every_body_and_contact() {
-        let mut w = World::new(packing_params(3), vec![ClumpTemplate::jgs_tetra()]);
-        for wall in open_box(0.05) {
-            w.add_wall(wall);
-        }
-        Lattice {
-            per_side: 4,
-            spacing: 2.05 * 5e-3,
-            z0: 0.001,
-            jitter: 2e-4,
-            speed: 0.0,
-        }
-        .fill(&mut w, 300, RHO, 3);
+        let mut w = super::super::lattice_box(3);
         w.run(1500).unwrap();
         let mut renumbered = w.clone();
         renumbered.reorder_bodies();

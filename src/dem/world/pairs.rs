@@ -13,7 +13,7 @@
 //! rebuild (it may touch again), and is then closed: a parted state holds nothing the law
 //! reads again except the drawn properties, which are drawn again from the same seed.
 
-use super::ContactOut;
+use super::{ContactOut, NO_FORCE};
 use crate::dem::bodies::{inverse, permute, renumber, retain_by};
 use crate::dem::contact_law::ContactState;
 
@@ -31,14 +31,10 @@ pub(super) struct SpherePairs {
     pub ab: Vec<(u32, u32)>,
     /// Each candidate's contact, or [`NO_CONTACT`].
     pub contact: Vec<u32>,
-    /// Per contact: its state, its output (read by the gather), whether it touches now,
-    /// and its candidate.
+    /// Per contact: its state, its output (read by the gather) and its candidate.
     pub state: Vec<ContactState>,
     pub out: Vec<ContactOut>,
-    pub live: Vec<bool>,
     pub owner: Vec<u32>,
-    /// A zero output, read by the gather for the candidates without a contact.
-    no_force: ContactOut,
 }
 
 impl SpherePairs {
@@ -46,17 +42,14 @@ impl SpherePairs {
         self.ab.len()
     }
 
-    /// Candidate `k`'s output for the gather: its contact's, or [`SpherePairs::no_force`]'s
-    /// where it has none. A contact that is not live has a zero output too (released, or
-    /// opened and not touching), so no flag needs testing. The gather adds every candidate's
-    /// output instead of branching on each (a branch it mispredicted for a third of them);
-    /// a sum that starts at +0.0 and only adds can never be -0.0, so adding zeros changes
-    /// no bit of it.
+    /// Candidate `k`'s output for the gather: its contact's, or [`NO_FORCE`] where it has
+    /// none. A contact that is not touching has a zero output too (released, or opened and
+    /// apart), so no flag needs testing. The gather adds every candidate's output instead
+    /// of branching on each (a branch it mispredicted for a third of them); a sum that
+    /// starts at +0.0 and only adds can never be -0.0, so adding zeros changes no bit of it.
     #[inline]
     pub fn gather_out(&self, k: usize) -> &ContactOut {
-        self.out
-            .get(self.contact[k] as usize)
-            .unwrap_or(&self.no_force)
+        self.out.get(self.contact[k] as usize).unwrap_or(&NO_FORCE)
     }
 
     /// Candidate `k`'s contact state, if it has one.
@@ -80,7 +73,6 @@ impl SpherePairs {
         self.contact[k as usize] = self.state.len() as u32;
         self.state.push(ContactState::default());
         self.out.push(ContactOut::default());
-        self.live.push(false);
         self.owner.push(k);
     }
 
@@ -140,8 +132,6 @@ impl SpherePairs {
         self.state.truncate(m);
         self.out.truncate(m);
         self.owner.truncate(m);
-        self.live.clear();
-        self.live.resize(m, true);
         for (a, b) in &mut self.ab {
             if key[*b as usize] < key[*a as usize] {
                 std::mem::swap(a, b);
@@ -179,7 +169,6 @@ impl SpherePairs {
         }
         retain_by(&mut self.state, &keep_contact);
         retain_by(&mut self.out, &keep_contact);
-        retain_by(&mut self.live, &keep_contact);
         retain_by(&mut self.owner, &keep_contact);
         for k in &mut self.owner {
             *k = new_pair[*k as usize];
@@ -256,27 +245,14 @@ mod tests {
     /// every candidate without a live contact must read zero force at a finite point.
     #[test]
     fn candidates_without_a_live_contact_read_no_force() {
-        use crate::bench::{RHO, lattice::Lattice, packing_params};
-        use crate::dem::{ClumpTemplate, World, walls::open_box};
-        let mut w = World::new(packing_params(5), vec![ClumpTemplate::jgs_tetra()]);
-        for wall in open_box(0.05) {
-            w.add_wall(wall);
-        }
-        Lattice {
-            per_side: 4,
-            spacing: 2.05 * 5e-3,
-            z0: 0.001,
-            jitter: 2e-4,
-            speed: 0.0,
-        }
-        .fill(&mut w, 300, RHO, 5);
+        let mut w = super::super::lattice_box(5);
         let (mut parted, mut live) = (0, 0);
         for _ in 0..60 {
             w.run(25).unwrap();
             let p = &w.pairs;
             for k in 0..p.len() {
                 let c = p.contact[k];
-                let is_live = c != NO_CONTACT && p.live[c as usize];
+                let is_live = c != NO_CONTACT && p.state[c as usize].touching;
                 let out = p.gather_out(k);
                 assert!(out.point.iter().all(|x| x.is_finite()));
                 if is_live {
