@@ -7,7 +7,7 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 fn dense_packing_steps(c: &mut Criterion) {
     let mut world =
-        dense_packing(2000, 1, Default::default(), |_, _| {}).expect("settling is stable");
+        dense_packing(2000, 1, Default::default(), |_, _, _| {}).expect("settling is stable");
     let spheres = world.spheres().len() as u64;
     let mut group = c.benchmark_group("dense-packing");
     group.sample_size(10);

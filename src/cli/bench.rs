@@ -1,7 +1,7 @@
 //! `aor-campaign bench kernel`: sphere-steps per second on dense settled packings.
 
 use crate::bench::compare::median;
-use crate::bench::{dense_packing, time_steps};
+use crate::bench::{SettlePhase, dense_packing, time_steps};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -29,12 +29,22 @@ pub struct KernelArgs {
     /// printed, and the ratios between sizes and between thread counts per round.
     #[arg(long, default_value_t = 3)]
     repeat: usize,
-    /// Settle each packing until its kinetic energy is below this fraction of its peak...
-    #[arg(long, default_value_t = 1e-7)]
+    /// Settle each packing with local damping until its kinetic energy is below this
+    /// fraction of its peak...
+    #[arg(long, default_value_t = 1e-4)]
     settle_ratio: f64,
-    /// ...or for at most this much simulated time, s.
+    /// ...or for at most this much simulated time, s (with local damping)...
     #[arg(long, default_value_t = 3.0)]
     settle_max_time: f64,
+    /// ...then without local damping, as timed, until the kinetic energy is below this
+    /// fraction of its peak and 2,000 steps have gone by without a rebuild of the lists (the
+    /// packing at rest)...
+    #[arg(long, default_value_t = 1e-6)]
+    rest_ratio: f64,
+    /// ...or for at most this much more simulated time, s (0: skip; a packing still
+    /// compacting then flows once the damping is off).
+    #[arg(long, default_value_t = 2.5)]
+    rest_max_time: f64,
     /// After timing, run this many steps from the same state on 1 and on 2 threads and
     /// compare every body's position and velocity bit for bit (0: skip).
     #[arg(long, default_value_t = 0)]
@@ -64,15 +74,28 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
     let settle = crate::bench::Settle {
         ke_ratio: a.settle_ratio,
         max_time_s: a.settle_max_time,
+        rest_ratio: a.rest_ratio,
+        rest_max_time_s: a.rest_max_time,
     };
     let mut packings = Vec::new();
     for &n in &a.sizes {
-        let mut w = dense_packing(n, 1, settle, |step, ratio| {
-            eprint!("\rsettling {n} grains: step {step}, KE/peak {ratio:.1e}   ");
+        let mut last_ratio = f64::NAN;
+        let mut w = dense_packing(n, 1, settle, |phase, step, ratio| {
+            last_ratio = ratio;
+            let phase = match phase {
+                SettlePhase::Damped => "damped",
+                SettlePhase::Undamped => "undamped",
+            };
+            eprint!("\rsettling {n} grains ({phase}): step {step}, KE/peak {ratio:.1e}   ");
             let _ = std::io::stderr().flush();
         })?;
         eprintln!();
         let spheres = w.spheres().len();
+        eprintln!(
+            "{n} grains settled at t = {:.3} s ({} steps), KE/peak {last_ratio:.1e}",
+            w.time(),
+            w.step_count()
+        );
         packings.push(Timed {
             contacts: w.contacts().count() as f64 / spheres as f64,
             candidates: w.candidate_pair_count() as f64 / spheres as f64,
@@ -98,8 +121,9 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
         for (p, &steps) in packings.iter_mut().zip(&steps) {
             for (t, &threads) in a.threads.iter().enumerate() {
                 p.world.reset_stage_times();
+                let rebuilds = p.world.rebuild_count();
                 p.rates[t].push(time_steps(&mut p.world, steps, threads)?);
-                p.split[t] = stage_split(&p.world);
+                p.split[t] = stage_split(&p.world, p.world.rebuild_count() - rebuilds);
             }
         }
     }
@@ -195,13 +219,15 @@ fn print_ratios(a: &KernelArgs, packings: &[Timed]) {
     }
 }
 
-fn stage_split(w: &crate::dem::World) -> String {
+/// The stage shares of the last measurement, and how often it rebuilt the lists (none in a
+/// packing at rest).
+fn stage_split(w: &crate::dem::World, rebuilds: u64) -> String {
     let split: Vec<String> = w
         .stage_times()
         .shares()
         .iter()
         .map(|(n, s)| format!("{n} {:.0}%", 100.0 * s))
-        .chain(std::iter::once(format!("{} rebuilds", w.rebuild_count())))
+        .chain(std::iter::once(format!("{rebuilds} rebuilds")))
         .collect();
     split.join(", ")
 }
