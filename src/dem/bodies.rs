@@ -1,5 +1,6 @@
 //! Body state as struct-of-arrays, and the member spheres derived from it.
 
+use super::shape::ClumpTemplate;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Rigid bodies (clumps). Velocities and angular momenta live at half steps (leapfrog).
@@ -94,13 +95,12 @@ pub struct Spheres {
     pub body: Vec<u32>,
     pub member: Vec<u32>,
     pub radius: Vec<f64>,
-    /// Offset from the centre of mass in the body's principal frame (from its template).
-    pub local: Vec<Vector3<f64>>,
     /// Stable key `uid << 8 | member`, the sphere's identity for contacts.
     pub key: Vec<u64>,
+    /// Centre, world frame. The offset from the body's centre is not kept: nothing in the
+    /// step reads it, and in a large packing writing it every step was a stream of its own
+    /// (see [`Spheres::arm`]).
     pub position: Vec<Vector3<f64>>,
-    /// Offset from the body's centre of mass, world frame.
-    pub arm: Vec<Vector3<f64>>,
 }
 
 impl Spheres {
@@ -114,6 +114,15 @@ impl Spheres {
 
     pub fn key_of(uid: u32, member: u32) -> u64 {
         ((uid as u64) << 8) | member as u64
+    }
+
+    /// Sphere `i`'s offset from its body's centre of mass, world frame: the member's offset
+    /// in the template's principal frame (`templates`, the world's), rotated by the body.
+    /// The same value the step adds to the body's position.
+    pub fn arm(&self, i: usize, bodies: &Bodies, templates: &[ClumpTemplate]) -> Vector3<f64> {
+        let k = self.body[i] as usize;
+        let member = &templates[bodies.template[k] as usize].members[self.member[i] as usize];
+        bodies.orientation[k].transform_vector(&member.offset)
     }
 
     /// Keeps the spheres with `keep[i]`, in their order; their bodies renumbered by
@@ -139,15 +148,13 @@ impl Spheres {
         }
     }
 
-    fn columns(&mut self) -> [&mut dyn Column; 7] {
+    fn columns(&mut self) -> [&mut dyn Column; 5] {
         [
             &mut self.body,
             &mut self.member,
             &mut self.radius,
-            &mut self.local,
             &mut self.key,
             &mut self.position,
-            &mut self.arm,
         ]
     }
 }

@@ -550,13 +550,11 @@ impl World {
                 s.body.push(k as u32);
                 s.member.push(m as u32);
                 s.radius.push(member.radius);
-                s.local.push(member.offset);
                 s.key.push(Spheres::key_of(self.bodies.uid[k], m as u32));
             }
         }
         let n = s.body.len();
         s.position = vec![Vector3::zeros(); n];
-        s.arm = vec![Vector3::zeros(); n];
         self.layout_dirty = false;
         self.lists_stale = true;
         self.update_spheres();
@@ -569,19 +567,18 @@ impl World {
         let s = &mut self.spheres;
         let built = &self.built_sphere_pos;
         let have_built = built.len() == s.body.len();
-        let max_disp2 = (
-            s.position.par_iter_mut(),
-            s.arm.par_iter_mut(),
-            s.body.par_iter(),
-            s.local.par_iter(),
-        )
+        let (templates, member) = (&self.templates, &s.member);
+        let max_disp2 = (s.position.par_iter_mut(), s.body.par_iter())
             .into_par_iter()
             .enumerate()
             .with_min_len(1024)
-            .map(|(i, (p, arm, &k, local))| {
+            .map(|(i, (p, &k))| {
                 let k = k as usize;
-                *arm = b.orientation[k].transform_vector(local);
-                *p = b.position[k] + *arm;
+                // The member's offset from its template (a few cached entries), not from a
+                // per-sphere copy: one stream fewer in a large packing.
+                let t = &templates[b.template[k] as usize];
+                let local = &t.members[member[i] as usize].offset;
+                *p = b.position[k] + b.orientation[k].transform_vector(local);
                 if have_built {
                     (*p - built[i]).norm_squared()
                 } else {

@@ -46,7 +46,8 @@ fn particles_vtk(world: &mut World) -> String {
     let _ = writeln!(out, "VECTORS velocity double");
     for i in 0..n {
         let k = s.body[i] as usize;
-        let v = b.velocity[k] + b.angular_velocity[k].cross(&s.arm[i]);
+        let arm = s.arm(i, b, world.templates());
+        let v = b.velocity[k] + b.angular_velocity[k].cross(&arm);
         let _ = writeln!(out, "{} {} {}", v.x, v.y, v.z);
     }
     out
