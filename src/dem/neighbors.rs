@@ -34,14 +34,19 @@ pub fn candidate_pairs(
     if n < 2 {
         return Vec::new();
     }
-    let r_max = radius.iter().copied().fold(0.0, f64::max);
-    let (lo, hi) = position.iter().fold(
+    let r_max = radius.par_iter().copied().reduce(|| 0.0, f64::max);
+    // Minima and maxima are exact in any order: the same box on any number of threads.
+    let empty = || {
         (
             Vector3::repeat(f64::INFINITY),
             Vector3::repeat(f64::NEG_INFINITY),
-        ),
-        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
-    );
+        )
+    };
+    let (lo, hi) = position
+        .par_iter()
+        .with_min_len(4096)
+        .fold(empty, |(lo, hi), p| (lo.inf(p), hi.sup(p)))
+        .reduce(empty, |a, b| (a.0.inf(&b.0), a.1.sup(&b.1)));
     let extent = hi - lo;
     // Cells at least one cut-off wide; coarser if a few far-flung spheres would make the
     // grid much larger than the number of spheres.
@@ -64,7 +69,11 @@ pub fn candidate_pairs(
     let n_cells = nx * ny * (dims[2] + 2);
 
     // Counting sort of the spheres by cell, into a packed copy.
-    let cells: Vec<u32> = position.iter().map(|p| linear(cell_of(p)) as u32).collect();
+    let cells: Vec<u32> = position
+        .par_iter()
+        .with_min_len(4096)
+        .map(|p| linear(cell_of(p)) as u32)
+        .collect();
     let mut start = vec![0u32; n_cells + 1];
     for &c in &cells {
         start[c as usize + 1] += 1;
@@ -156,14 +165,32 @@ pub fn candidate_pairs(
         .collect();
     // Counting sort by the first sphere (linear, where a comparison sort of all pairs was a
     // third of the broad phase), then each short row by the second.
-    let (start, mut second) = csr(n, chunks.iter().flatten().copied());
+    let (start, second) = csr(n, chunks.iter().flatten().copied());
     drop(chunks);
-    let mut sorted = Vec::with_capacity(second.len());
-    for i in 0..n {
-        let row = &mut second[start[i] as usize..start[i + 1] as usize];
-        row.sort_unstable();
-        sorted.extend(row.iter().map(|&j| (i as u32, j)));
+    // The rows sorted and laid out in parallel, in fixed blocks of rows (the same list on
+    // any number of threads).
+    const ROWS: usize = 4096;
+    let mut sorted = vec![(0u32, 0u32); second.len()];
+    let mut blocks = Vec::with_capacity(n.div_ceil(ROWS));
+    let mut rest = &mut sorted[..];
+    for first in (0..n).step_by(ROWS) {
+        let last = (first + ROWS).min(n);
+        let len = (start[last] - start[first]) as usize;
+        let (block, tail) = rest.split_at_mut(len);
+        blocks.push((first..last, block));
+        rest = tail;
     }
+    blocks.into_par_iter().for_each(|(rows, block)| {
+        let base = start[rows.start] as usize;
+        for i in rows {
+            let (a, b) = (start[i] as usize, start[i + 1] as usize);
+            let out = &mut block[a - base..b - base];
+            for (o, &j) in out.iter_mut().zip(&second[a..b]) {
+                *o = (i as u32, j);
+            }
+            out.sort_unstable();
+        }
+    });
     sorted
 }
 

@@ -16,6 +16,7 @@
 use super::{ContactOut, NO_FORCE};
 use crate::dem::bodies::{inverse, permute, renumber, retain_by};
 use crate::dem::contact_law::ContactState;
+use rayon::prelude::*;
 
 /// `SpherePairs::contact` of a candidate without contact state.
 pub(super) const NO_CONTACT: u32 = u32::MAX;
@@ -132,11 +133,14 @@ impl SpherePairs {
         self.state.truncate(m);
         self.out.truncate(m);
         self.owner.truncate(m);
-        for (a, b) in &mut self.ab {
-            if key[*b as usize] < key[*a as usize] {
-                std::mem::swap(a, b);
-            }
-        }
+        self.ab
+            .par_iter_mut()
+            .with_min_len(4096)
+            .for_each(|(a, b)| {
+                if key[*b as usize] < key[*a as usize] {
+                    std::mem::swap(a, b);
+                }
+            });
     }
 
     /// Keeps the candidates whose spheres both stay (`keep`), their spheres renumbered by
