@@ -43,6 +43,15 @@ impl Bodies {
         self.uid.is_empty()
     }
 
+    /// Offset of member `member` of body `k` from the body's centre of mass, world frame:
+    /// the member's offset in its template's principal frame (`templates`, the world's),
+    /// rotated by the body. What the step adds to the body's position to place the sphere.
+    #[inline]
+    pub fn member_arm(&self, templates: &[ClumpTemplate], k: usize, member: u32) -> Vector3<f64> {
+        let t = &templates[self.template[k] as usize];
+        self.orientation[k].transform_vector(&t.members[member as usize].offset)
+    }
+
     /// World angular velocity from world angular momentum: `omega = R I^-1 R^T L`.
     #[inline]
     pub fn omega_of(
@@ -99,7 +108,7 @@ pub struct Spheres {
     pub key: Vec<u64>,
     /// Centre, world frame. The offset from the body's centre is not kept: nothing in the
     /// step reads it, and in a large packing writing it every step was a stream of its own
-    /// (see [`Spheres::arm`]).
+    /// (see [`Bodies::member_arm`]).
     pub position: Vec<Vector3<f64>>,
 }
 
@@ -114,15 +123,6 @@ impl Spheres {
 
     pub fn key_of(uid: u32, member: u32) -> u64 {
         ((uid as u64) << 8) | member as u64
-    }
-
-    /// Sphere `i`'s offset from its body's centre of mass, world frame: the member's offset
-    /// in the template's principal frame (`templates`, the world's), rotated by the body.
-    /// The same value the step adds to the body's position.
-    pub fn arm(&self, i: usize, bodies: &Bodies, templates: &[ClumpTemplate]) -> Vector3<f64> {
-        let k = self.body[i] as usize;
-        let member = &templates[bodies.template[k] as usize].members[self.member[i] as usize];
-        bodies.orientation[k].transform_vector(&member.offset)
     }
 
     /// Keeps the spheres with `keep[i]`, in their order; their bodies renumbered by

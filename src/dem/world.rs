@@ -576,9 +576,7 @@ impl World {
                 let k = k as usize;
                 // The member's offset from its template (a few cached entries), not from a
                 // per-sphere copy: one stream fewer in a large packing.
-                let t = &templates[b.template[k] as usize];
-                let local = &t.members[member[i] as usize].offset;
-                *p = b.position[k] + b.orientation[k].transform_vector(local);
+                *p = b.position[k] + b.member_arm(templates, k, member[i]);
                 if have_built {
                     (*p - built[i]).norm_squared()
                 } else {

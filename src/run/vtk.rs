@@ -46,7 +46,7 @@ fn particles_vtk(world: &mut World) -> String {
     let _ = writeln!(out, "VECTORS velocity double");
     for i in 0..n {
         let k = s.body[i] as usize;
-        let arm = s.arm(i, b, world.templates());
+        let arm = b.member_arm(world.templates(), k, s.member[i]);
         let v = b.velocity[k] + b.angular_velocity[k].cross(&arm);
         let _ = writeln!(out, "{} {} {}", v.x, v.y, v.z);
     }
