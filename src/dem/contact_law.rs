@@ -89,31 +89,51 @@ fn invert_restitution(e: f64, guess: f64) -> f64 {
     b
 }
 
-/// Properties of one contact, fixed when it is created.
+/// Properties of one contact drawn when it is created (the stiffnesses are the model's,
+/// the same for every contact: [`Stiffness`]).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct ContactProps {
-    pub kn: f64,
-    pub kt: f64,
     pub cn: f64,
     /// Coulomb coefficient `tan(phi)`.
     pub mu: f64,
 }
 
-/// The persistent part of a contact: the tangential spring, the normal it lives in and the
-/// energy this contact has dissipated so far.
+/// The two spring constants of the contact model, N/m.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Stiffness {
+    pub kn: f64,
+    pub kt: f64,
+}
+
+/// Energy taken by a contact's dashpot (and the force cut at zero) and by its slider, J.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Dissipation {
+    pub normal: f64,
+    pub friction: f64,
+}
+
+impl std::ops::AddAssign for Dissipation {
+    fn add_assign(&mut self, other: Self) {
+        self.normal += other.normal;
+        self.friction += other.friction;
+    }
+}
+
+/// The persistent part of a contact: its drawn properties, the tangential spring and what
+/// the next evaluation needs to book the last one's work. 80 bytes, read and written by
+/// every step of every contact: what it dissipates is returned to the caller (who sums it
+/// where it likes, a block of contacts at a time for the sphere pairs), not kept here.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ContactState {
     pub props: ContactProps,
     /// Whether `props` has been drawn for this pair (drawn at first touch).
     pub has_props: bool,
     pub touching: bool,
-    pub normal: Vector3<f64>,
     /// Tangential spring elongation, kept in the tangent plane.
     pub ut: Vector3<f64>,
-    /// Overlap at the last evaluation.
+    /// Overlap and normal force at the last evaluation.
     pub overlap: f64,
-    pub dissipated_normal: f64,
-    pub dissipated_friction: f64,
+    pub normal_force: f64,
     /// Non-elastic part of the last normal force, `F_n - K_n u_n`, and the overlap rate it
     /// was computed with: leapfrog applies that force over the step centred on it, so its
     /// work is booked at the next evaluation, with the mean of the two rates.
@@ -126,6 +146,8 @@ pub struct LawOutput {
     /// Force on the second body (the first gets the opposite).
     pub force: Vector3<f64>,
     pub normal_force: f64,
+    /// Energy dissipated since the last evaluation.
+    pub dissipated: Dissipation,
 }
 
 impl ContactState {
@@ -135,6 +157,7 @@ impl ContactState {
     #[inline]
     pub fn evaluate(
         &mut self,
+        k: Stiffness,
         n: Vector3<f64>,
         un: f64,
         vrel: Vector3<f64>,
@@ -142,13 +165,14 @@ impl ContactState {
         dt: f64,
     ) -> LawOutput {
         let p = self.props;
+        let mut dissipated = Dissipation::default();
         let un_dot = -vrel.dot(&n);
-        let fn_trial = p.kn * un + p.cn * un_dot;
+        let fn_trial = k.kn * un + p.cn * un_dot;
         let fn_ = fn_trial.max(0.0);
         if self.touching {
-            self.dissipated_normal += self.pending_force * 0.5 * (self.pending_rate + un_dot) * dt;
+            dissipated.normal = self.pending_force * 0.5 * (self.pending_rate + un_dot) * dt;
         }
-        self.pending_force = fn_ - p.kn * un;
+        self.pending_force = fn_ - k.kn * un;
         self.pending_rate = un_dot;
 
         // Carry the spring into the current tangent plane (and along the bodies' twist),
@@ -171,7 +195,7 @@ impl ContactState {
         let trial = ut + vt * dt;
         let limit = p.mu * fn_;
         // Compared squared: a sticking contact (most of them) takes no square root.
-        let trial2 = p.kt * p.kt * trial.norm_squared();
+        let trial2 = k.kt * k.kt * trial.norm_squared();
         let ut_new = if trial2 > limit * limit {
             let trial_force = trial2.sqrt();
             let kept = if trial_force > 0.0 {
@@ -181,47 +205,66 @@ impl ContactState {
             };
             // Work of the mean spring force against the slip (trapezoid, as the springs'
             // own energy is booked): the slider takes what the spring did not store.
-            self.dissipated_friction += 0.5 * p.kt * (ut + kept).dot(&(trial - kept));
+            dissipated.friction = 0.5 * k.kt * (ut + kept).dot(&(trial - kept));
             kept
         } else {
             trial
         };
         self.ut = ut_new;
         self.overlap = un;
-        self.normal = n;
+        self.normal_force = fn_;
         self.touching = true;
         LawOutput {
-            force: n * fn_ - ut_new * p.kt,
+            force: n * fn_ - ut_new * k.kt,
             normal_force: fn_,
+            dissipated,
         }
     }
 
     /// Ends a contact found apart: forgets its spring and clears its output slot (no-op for
-    /// a pair that was not touching).
+    /// a pair that was not touching). Returns what the last force dissipated.
     #[inline]
-    pub fn release<T: Default>(&mut self, out: &mut T, dt: f64) {
+    pub fn release<T: Default>(&mut self, out: &mut T, dt: f64) -> Dissipation {
         if self.touching {
-            self.separate(dt);
             *out = T::default();
+            self.separate(dt)
+        } else {
+            Dissipation::default()
         }
     }
 
-    /// Forgets the spring of a pair that no longer touches (its drawn properties stay).
+    /// Forgets the spring of a pair that no longer touches (its drawn properties stay);
+    /// returns what the last force dissipated.
     #[inline]
-    pub fn separate(&mut self, dt: f64) {
+    pub fn separate(&mut self, dt: f64) -> Dissipation {
         // The last rate stands in for the unknown centred one.
-        self.dissipated_normal += self.pending_force * self.pending_rate * dt;
+        let normal = self.pending_force * self.pending_rate * dt;
         self.pending_force = 0.0;
         self.touching = false;
         self.ut = Vector3::zeros();
+        Dissipation {
+            normal,
+            friction: 0.0,
+        }
     }
 
     /// Elastic energy stored in the springs.
-    pub fn elastic_energy(&self) -> f64 {
+    pub fn elastic_energy(&self, k: Stiffness) -> f64 {
         if !self.touching {
             return 0.0;
         }
-        0.5 * self.props.kn * self.overlap * self.overlap
-            + 0.5 * self.props.kt * self.ut.norm_squared()
+        0.5 * k.kn * self.overlap * self.overlap + 0.5 * k.kt * self.ut.norm_squared()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The state the law rewrites every step stays small: it is the largest stream of a
+    /// large packing's step (issue 7).
+    #[test]
+    fn contact_state_is_80_bytes() {
+        assert_eq!(std::mem::size_of::<ContactState>(), 80);
     }
 }

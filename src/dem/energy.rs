@@ -2,7 +2,7 @@
 //! moving walls have given, and what left with removed bodies. Their balance closes for a
 //! stable run and is a diagnostic of the time step.
 
-use super::contact_law::ContactState;
+use super::contact_law::{ContactState, Dissipation, Stiffness};
 use serde::Serialize;
 
 /// The ledger at one instant, J.
@@ -36,11 +36,15 @@ pub struct EnergyReport {
 }
 
 impl EnergyReport {
-    /// Adds one contact's springs and dissipation (and the work of its wall, if any).
-    pub fn add_contact(&mut self, state: &ContactState, wall_work: f64) {
-        self.elastic += state.elastic_energy();
-        self.dissipated_normal += state.dissipated_normal;
-        self.dissipated_friction += state.dissipated_friction;
+    /// Adds one contact's springs.
+    pub fn add_springs(&mut self, state: &ContactState, k: Stiffness) {
+        self.elastic += state.elastic_energy(k);
+    }
+
+    /// Adds what contacts dissipated and the work walls did through them.
+    pub fn add_books(&mut self, dissipated: Dissipation, wall_work: f64) {
+        self.dissipated_normal += dissipated.normal;
+        self.dissipated_friction += dissipated.friction;
         self.wall_work += wall_work;
     }
 
@@ -53,11 +57,11 @@ impl EnergyReport {
     }
 }
 
-/// Energy of contacts and bodies that no longer exist, and the reference total.
+/// Energy of contacts and bodies that no longer exist, what the sphere pairs have
+/// dissipated (booked every step, not per contact), and the reference total.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Ledger {
-    pub closed_normal: f64,
-    pub closed_friction: f64,
+    pub dissipated: Dissipation,
     pub closed_damping: f64,
     pub closed_wall_work: f64,
     pub removed: f64,
@@ -67,20 +71,24 @@ pub(crate) struct Ledger {
 }
 
 impl Ledger {
-    /// Books a contact slot that is dropped from the lists.
-    pub fn close(&mut self, state: &ContactState, wall_work: f64) {
-        self.closed_normal += state.dissipated_normal;
-        self.closed_friction += state.dissipated_friction;
+    /// Books a contact slot that is dropped from the lists: its springs, and its books
+    /// where it kept them itself (zero for a sphere pair, booked as it went).
+    pub fn close(
+        &mut self,
+        state: &ContactState,
+        k: Stiffness,
+        dissipated: Dissipation,
+        wall_work: f64,
+    ) {
+        self.dissipated += dissipated;
         self.closed_wall_work += wall_work;
-        self.removed += state.elastic_energy();
+        self.removed += state.elastic_energy(k);
     }
 
     /// Adds the closed books to a report of the live ones and computes the totals.
     pub fn complete(&self, r: &mut EnergyReport) {
-        r.dissipated_normal += self.closed_normal;
-        r.dissipated_friction += self.closed_friction;
+        r.add_books(self.dissipated, self.closed_wall_work);
         r.dissipated_damping += self.closed_damping;
-        r.wall_work += self.closed_wall_work;
         r.removed += self.removed;
         r.slept += self.slept;
         r.total =

@@ -3,7 +3,7 @@
 //! only on the run seed and the contact's identity, so any thread count gives the same values
 //! and a pair that separates and touches again gets the same ones.
 
-use super::contact_law::{ContactProps, DampingRecipe, damping_for_restitution};
+use super::contact_law::{ContactProps, DampingRecipe, Stiffness, damping_for_restitution};
 use super::distribution::Distribution;
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
@@ -102,6 +102,14 @@ impl ContactModel {
         Ok(())
     }
 
+    /// The spring constants every contact shares.
+    pub fn stiffness(&self) -> Stiffness {
+        Stiffness {
+            kn: self.kn,
+            kt: self.kn * self.ks_over_kn,
+        }
+    }
+
     /// Draws the properties of the contact `identity` (see [`contact_identity`]) whose
     /// reduced mass is `m_eff`.
     pub fn draw(&self, seed: u64, identity: u64, wall: bool, m_eff: f64) -> ContactProps {
@@ -117,8 +125,6 @@ impl ContactModel {
         let phi = self.friction_override_deg.unwrap_or(phi);
         let b = damping_for_restitution(e, self.damping);
         ContactProps {
-            kn: self.kn,
-            kt: self.kn * self.ks_over_kn,
             cn: 2.0 * b * (self.kn * m_eff).sqrt(),
             mu: phi.to_radians().tan(),
         }

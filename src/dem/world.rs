@@ -6,7 +6,7 @@
 //! an adjacency list sorted by slot, so floating-point sums never depend on the thread count.
 
 use super::bodies::{Bodies, Spheres};
-use super::contact_law::ContactState;
+use super::contact_law::{ContactState, Dissipation};
 use super::energy::{EnergyReport, Ledger};
 use super::error::Unstable;
 use super::material::{ContactModel, pair_identity, wall_identity};
@@ -24,7 +24,7 @@ mod order;
 mod pairs;
 mod removal;
 mod sleep;
-use pairs::{NO_CONTACT, OPENING, SpherePairs};
+use pairs::{BOOK_BLOCK, NO_CONTACT, OPENING, SpherePairs};
 use sleep::WakeFlags;
 pub use sleep::{SLEEP_PASS_INTERVAL, SleepRule, SleepStats, is_calm};
 
@@ -89,6 +89,8 @@ struct WallSlot {
     wall: u32,
     key: u64,
     state: ContactState,
+    /// What this contact has dissipated, J (a few walls' contacts keep their own books).
+    dissipated: Dissipation,
     /// Work the wall has done on the sphere, J.
     work: f64,
 }
@@ -619,6 +621,7 @@ impl World {
                 &self.bodies,
                 &self.walls,
                 self.params.skin_fraction * pp.grains()[0].shape.r,
+                self.params.contact.stiffness(),
             );
         }
         if self.reorder_due() {
@@ -631,8 +634,10 @@ impl World {
         } else {
             Vec::new()
         };
-        let ledger = &mut self.ledger;
-        self.pairs.rebuild(pairs, &s.key, |p| ledger.close(p, 0.0));
+        let (ledger, k) = (&mut self.ledger, self.params.contact.stiffness());
+        self.pairs.rebuild(pairs, &s.key, |p| {
+            ledger.close(p, k, Dissipation::default(), 0.0)
+        });
 
         let mut wall_candidates: Vec<((u32, u64), u32, u32)> = Vec::new();
         for (w, wall) in self.walls.iter().enumerate() {
@@ -657,10 +662,11 @@ impl World {
                 wall,
                 key,
                 state: ContactState::default(),
+                dissipated: Dissipation::default(),
                 work: 0.0,
             },
             |w, sphere, _| w.sphere = sphere,
-            |w| ledger.close(&w.state, w.work),
+            |w| ledger.close(&w.state, k, w.dissipated, w.work),
         );
         self.build_adjacency();
         // clone_from keeps the old allocation: a rebuild comes every few steps.
@@ -726,69 +732,92 @@ impl World {
             pairs.open_marked();
         }
         let ab = &pairs.ab;
-        (
-            pairs.state.par_iter_mut(),
-            pairs.out.par_iter_mut(),
-            pairs.owner.par_iter(),
+        let k_springs = p.contact.stiffness();
+        let contact = |state: &mut ContactState, out: &mut ContactOut, k: u32| {
+            let (i, j) = ab[k as usize];
+            let (i, j) = (i as usize, j as usize);
+            let d = s.position[j] - s.position[i];
+            let (ri, rj) = (s.radius[i], s.radius[j]);
+            let rsum = ri + rj;
+            let dist2 = d.norm_squared();
+            if dist2 >= rsum * rsum {
+                // Nothing for a contact already apart.
+                return ((0.0, k as u64), state.release(out, dt));
+            }
+            let (ba, bb) = (s.body[i] as usize, s.body[j] as usize);
+            let (sa, sb) = (b.asleep[ba], b.asleep[bb]);
+            if sa && sb {
+                // Both frozen: spring and force stay as they were.
+                return ((0.0, k as u64), Dissipation::default());
+            }
+            let dist = dist2.sqrt();
+            let n = d / dist;
+            let un = rsum - dist;
+            if sa != sb {
+                // A body faster than the wake speed wakes the sleeper it touches.
+                let (sleeper, awake) = if sa { (ba, bb) } else { (bb, ba) };
+                if let Some(rule) = &p.sleep
+                    && rule.wakes(&b.velocity[awake])
+                {
+                    wake.request(sleeper);
+                }
+            }
+            if !state.has_props {
+                let m_eff = b.mass[ba] * b.mass[bb] / (b.mass[ba] + b.mass[bb]);
+                state.props =
+                    p.contact
+                        .draw(p.seed, pair_identity(s.key[i], s.key[j]), false, m_eff);
+                state.has_props = true;
+            }
+            let point = s.position[i] + n * (ri - 0.5 * un);
+            let (wa, wb) = (b.angular_velocity[ba], b.angular_velocity[bb]);
+            let va = b.velocity[ba] + wa.cross(&(point - b.position[ba]));
+            let vb = b.velocity[bb] + wb.cross(&(point - b.position[bb]));
+            let spin = 0.5 * (wa + wb).dot(&n);
+            let law = state.evaluate(k_springs, n, un, vb - va, spin, dt);
+            *out = ContactOut {
+                force: law.force,
+                point,
+            };
+            ((un / ri.min(rj), k as u64), law.dissipated)
+        };
+        // What the contacts dissipate is summed over fixed blocks of contacts, each in
+        // order, then over the blocks in order: the same sum on any number of threads,
+        // without 16 bytes of books per contact to stream every step.
+        let books = &mut pairs.books;
+        books.resize(
+            pairs.state.len().div_ceil(BOOK_BLOCK),
+            Dissipation::default(),
+        );
+        let worst = (
+            pairs.state.par_chunks_mut(BOOK_BLOCK),
+            pairs.out.par_chunks_mut(BOOK_BLOCK),
+            pairs.owner.par_chunks(BOOK_BLOCK),
+            books.par_iter_mut(),
         )
             .into_par_iter()
-            .with_min_len(256)
-            .map(|(state, out, &k)| {
-                let (i, j) = ab[k as usize];
-                let (i, j) = (i as usize, j as usize);
-                let d = s.position[j] - s.position[i];
-                let (ri, rj) = (s.radius[i], s.radius[j]);
-                let rsum = ri + rj;
-                let dist2 = d.norm_squared();
-                if dist2 >= rsum * rsum {
-                    state.release(out, dt); // nothing for a contact already apart
-                    return (0.0, k as u64);
+            .map(|(states, outs, owners, book)| {
+                let (mut worst, mut sum) = ((0.0, 0), Dissipation::default());
+                for ((state, out), &k) in states.iter_mut().zip(outs).zip(owners) {
+                    let (ratio, dissipated) = contact(state, out, k);
+                    worst = max_ratio(worst, ratio);
+                    sum += dissipated;
                 }
-                let (ba, bb) = (s.body[i] as usize, s.body[j] as usize);
-                let (sa, sb) = (b.asleep[ba], b.asleep[bb]);
-                if sa && sb {
-                    // Both frozen: spring and force stay as they were.
-                    return (0.0, k as u64);
-                }
-                let dist = dist2.sqrt();
-                let n = d / dist;
-                let un = rsum - dist;
-                if sa != sb {
-                    // A body faster than the wake speed wakes the sleeper it touches.
-                    let (sleeper, awake) = if sa { (ba, bb) } else { (bb, ba) };
-                    if let Some(rule) = &p.sleep
-                        && rule.wakes(&b.velocity[awake])
-                    {
-                        wake.request(sleeper);
-                    }
-                }
-                if !state.has_props {
-                    let m_eff = b.mass[ba] * b.mass[bb] / (b.mass[ba] + b.mass[bb]);
-                    state.props =
-                        p.contact
-                            .draw(p.seed, pair_identity(s.key[i], s.key[j]), false, m_eff);
-                    state.has_props = true;
-                }
-                let point = s.position[i] + n * (ri - 0.5 * un);
-                let (wa, wb) = (b.angular_velocity[ba], b.angular_velocity[bb]);
-                let va = b.velocity[ba] + wa.cross(&(point - b.position[ba]));
-                let vb = b.velocity[bb] + wb.cross(&(point - b.position[bb]));
-                let spin = 0.5 * (wa + wb).dot(&n);
-                let law = state.evaluate(n, un, vb - va, spin, dt);
-                *out = ContactOut {
-                    force: law.force,
-                    point,
-                };
-                (un / ri.min(rj), k as u64)
+                *book = sum;
+                worst
             })
-            .reduce(|| (0.0, 0), max_ratio)
+            .reduce(|| (0.0, 0), max_ratio);
+        for book in books.iter() {
+            self.ledger.dissipated += *book;
+        }
+        worst
     }
 
     /// Sphere–wall contact law; the wall is the first partner.
     fn wall_forces(&mut self) -> (f64, u64) {
         let (s, b, p, walls) = (&self.spheres, &self.bodies, &self.params, &self.walls);
         let wake = &self.wake;
-        let dt = p.dt;
+        let (dt, k_springs) = (p.dt, p.contact.stiffness());
         self.wall_slots
             .par_iter_mut()
             .zip(self.wall_out.par_iter_mut())
@@ -805,7 +834,7 @@ impl World {
                     return (0.0, u64::MAX / 2 + k as u64);
                 }
                 let Some(touch) = wall.touch(&s.position[i], r) else {
-                    slot.state.release(out, dt);
+                    slot.dissipated += slot.state.release(out, dt);
                     return (0.0, u64::MAX / 2 + k as u64);
                 };
                 if b.asleep[body] {
@@ -824,9 +853,15 @@ impl World {
                 let point = s.position[i] - n * (r - 0.5 * touch.overlap);
                 let w = b.angular_velocity[body];
                 let v = b.velocity[body] + w.cross(&(point - b.position[body]));
-                let law =
-                    slot.state
-                        .evaluate(n, touch.overlap, v - wall.velocity, w.dot(&n) * 0.5, dt);
+                let law = slot.state.evaluate(
+                    k_springs,
+                    n,
+                    touch.overlap,
+                    v - wall.velocity,
+                    w.dot(&n) * 0.5,
+                    dt,
+                );
+                slot.dissipated += law.dissipated;
                 slot.work += law.force.dot(&wall.velocity) * dt;
                 *out = ContactOut {
                     force: law.force,
@@ -978,14 +1013,16 @@ impl World {
             r.gravitational -= b.mass[k] * self.params.gravity.dot(&b.position[k]);
             r.dissipated_damping += b.damping_dissipated[k];
         }
+        let k = self.params.contact.stiffness();
         for state in &self.pairs.state {
-            r.add_contact(state, 0.0);
+            r.add_springs(state, k);
         }
         for slot in &self.wall_slots {
-            r.add_contact(&slot.state, slot.work);
+            r.add_springs(&slot.state, k);
+            r.add_books(slot.dissipated, slot.work);
         }
         if let Some(pp) = &self.potential {
-            pp.add_energy(&mut r);
+            pp.add_energy(&mut r, k);
         }
         self.ledger.complete(&mut r);
         r
@@ -1027,7 +1064,7 @@ impl World {
                 point: out.point,
                 force_on_a: -out.force,
                 overlap: state.overlap,
-                normal_force: out.force.dot(&state.normal),
+                normal_force: state.normal_force,
             })
         });
         let walls = self
@@ -1042,7 +1079,7 @@ impl World {
                 point: out.point,
                 force_on_a: out.force,
                 overlap: w.state.overlap,
-                normal_force: out.force.dot(&w.state.normal),
+                normal_force: w.state.normal_force,
             });
         pairs
             .chain(walls)

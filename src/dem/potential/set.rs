@@ -19,7 +19,7 @@ use super::minimax::{Minimax, NotConverged, Start};
 use super::shape::Posed;
 use super::wall_contact::detect_wall;
 use crate::dem::bodies::{Bodies, Spheres};
-use crate::dem::contact_law::ContactState;
+use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
 use crate::dem::energy::EnergyReport;
 use crate::dem::material::{pair_identity, wall_identity};
 use crate::dem::neighbors::{candidate_pairs, in_key_order};
@@ -73,6 +73,7 @@ struct PairSlot {
     b: u32,
     key: (u32, u32),
     state: ContactState,
+    dissipated: Dissipation,
     warm: Option<Warm>,
 }
 
@@ -82,6 +83,7 @@ struct WallSlot {
     wall: u32,
     key: (u32, u32),
     state: ContactState,
+    dissipated: Dissipation,
     warm: Option<Warm>,
     work: f64,
 }
@@ -89,18 +91,16 @@ struct WallSlot {
 /// Energy of slots dropped from the lists.
 #[derive(Clone, Copy, Debug, Default)]
 struct Closed {
-    normal: f64,
-    friction: f64,
+    dissipated: Dissipation,
     wall_work: f64,
     elastic: f64,
 }
 
 impl Closed {
-    fn book(&mut self, s: &ContactState, work: f64) {
-        self.normal += s.dissipated_normal;
-        self.friction += s.dissipated_friction;
+    fn book(&mut self, s: &ContactState, k: Stiffness, dissipated: Dissipation, work: f64) {
+        self.dissipated += dissipated;
         self.wall_work += work;
-        self.elastic += s.elastic_energy();
+        self.elastic += s.elastic_energy(k);
     }
 }
 
@@ -204,7 +204,8 @@ impl PotentialSet {
 
     /// Rebuilds the candidate lists (bounding spheres within `skin`), keeping each persisting
     /// pair's state by its key (body uids).
-    pub fn rebuild(&mut self, bodies: &Bodies, walls: &[Wall], skin: f64) {
+    /// `k`: the contact model's springs (a dropped contact's energy is booked).
+    pub fn rebuild(&mut self, bodies: &Bodies, walls: &[Wall], skin: f64, k: Stiffness) {
         self.skin = skin;
         let n = bodies.len();
         let radius: Vec<f64> = (0..n).map(|k| self.bound(bodies, k)).collect();
@@ -231,7 +232,7 @@ impl PotentialSet {
                 ..PairSlot::default()
             },
             |s, a, b| (s.a, s.b) = (a, b),
-            |s| closed.book(&s.state, 0.0),
+            |s| closed.book(&s.state, k, s.dissipated, 0.0),
         );
 
         let mut wall_cand = Vec::new();
@@ -259,7 +260,7 @@ impl PotentialSet {
                 ..WallSlot::default()
             },
             |s, body, _| s.body = body,
-            |s| closed.book(&s.state, s.work),
+            |s| closed.book(&s.state, k, s.dissipated, s.work),
         );
 
         self.body_pairs = crate::dem::rows::csr(
@@ -293,7 +294,7 @@ impl PotentialSet {
         skin: f64,
     ) -> (f64, u64) {
         if self.needs_rebuild(bodies, walls) {
-            self.rebuild(bodies, walls, skin);
+            self.rebuild(bodies, walls, skin, params.contact.stiffness());
         }
         let dt = params.dt;
         let mut pairs = std::mem::take(&mut self.pairs);
@@ -372,7 +373,7 @@ impl PotentialSet {
         let geometry = match touch {
             Ok(Some(g)) => g,
             Ok(None) => {
-                slot.state.release(out, dt);
+                slot.dissipated += slot.state.release(out, dt);
                 return (0.0, stats);
             }
             // Unresolved (counted): the previous step's force stands for this one.
@@ -398,7 +399,10 @@ impl PotentialSet {
         let va = b.velocity[ka] + wa.cross(&(point - b.position[ka]));
         let vb = b.velocity[kb] + wb.cross(&(point - b.position[kb]));
         let spin = 0.5 * (wa + wb).dot(&n);
-        let law = slot.state.evaluate(n, overlap, vb - va, spin, dt);
+        let law = slot
+            .state
+            .evaluate(p.contact.stiffness(), n, overlap, vb - va, spin, dt);
+        slot.dissipated += law.dissipated;
         *out = SlotOut {
             force: law.force,
             point,
@@ -444,7 +448,7 @@ impl PotentialSet {
         let g = match touch {
             Ok(Some(g)) => g,
             Ok(None) => {
-                slot.state.release(out, dt);
+                slot.dissipated += slot.state.release(out, dt);
                 return (0.0, stats);
             }
             Err(()) => return (0.0, stats),
@@ -459,12 +463,14 @@ impl PotentialSet {
         let w = b.angular_velocity[k];
         let v = b.velocity[k] + w.cross(&(g.point - b.position[k]));
         let law = slot.state.evaluate(
+            p.contact.stiffness(),
             g.normal,
             g.overlap,
             v - wall.velocity,
             w.dot(&g.normal) * 0.5,
             dt,
         );
+        slot.dissipated += law.dissipated;
         slot.work += law.force.dot(&wall.velocity) * dt;
         *out = SlotOut {
             force: law.force,
@@ -494,16 +500,16 @@ impl PotentialSet {
     }
 
     /// Adds the live and closed contacts' energy to `r` (before the world's ledger completes it).
-    pub fn add_energy(&self, r: &mut EnergyReport) {
+    pub fn add_energy(&self, r: &mut EnergyReport, k: Stiffness) {
         for s in &self.pairs {
-            r.add_contact(&s.state, 0.0);
+            r.add_springs(&s.state, k);
+            r.add_books(s.dissipated, 0.0);
         }
         for s in &self.walls {
-            r.add_contact(&s.state, s.work);
+            r.add_springs(&s.state, k);
+            r.add_books(s.dissipated, s.work);
         }
-        r.dissipated_normal += self.closed.normal;
-        r.dissipated_friction += self.closed.friction;
-        r.wall_work += self.closed.wall_work;
+        r.add_books(self.closed.dissipated, self.closed.wall_work);
         r.removed += self.closed.elastic;
     }
 
@@ -525,7 +531,7 @@ impl PotentialSet {
                 point: out.point,
                 force_on_a: -out.force,
                 overlap: s.state.overlap,
-                normal_force: out.force.dot(&s.state.normal),
+                normal_force: s.state.normal_force,
             });
         let walls = self
             .walls
@@ -539,7 +545,7 @@ impl PotentialSet {
                 point: out.point,
                 force_on_a: out.force,
                 overlap: s.state.overlap,
-                normal_force: out.force.dot(&s.state.normal),
+                normal_force: s.state.normal_force,
             });
         pairs.chain(walls)
     }

@@ -3,7 +3,7 @@
 //!
 //! Most candidates (two per sphere) never touch (0.6 contacts per sphere in a dense
 //! packing). The contact pass reads every candidate's spheres, but the state (spring,
-//! properties, energy books: 128 bytes) and output of the touching ones only; kept in their
+//! properties: 80 bytes) and output of the touching ones only; kept in their
 //! own dense arrays, those are read in order instead of scattered over a list three times
 //! as long, which in a large packing no longer fits in the caches (issue 7's linear cost).
 //!
@@ -15,7 +15,7 @@
 
 use super::{ContactOut, NO_FORCE};
 use crate::dem::bodies::{inverse, permute, renumber, retain_by};
-use crate::dem::contact_law::ContactState;
+use crate::dem::contact_law::{ContactState, Dissipation};
 use rayon::prelude::*;
 
 /// `SpherePairs::contact` of a candidate without contact state.
@@ -24,6 +24,9 @@ pub(super) const NO_CONTACT: u32 = u32::MAX;
 /// [`SpherePairs::open_marked`] gives it a contact (a mark, where a list of them would be
 /// allocated every step).
 pub(super) const OPENING: u32 = u32::MAX - 1;
+/// Contacts per block of the contact pass, whose dissipation is summed in order (one entry
+/// of [`SpherePairs::books`]).
+pub(super) const BOOK_BLOCK: usize = 512;
 
 #[derive(Clone, Debug, Default)]
 pub(super) struct SpherePairs {
@@ -36,6 +39,9 @@ pub(super) struct SpherePairs {
     pub state: Vec<ContactState>,
     pub out: Vec<ContactOut>,
     pub owner: Vec<u32>,
+    /// What each block of [`BOOK_BLOCK`] contacts dissipated in the last step (a buffer of
+    /// the contact pass, summed into the ledger).
+    pub books: Vec<Dissipation>,
 }
 
 impl SpherePairs {
@@ -216,9 +222,10 @@ mod tests {
         p
     }
 
-    fn state(touching: bool, overlap: f64, dissipated: f64) -> ContactState {
+    /// A state told apart by its normal force.
+    fn state(touching: bool, overlap: f64, normal_force: f64) -> ContactState {
         let mut s = ContactState::default();
-        (s.touching, s.overlap, s.dissipated_normal) = (touching, overlap, dissipated);
+        (s.touching, s.overlap, s.normal_force) = (touching, overlap, normal_force);
         s
     }
 
@@ -233,7 +240,7 @@ mod tests {
         let mut closed = Vec::new();
         let key = [10u64, 20, 30, 5];
         p.rebuild(vec![(0, 1), (0, 2), (2, 3)], &key, |s| {
-            closed.push(s.dissipated_normal)
+            closed.push(s.normal_force)
         });
         assert_eq!(p.ab, vec![(0, 1), (0, 2), (3, 2)]);
         assert_eq!(p.contact, vec![0, NO_CONTACT, NO_CONTACT]);

@@ -4,6 +4,7 @@
 
 use super::World;
 use crate::dem::bodies::{renumber, retain_by};
+use crate::dem::contact_law::Dissipation;
 
 impl World {
     /// Keeps the bodies with `keep[k]`: bodies, spheres, pair and wall slots and the
@@ -25,9 +26,10 @@ impl World {
             retain_by(&mut self.built_sphere_pos, &sphere_keep);
         }
 
-        let ledger = &mut self.ledger;
-        self.pairs
-            .retain(&sphere_keep, &new_sphere, |p| ledger.close(p, 0.0));
+        let (ledger, k) = (&mut self.ledger, self.params.contact.stiffness());
+        self.pairs.retain(&sphere_keep, &new_sphere, |p| {
+            ledger.close(p, k, Dissipation::default(), 0.0)
+        });
 
         let wall_keep: Vec<bool> = self
             .wall_slots
@@ -35,7 +37,7 @@ impl World {
             .map(|w| sphere_keep[w.sphere as usize])
             .collect();
         for (w, _) in self.wall_slots.iter().zip(&wall_keep).filter(|(_, k)| !**k) {
-            self.ledger.close(&w.state, w.work);
+            self.ledger.close(&w.state, k, w.dissipated, w.work);
         }
         retain_by(&mut self.wall_slots, &wall_keep);
         retain_by(&mut self.wall_out, &wall_keep);
