@@ -145,7 +145,6 @@ pub struct ContactState {
 pub struct LawOutput {
     /// Force on the second body (the first gets the opposite).
     pub force: Vector3<f64>,
-    pub normal_force: f64,
     /// Energy dissipated since the last evaluation.
     pub dissipated: Dissipation,
 }
@@ -216,7 +215,6 @@ impl ContactState {
         self.touching = true;
         LawOutput {
             force: n * fn_ - ut_new * k.kt,
-            normal_force: fn_,
             dissipated,
         }
     }
@@ -236,7 +234,7 @@ impl ContactState {
     /// Forgets the spring of a pair that no longer touches (its drawn properties stay);
     /// returns what the last force dissipated.
     #[inline]
-    pub fn separate(&mut self, dt: f64) -> Dissipation {
+    fn separate(&mut self, dt: f64) -> Dissipation {
         // The last rate stands in for the unknown centred one.
         let normal = self.pending_force * self.pending_rate * dt;
         self.pending_force = 0.0;

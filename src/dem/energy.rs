@@ -57,20 +57,17 @@ impl EnergyReport {
     }
 }
 
-/// Energy of contacts and bodies that no longer exist, what the sphere pairs have
-/// dissipated (booked every step, not per contact), and the reference total.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct Ledger {
+/// The books of contacts that are gone: what they dissipated, the work their walls did and
+/// the springs they held when dropped. The sphere pairs book their dissipation here as it
+/// happens (they keep no books of their own).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct ClosedContacts {
     pub dissipated: Dissipation,
-    pub closed_damping: f64,
-    pub closed_wall_work: f64,
-    pub removed: f64,
-    pub slept: f64,
-    pub baseline: Option<f64>,
-    pub peak_mechanical: f64,
+    pub wall_work: f64,
+    pub elastic: f64,
 }
 
-impl Ledger {
+impl ClosedContacts {
     /// Books a contact slot that is dropped from the lists: its springs, and its books
     /// where it kept them itself (zero for a sphere pair, booked as it went).
     pub fn close(
@@ -81,13 +78,33 @@ impl Ledger {
         wall_work: f64,
     ) {
         self.dissipated += dissipated;
-        self.closed_wall_work += wall_work;
-        self.removed += state.elastic_energy(k);
+        self.wall_work += wall_work;
+        self.elastic += state.elastic_energy(k);
     }
 
+    /// Adds these books to a report (the springs of dropped contacts count as removed).
+    pub fn add_to(&self, r: &mut EnergyReport) {
+        r.add_books(self.dissipated, self.wall_work);
+        r.removed += self.elastic;
+    }
+}
+
+/// Energy of contacts and bodies that no longer exist, and the reference total.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Ledger {
+    pub contacts: ClosedContacts,
+    pub closed_damping: f64,
+    /// Mechanical energy of removed bodies.
+    pub removed: f64,
+    pub slept: f64,
+    pub baseline: Option<f64>,
+    pub peak_mechanical: f64,
+}
+
+impl Ledger {
     /// Adds the closed books to a report of the live ones and computes the totals.
     pub fn complete(&self, r: &mut EnergyReport) {
-        r.add_books(self.dissipated, self.closed_wall_work);
+        self.contacts.add_to(r);
         r.dissipated_damping += self.closed_damping;
         r.removed += self.removed;
         r.slept += self.slept;

@@ -636,7 +636,7 @@ impl World {
         };
         let (ledger, k) = (&mut self.ledger, self.params.contact.stiffness());
         self.pairs.rebuild(pairs, &s.key, |p| {
-            ledger.close(p, k, Dissipation::default(), 0.0)
+            ledger.contacts.close(p, k, Dissipation::default(), 0.0)
         });
 
         let mut wall_candidates: Vec<((u32, u64), u32, u32)> = Vec::new();
@@ -666,7 +666,7 @@ impl World {
                 work: 0.0,
             },
             |w, sphere, _| w.sphere = sphere,
-            |w| ledger.close(&w.state, k, w.dissipated, w.work),
+            |w| ledger.contacts.close(&w.state, k, w.dissipated, w.work),
         );
         self.build_adjacency();
         // clone_from keeps the old allocation: a rebuild comes every few steps.
@@ -808,7 +808,7 @@ impl World {
             })
             .reduce(|| (0.0, 0), max_ratio);
         for book in books.iter() {
-            self.ledger.dissipated += *book;
+            self.ledger.contacts.dissipated += *book;
         }
         worst
     }

@@ -20,7 +20,7 @@ use super::shape::Posed;
 use super::wall_contact::detect_wall;
 use crate::dem::bodies::{Bodies, Spheres};
 use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
-use crate::dem::energy::EnergyReport;
+use crate::dem::energy::{ClosedContacts, EnergyReport};
 use crate::dem::material::{pair_identity, wall_identity};
 use crate::dem::neighbors::{candidate_pairs, in_key_order};
 use crate::dem::slots::merge;
@@ -88,22 +88,6 @@ struct WallSlot {
     work: f64,
 }
 
-/// Energy of slots dropped from the lists.
-#[derive(Clone, Copy, Debug, Default)]
-struct Closed {
-    dissipated: Dissipation,
-    wall_work: f64,
-    elastic: f64,
-}
-
-impl Closed {
-    fn book(&mut self, s: &ContactState, k: Stiffness, dissipated: Dissipation, work: f64) {
-        self.dissipated += dissipated;
-        self.wall_work += work;
-        self.elastic += s.elastic_energy(k);
-    }
-}
-
 #[derive(Clone)]
 pub struct PotentialSet {
     /// One grain per template of the world.
@@ -120,7 +104,8 @@ pub struct PotentialSet {
     skin: f64,
     stale: bool,
     stats: DetectionStats,
-    closed: Closed,
+    /// Energy of slots dropped from the lists.
+    closed: ClosedContacts,
 }
 
 /// `u64::MAX / 2 + k` codes wall slot `k` in the overlap report.
@@ -141,7 +126,7 @@ impl PotentialSet {
             skin: 0.0,
             stale: true,
             stats: DetectionStats::default(),
-            closed: Closed::default(),
+            closed: ClosedContacts::default(),
         }
     }
 
@@ -232,7 +217,7 @@ impl PotentialSet {
                 ..PairSlot::default()
             },
             |s, a, b| (s.a, s.b) = (a, b),
-            |s| closed.book(&s.state, k, s.dissipated, 0.0),
+            |s| closed.close(&s.state, k, s.dissipated, 0.0),
         );
 
         let mut wall_cand = Vec::new();
@@ -260,7 +245,7 @@ impl PotentialSet {
                 ..WallSlot::default()
             },
             |s, body, _| s.body = body,
-            |s| closed.book(&s.state, k, s.dissipated, s.work),
+            |s| closed.close(&s.state, k, s.dissipated, s.work),
         );
 
         self.body_pairs = crate::dem::rows::csr(
@@ -509,8 +494,7 @@ impl PotentialSet {
             r.add_springs(&s.state, k);
             r.add_books(s.dissipated, s.work);
         }
-        r.add_books(self.closed.dissipated, self.closed.wall_work);
-        r.removed += self.closed.elastic;
+        self.closed.add_to(r);
     }
 
     /// Touching contacts (pairs, then walls); a potential particle has no members: `member_a`

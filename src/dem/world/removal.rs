@@ -28,7 +28,7 @@ impl World {
 
         let (ledger, k) = (&mut self.ledger, self.params.contact.stiffness());
         self.pairs.retain(&sphere_keep, &new_sphere, |p| {
-            ledger.close(p, k, Dissipation::default(), 0.0)
+            ledger.contacts.close(p, k, Dissipation::default(), 0.0)
         });
 
         let wall_keep: Vec<bool> = self
@@ -37,7 +37,9 @@ impl World {
             .map(|w| sphere_keep[w.sphere as usize])
             .collect();
         for (w, _) in self.wall_slots.iter().zip(&wall_keep).filter(|(_, k)| !**k) {
-            self.ledger.close(&w.state, k, w.dissipated, w.work);
+            self.ledger
+                .contacts
+                .close(&w.state, k, w.dissipated, w.work);
         }
         retain_by(&mut self.wall_slots, &wall_keep);
         retain_by(&mut self.wall_out, &wall_keep);
