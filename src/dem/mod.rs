@@ -8,6 +8,7 @@ pub mod energy;
 pub mod error;
 pub mod material;
 pub mod neighbors;
+mod pieces;
 pub mod potential;
 mod rows;
 pub mod shape;

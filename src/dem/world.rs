@@ -11,6 +11,7 @@ use super::energy::{EnergyReport, Ledger};
 use super::error::Unstable;
 use super::material::{ContactModel, pair_identity, wall_identity};
 use super::neighbors::candidate_pairs;
+use super::pieces::Pieces;
 use super::potential::{DetectionStats, PotentialGrain, PotentialSet};
 use super::rows::csr;
 use super::shape::ClumpTemplate;
@@ -24,7 +25,7 @@ mod order;
 mod pairs;
 mod removal;
 mod sleep;
-use pairs::{BOOK_BLOCK, NO_CONTACT, OPENING, SpherePairs};
+use pairs::{BOOK_BLOCK, NO_CONTACT, OPENING, PAIR_BLOCK, SpherePairs};
 use sleep::WakeFlags;
 pub use sleep::{SLEEP_PASS_INTERVAL, SleepRule, SleepStats, is_calm};
 
@@ -700,41 +701,18 @@ impl World {
 
     /// Sphere–sphere contact law over all candidate pairs; returns the largest overlap
     /// ratio and its slot.
+    ///
+    /// One pass over the candidates, a block at a time: it marks the pairs of the block that
+    /// start touching, then evaluates the block's contacts kept in candidate order (all of
+    /// them after a rebuild), their spheres still in the caches (a large packing's
+    /// candidates do not stay there between two passes over all of them). A second pass
+    /// evaluates the contacts opened since the last rebuild, those just marked included.
     fn pair_forces(&mut self) -> (f64, u64) {
         let (s, b, p, wake) = (&self.spheres, &self.bodies, &self.params, &self.wake);
         let dt = p.dt;
-        let pairs = &mut self.pairs;
-        // Candidates without a contact that start touching get one (the contact pass below
-        // repeats the test); frozen pairs stay as they are.
-        let ab = &pairs.ab;
-        let opening: usize = (ab.par_iter(), pairs.contact.par_iter_mut())
-            .into_par_iter()
-            .with_min_len(1024)
-            .map(|(&(i, j), c)| {
-                // The distance of every candidate, so that the rare branch is the only one
-                // (testing for a contact first mispredicted for a third of them).
-                let (i, j) = (i as usize, j as usize);
-                let rsum = s.radius[i] + s.radius[j];
-                let touch = (s.position[j] - s.position[i]).norm_squared() < rsum * rsum;
-                if !(touch & (*c == NO_CONTACT)) {
-                    return 0;
-                }
-                let frozen = b.asleep[s.body[i] as usize] && b.asleep[s.body[j] as usize];
-                if !frozen {
-                    *c = OPENING;
-                    1
-                } else {
-                    0
-                }
-            })
-            .sum();
-        if opening > 0 {
-            pairs.open_marked();
-        }
-        let ab = &pairs.ab;
         let k_springs = p.contact.stiffness();
-        let contact = |state: &mut ContactState, out: &mut ContactOut, k: u32| {
-            let (i, j) = ab[k as usize];
+        // The law for candidate `k`, spheres `(i, j)`.
+        let law = |state: &mut ContactState, out: &mut ContactOut, k: u32, (i, j): (u32, u32)| {
             let (i, j) = (i as usize, j as usize);
             let d = s.position[j] - s.position[i];
             let (ri, rj) = (s.radius[i], s.radius[j]);
@@ -781,33 +759,74 @@ impl World {
             };
             ((un / ri.min(rj), k as u64), law.dissipated)
         };
-        // What the contacts dissipate is summed over fixed blocks of contacts, each in
-        // order, then over the blocks in order: the same sum on any number of threads,
-        // without 16 bytes of books per contact to stream every step.
-        let books = &mut pairs.books;
-        books.resize(
-            pairs.state.len().div_ceil(BOOK_BLOCK),
-            Dissipation::default(),
+        // What the contacts dissipate is summed in order within fixed blocks, then over the
+        // blocks in order: the same sum on any number of threads, without 16 bytes of books
+        // per contact to stream every step.
+        let parts = self.pairs.pass_parts();
+        let ab = parts.ab;
+        let blocks = (
+            parts.contact.par_chunks_mut(PAIR_BLOCK),
+            Pieces::new(parts.state, parts.bounds),
+            Pieces::new(parts.out, parts.bounds),
+            Pieces::new(parts.owner, parts.bounds),
+            parts.books.par_iter_mut(),
         );
+        let (worst, opening) = blocks
+            .into_par_iter()
+            .enumerate()
+            .map(|(block, (marks, states, outs, owners, book))| {
+                let (mut worst, mut opening) = ((0.0, 0), 0usize);
+                // Candidates without a contact that start touching get one (evaluated
+                // after this pass); frozen pairs stay as they are. The distance of
+                // every candidate, so that the rare branch is the only one (testing for
+                // a contact first mispredicted for a third of them).
+                for (n, c) in marks.iter_mut().enumerate() {
+                    let (i, j) = ab[block * PAIR_BLOCK + n];
+                    let (i, j) = (i as usize, j as usize);
+                    let rsum = s.radius[i] + s.radius[j];
+                    let touch = (s.position[j] - s.position[i]).norm_squared() < rsum * rsum;
+                    if !(touch & (*c == NO_CONTACT)) {
+                        continue;
+                    }
+                    if !(b.asleep[s.body[i] as usize] && b.asleep[s.body[j] as usize]) {
+                        *c = OPENING;
+                        opening += 1;
+                    }
+                }
+                // The block's contacts, their candidates' spheres still in the caches.
+                let mut sum = Dissipation::default();
+                for ((state, out), &k) in states.iter_mut().zip(outs).zip(owners) {
+                    let (ratio, dissipated) = law(state, out, k, ab[k as usize]);
+                    worst = max_ratio(worst, ratio);
+                    sum += dissipated;
+                }
+                *book = sum;
+                (worst, opening)
+            })
+            .reduce(|| ((0.0, 0), 0), |a, b| (max_ratio(a.0, b.0), a.1 + b.1));
+        if opening > 0 {
+            self.pairs.open_marked();
+        }
+        let (ab, state, out, owner, books) = self.pairs.appended_mut();
         let worst = (
-            pairs.state.par_chunks_mut(BOOK_BLOCK),
-            pairs.out.par_chunks_mut(BOOK_BLOCK),
-            pairs.owner.par_chunks(BOOK_BLOCK),
+            state.par_chunks_mut(BOOK_BLOCK),
+            out.par_chunks_mut(BOOK_BLOCK),
+            owner.par_chunks(BOOK_BLOCK),
             books.par_iter_mut(),
         )
             .into_par_iter()
             .map(|(states, outs, owners, book)| {
                 let (mut worst, mut sum) = ((0.0, 0), Dissipation::default());
                 for ((state, out), &k) in states.iter_mut().zip(outs).zip(owners) {
-                    let (ratio, dissipated) = contact(state, out, k);
+                    let (ratio, dissipated) = law(state, out, k, ab[k as usize]);
                     worst = max_ratio(worst, ratio);
                     sum += dissipated;
                 }
                 *book = sum;
                 worst
             })
-            .reduce(|| (0.0, 0), max_ratio);
-        for book in books.iter() {
+            .reduce(|| worst, max_ratio);
+        for book in self.pairs.books.iter() {
             self.ledger.contacts.dissipated += *book;
         }
         worst

@@ -24,8 +24,11 @@ pub(super) const NO_CONTACT: u32 = u32::MAX;
 /// [`SpherePairs::open_marked`] gives it a contact (a mark, where a list of them would be
 /// allocated every step).
 pub(super) const OPENING: u32 = u32::MAX - 1;
-/// Contacts per block of the contact pass, whose dissipation is summed in order (one entry
-/// of [`SpherePairs::books`]).
+/// Candidates per block of the contact pass: a block's contacts in candidate order are one
+/// run of the contact arrays, and what they dissipate one entry of [`SpherePairs::books`].
+pub(super) const PAIR_BLOCK: usize = 1024;
+/// Contacts per block of the pass over the contacts opened since the last rebuild (one entry
+/// of the books each, after the candidate blocks').
 pub(super) const BOOK_BLOCK: usize = 512;
 
 #[derive(Clone, Debug, Default)]
@@ -39,9 +42,28 @@ pub(super) struct SpherePairs {
     pub state: Vec<ContactState>,
     pub out: Vec<ContactOut>,
     pub owner: Vec<u32>,
-    /// What each block of [`BOOK_BLOCK`] contacts dissipated in the last step (a buffer of
-    /// the contact pass, summed into the ledger).
+    /// What each block of the contact pass dissipated in the last step (a buffer, summed
+    /// into the ledger).
     pub books: Vec<Dissipation>,
+    /// Contacts `..ordered` are in candidate order (as a rebuild leaves them); those after
+    /// were opened since, appended.
+    ordered: usize,
+    /// Candidate block `b`'s contacts among the ordered ones:
+    /// `block_first[b]..block_first[b + 1]`.
+    block_first: Vec<u32>,
+}
+
+/// The contact pass's share of the pairs: the candidates, and for each block of them its
+/// marks, its contacts in candidate order (`bounds[b]..bounds[b + 1]` for block `b`) and
+/// its book.
+pub(super) struct PassParts<'a> {
+    pub ab: &'a [(u32, u32)],
+    pub contact: &'a mut [u32],
+    pub state: &'a mut [ContactState],
+    pub out: &'a mut [ContactOut],
+    pub owner: &'a [u32],
+    pub books: &'a mut [Dissipation],
+    pub bounds: &'a [u32],
 }
 
 impl SpherePairs {
@@ -63,6 +85,71 @@ impl SpherePairs {
     pub fn state_of(&self, k: usize) -> Option<&ContactState> {
         let c = self.contact[k];
         (c != NO_CONTACT).then(|| &self.state[c as usize])
+    }
+
+    /// Splits the pairs for the contact pass: the candidate blocks with their contacts in
+    /// candidate order and the first books. The contacts opened since the last rebuild go to
+    /// a second pass after [`Self::open_marked`] (see [`Self::appended_mut`]).
+    pub fn pass_parts(&mut self) -> PassParts<'_> {
+        let n_blocks = self.ab.len().div_ceil(PAIR_BLOCK);
+        if self.block_first.len() != n_blocks + 1 {
+            // Candidates set without a rebuild (a world before its first, a test).
+            self.index_blocks();
+        }
+        self.books.resize(n_blocks, Dissipation::default());
+        let ordered = self.ordered;
+        PassParts {
+            ab: &self.ab,
+            contact: &mut self.contact,
+            state: &mut self.state[..ordered],
+            out: &mut self.out[..ordered],
+            owner: &self.owner[..ordered],
+            books: &mut self.books,
+            bounds: &self.block_first,
+        }
+    }
+
+    /// The contacts opened since the last rebuild, with their candidates, and a book for
+    /// each [`BOOK_BLOCK`] of them (after the candidate blocks' books).
+    #[allow(clippy::type_complexity)]
+    pub fn appended_mut(
+        &mut self,
+    ) -> (
+        &[(u32, u32)],
+        &mut [ContactState],
+        &mut [ContactOut],
+        &[u32],
+        &mut [Dissipation],
+    ) {
+        let n_blocks = self.ab.len().div_ceil(PAIR_BLOCK);
+        let o = self.ordered;
+        let n = self.state.len() - o;
+        self.books
+            .resize(n_blocks + n.div_ceil(BOOK_BLOCK), Dissipation::default());
+        (
+            &self.ab,
+            &mut self.state[o..],
+            &mut self.out[o..],
+            &self.owner[o..],
+            &mut self.books[n_blocks..],
+        )
+    }
+
+    /// Finds the contacts in candidate order (the longest run of increasing candidates from
+    /// the first contact) and where each candidate block's start among them; called
+    /// whenever the candidates or the contacts are renumbered.
+    fn index_blocks(&mut self) {
+        let owner = &self.owner;
+        let ordered = 1 + owner.windows(2).take_while(|p| p[0] < p[1]).count();
+        self.ordered = ordered.min(owner.len());
+        self.block_first.clear();
+        let mut c = 0;
+        for b in 0..=self.ab.len().div_ceil(PAIR_BLOCK) {
+            while c < self.ordered && (owner[c] as usize) < b * PAIR_BLOCK {
+                c += 1;
+            }
+            self.block_first.push(c as u32);
+        }
     }
 
     /// Gives a fresh contact, appended in candidate order, to every candidate the contact
@@ -147,6 +234,7 @@ impl SpherePairs {
                     std::mem::swap(a, b);
                 }
             });
+        self.index_blocks();
     }
 
     /// Keeps the candidates whose spheres both stay (`keep`), their spheres renumbered by
@@ -183,6 +271,7 @@ impl SpherePairs {
         for k in &mut self.owner {
             *k = new_pair[*k as usize];
         }
+        self.index_blocks();
     }
 
     /// Renumbers the spheres (`new_sphere[old]`) and sorts the candidates again.
@@ -202,12 +291,14 @@ impl SpherePairs {
         for k in &mut self.owner {
             *k = new_pair[*k as usize];
         }
+        self.index_blocks();
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dem::pieces::Pieces;
 
     /// Candidates `ab`, with contacts opened for `open` in that order.
     fn with_contacts(ab: &[(u32, u32)], open: &[u32]) -> SpherePairs {
@@ -282,6 +373,58 @@ mod tests {
             parted > 0 && live > 0,
             "both cases seen: {parted} parted, {live} live"
         );
+    }
+
+    /// The contact pass's blocks: after a rebuild every contact is in candidate order and
+    /// each block's piece holds exactly the contacts of its candidates; a contact opened
+    /// since (appended, out of order) is left to the second pass.
+    #[test]
+    fn blocks_hold_their_candidates_contacts() {
+        let n = 3 * PAIR_BLOCK + 17;
+        let ab: Vec<(u32, u32)> = (0..n as u32).map(|k| (k, k + 1)).collect();
+        let key: Vec<u64> = (0..=n as u64).collect();
+        let touching: Vec<u32> = (0..n as u32).filter(|k| k % 7 == 3).collect();
+        let mut p = with_contacts(&ab, &touching);
+        for s in &mut p.state {
+            s.touching = true;
+        }
+        p.rebuild(ab.clone(), &key, |_| panic!("nothing closes"));
+        assert_eq!(p.ordered, touching.len());
+        p.open(5); // a pair that starts touching: appended after every block's contacts
+        assert_eq!(
+            p.ordered,
+            touching.len(),
+            "an appended contact is not ordered"
+        );
+
+        let parts = p.pass_parts();
+        let blocks = (
+            parts.contact.par_chunks_mut(PAIR_BLOCK),
+            Pieces::new(parts.state, parts.bounds),
+            Pieces::new(parts.owner, parts.bounds),
+            parts.books.par_iter_mut(),
+        );
+        let owners: Vec<Vec<u32>> = blocks
+            .into_par_iter()
+            .with_max_len(1)
+            .enumerate()
+            .map(|(b, (contact, state, owner, _))| {
+                assert_eq!(contact.len(), PAIR_BLOCK.min(n - b * PAIR_BLOCK));
+                assert_eq!(state.len(), owner.len());
+                owner.to_vec()
+            })
+            .collect();
+        assert_eq!(owners.len(), n.div_ceil(PAIR_BLOCK));
+        for (b, owners) in owners.iter().enumerate() {
+            let expected: Vec<u32> = touching
+                .iter()
+                .copied()
+                .filter(|&k| (k as usize) / PAIR_BLOCK == b)
+                .collect();
+            assert_eq!(owners, &expected, "block {b}");
+        }
+        let (_, state, _, owner, books) = p.appended_mut();
+        assert_eq!((state.len(), owner, books.len()), (1, &[5][..], 1));
     }
 
     #[test]
