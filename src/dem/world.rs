@@ -153,6 +153,9 @@ pub struct World {
     wall_out: Vec<ContactOut>,
     body_pairs: Adjacency,
     body_walls: Adjacency,
+    /// The smallest sphere radius, of which the skin is a fraction (kept, not searched for
+    /// every step: a sweep of a large packing's radii).
+    r_min: f64,
     built_sphere_pos: Vec<Vector3<f64>>,
     built_wall_pos: Vec<Vector3<f64>>,
     layout_dirty: bool,
@@ -225,6 +228,7 @@ impl World {
             wall_out: Vec::new(),
             body_pairs: Adjacency::default(),
             body_walls: Adjacency::default(),
+            r_min: f64::INFINITY,
             built_sphere_pos: Vec::new(),
             built_wall_pos: Vec::new(),
             layout_dirty: true,
@@ -560,6 +564,7 @@ impl World {
         s.position = vec![Vector3::zeros(); n];
         self.layout_dirty = false;
         self.lists_stale = true;
+        self.find_r_min();
         self.update_spheres();
     }
 
@@ -604,13 +609,13 @@ impl World {
     }
 
     fn skin(&self) -> f64 {
-        let r_min = self
-            .spheres
-            .radius
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
+        let r_min = self.r_min;
         self.params.skin_fraction * if r_min.is_finite() { r_min } else { 0.0 }
+    }
+
+    /// Called whenever spheres come or go.
+    fn find_r_min(&mut self) {
+        self.r_min = (self.spheres.radius.iter().copied()).fold(f64::INFINITY, f64::min);
     }
 
     /// Broad phase and wall candidates; contact state is carried over by key.

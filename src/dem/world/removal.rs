@@ -22,6 +22,7 @@ impl World {
         self.bodies.retain(keep);
 
         self.spheres.retain(&sphere_keep, &new_body);
+        self.find_r_min();
         if self.built_sphere_pos.len() == sphere_keep.len() {
             retain_by(&mut self.built_sphere_pos, &sphere_keep);
         }
