@@ -1,6 +1,7 @@
-//! Consecutive pieces of a slice, of given bounds, as an indexed parallel iterator: a body's
-//! spheres, a block of candidates' contacts. Zipped with per-body or per-block columns, each
-//! item gets its own piece to write, without a list of sub-slices built every step.
+//! Consecutive pieces of a slice, of given bounds, as an indexed parallel iterator (the
+//! contacts of each block of candidates in the contact pass). Zipped with per-block
+//! columns, each item gets its own piece to write, without a list of sub-slices built every
+//! step.
 
 use rayon::iter::plumbing::{Consumer, Producer, ProducerCallback, UnindexedConsumer, bridge};
 use rayon::prelude::*;

@@ -764,9 +764,24 @@ impl World {
             };
             ((un / ri.min(rj), k as u64), law.dissipated)
         };
-        // What the contacts dissipate is summed in order within fixed blocks, then over the
-        // blocks in order: the same sum on any number of threads, without 16 bytes of books
-        // per contact to stream every step.
+        // A run of contacts in order, with their candidates: the largest overlap ratio, and
+        // what they dissipated into their book. The books are summed in order after both
+        // passes: the same sum on any number of threads, without 16 bytes of books per
+        // contact to stream every step.
+        let run = |ab: &[(u32, u32)],
+                   states: &mut [ContactState],
+                   outs: &mut [ContactOut],
+                   owners: &[u32],
+                   book: &mut Dissipation| {
+            let (mut worst, mut sum) = ((0.0, 0), Dissipation::default());
+            for ((state, out), &k) in states.iter_mut().zip(outs).zip(owners) {
+                let (ratio, dissipated) = law(state, out, k, ab[k as usize]);
+                worst = max_ratio(worst, ratio);
+                sum += dissipated;
+            }
+            *book = sum;
+            worst
+        };
         let parts = self.pairs.pass_parts();
         let ab = parts.ab;
         let blocks = (
@@ -780,7 +795,7 @@ impl World {
             .into_par_iter()
             .enumerate()
             .map(|(block, (marks, states, outs, owners, book))| {
-                let (mut worst, mut opening) = ((0.0, 0), 0usize);
+                let mut opening = 0usize;
                 // Candidates without a contact that start touching get one (evaluated
                 // after this pass); frozen pairs stay as they are. The distance of
                 // every candidate, so that the rare branch is the only one (testing for
@@ -799,13 +814,7 @@ impl World {
                     }
                 }
                 // The block's contacts, their candidates' spheres still in the caches.
-                let mut sum = Dissipation::default();
-                for ((state, out), &k) in states.iter_mut().zip(outs).zip(owners) {
-                    let (ratio, dissipated) = law(state, out, k, ab[k as usize]);
-                    worst = max_ratio(worst, ratio);
-                    sum += dissipated;
-                }
-                *book = sum;
+                let worst = run(ab, states, outs, owners, book);
                 (worst, opening)
             })
             .reduce(|| ((0.0, 0), 0), |a, b| (max_ratio(a.0, b.0), a.1 + b.1));
@@ -820,16 +829,7 @@ impl World {
             books.par_iter_mut(),
         )
             .into_par_iter()
-            .map(|(states, outs, owners, book)| {
-                let (mut worst, mut sum) = ((0.0, 0), Dissipation::default());
-                for ((state, out), &k) in states.iter_mut().zip(outs).zip(owners) {
-                    let (ratio, dissipated) = law(state, out, k, ab[k as usize]);
-                    worst = max_ratio(worst, ratio);
-                    sum += dissipated;
-                }
-                *book = sum;
-                worst
-            })
+            .map(|(states, outs, owners, book)| run(ab, states, outs, owners, book))
             .reduce(|| worst, max_ratio);
         for book in self.pairs.books.iter() {
             self.ledger.contacts.dissipated += *book;

@@ -139,17 +139,14 @@ impl SpherePairs {
     /// the first contact) and where each candidate block's start among them; called
     /// whenever the candidates or the contacts are renumbered.
     fn index_blocks(&mut self) {
-        let owner = &self.owner;
-        let ordered = 1 + owner.windows(2).take_while(|p| p[0] < p[1]).count();
-        self.ordered = ordered.min(owner.len());
+        let run = 1 + self.owner.windows(2).take_while(|p| p[0] < p[1]).count();
+        self.ordered = run.min(self.owner.len());
+        let ordered = &self.owner[..self.ordered];
         self.block_first.clear();
-        let mut c = 0;
-        for b in 0..=self.ab.len().div_ceil(PAIR_BLOCK) {
-            while c < self.ordered && (owner[c] as usize) < b * PAIR_BLOCK {
-                c += 1;
-            }
-            self.block_first.push(c as u32);
-        }
+        self.block_first.extend(
+            (0..=self.ab.len().div_ceil(PAIR_BLOCK))
+                .map(|b| ordered.partition_point(|&k| (k as usize) < b * PAIR_BLOCK) as u32),
+        );
     }
 
     /// Gives a fresh contact, appended in candidate order, to every candidate the contact
