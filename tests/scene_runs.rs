@@ -154,7 +154,12 @@ fn the_result_does_not_depend_on_the_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| physics_of(&run(&job)))
+            .install(|| {
+                // Every loop split, so that a difference between 1 and 2 threads could
+                // show (a small scene's loops would not split in sized pieces).
+                let _finest = aor_campaign::dem::split::finest();
+                physics_of(&run(&job))
+            })
     };
     assert_eq!(in_pool(1), in_pool(2));
 }

@@ -245,7 +245,11 @@ fn same_on_1_and_2_threads(w: &crate::dem::World, steps: u64) -> anyhow::Result<
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?
-            .install(|| copy.run(steps))?;
+            .install(|| {
+                // Every loop split: the 2,150-grain packing's would not in sized pieces.
+                let _finest = crate::dem::split::finest();
+                copy.run(steps)
+            })?;
         Ok(copy.bodies().clone())
     };
     let (one, two) = (run(1)?, run(2)?);

@@ -14,6 +14,7 @@ mod rows;
 pub mod shape;
 pub mod shape_metrics;
 mod slots;
+pub mod split;
 pub mod walls;
 pub mod world;
 

@@ -7,6 +7,7 @@
 //! cells once): the scan is the broad phase's cost, and both halve it.
 
 use super::rows::csr;
+use super::split::{SCAN_PIECE, piece};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -34,7 +35,9 @@ pub fn candidate_pairs(
     if n < 2 {
         return Vec::new();
     }
-    let r_max = radius.par_iter().copied().reduce(|| 0.0, f64::max);
+    let r_max = (radius.par_iter().copied())
+        .with_min_len(piece(SCAN_PIECE))
+        .reduce(|| 0.0, f64::max);
     // Minima and maxima are exact in any order: the same box on any number of threads.
     let empty = || {
         (
@@ -44,7 +47,7 @@ pub fn candidate_pairs(
     };
     let (lo, hi) = position
         .par_iter()
-        .with_min_len(4096)
+        .with_min_len(piece(SCAN_PIECE))
         .fold(empty, |(lo, hi), p| (lo.inf(p), hi.sup(p)))
         .reduce(empty, |a, b| (a.0.inf(&b.0), a.1.sup(&b.1)));
     let extent = hi - lo;
@@ -71,7 +74,7 @@ pub fn candidate_pairs(
     // Counting sort of the spheres by cell, into a packed copy.
     let cells: Vec<u32> = position
         .par_iter()
-        .with_min_len(4096)
+        .with_min_len(piece(SCAN_PIECE))
         .map(|p| linear(cell_of(p)) as u32)
         .collect();
     let mut start = vec![0u32; n_cells + 1];
@@ -122,6 +125,7 @@ pub fn candidate_pairs(
     let ordered = |a: u32, b: u32| if a < b { (a, b) } else { (b, a) };
     let chunks: Vec<Vec<(u32, u32)>> = (0..n_cells.div_ceil(CELL_CHUNK))
         .into_par_iter()
+        .with_min_len(piece(1))
         .map(|chunk| {
             let first = chunk * CELL_CHUNK;
             let last = (first + CELL_CHUNK).min(n_cells);

@@ -25,6 +25,9 @@ mod order;
 mod pairs;
 mod removal;
 mod sleep;
+use super::split::{
+    BODY_PIECE, BOOK_PIECE_BLOCKS, PAIR_PIECE_BLOCKS, POSE_PIECE, WALL_PIECE, piece,
+};
 use pairs::{BOOK_BLOCK, NO_CONTACT, OPENING, PAIR_BLOCK, SpherePairs};
 use sleep::WakeFlags;
 pub use sleep::{SLEEP_PASS_INTERVAL, SleepRule, SleepStats, is_calm};
@@ -579,7 +582,7 @@ impl World {
         let max_disp2 = (s.position.par_iter_mut(), s.body.par_iter())
             .into_par_iter()
             .enumerate()
-            .with_min_len(1024)
+            .with_min_len(piece(POSE_PIECE))
             .map(|(i, (p, &k))| {
                 let k = k as usize;
                 // The member's offset from its template (a few cached entries), not from a
@@ -793,6 +796,7 @@ impl World {
         );
         let (worst, opening) = blocks
             .into_par_iter()
+            .with_min_len(piece(PAIR_PIECE_BLOCKS))
             .enumerate()
             .map(|(block, (marks, states, outs, owners, book))| {
                 let mut opening = 0usize;
@@ -829,6 +833,7 @@ impl World {
             books.par_iter_mut(),
         )
             .into_par_iter()
+            .with_min_len(piece(BOOK_PIECE_BLOCKS))
             .map(|(states, outs, owners, book)| run(ab, states, outs, owners, book))
             .reduce(|| worst, max_ratio);
         for book in self.pairs.books.iter() {
@@ -846,7 +851,7 @@ impl World {
             .par_iter_mut()
             .zip(self.wall_out.par_iter_mut())
             .enumerate()
-            .with_min_len(256)
+            .with_min_len(piece(WALL_PIECE))
             .map(|(k, (slot, out))| {
                 let i = slot.sphere as usize;
                 let wall = &walls[slot.wall as usize];
@@ -922,7 +927,7 @@ impl World {
         )
             .into_par_iter()
             .enumerate()
-            .with_min_len(256)
+            .with_min_len(piece(BODY_PIECE))
             .map(|(k, (x, q, v, l, w, f_net, kin, diss, asleep, calm))| {
                 let mut woke = 0u64;
                 if *asleep {
@@ -1168,7 +1173,7 @@ fn adjacency(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> Adjac
 /// A small scene for the kernel's tests: 300 grains on a jittered lattice in an open box,
 /// about to fall and settle.
 #[cfg(test)]
-fn lattice_box(seed: u64) -> World {
+pub(crate) fn lattice_box(seed: u64) -> World {
     use crate::bench::{RHO, lattice::Lattice, packing_params};
     let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
     for wall in super::walls::open_box(0.05) {

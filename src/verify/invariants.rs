@@ -118,6 +118,8 @@ fn final_bits(threads: usize) -> Vec<u64> {
         .build()
         .expect("thread pool");
     pool.install(|| {
+        // Every loop split, so that a difference between 1 and 2 threads could show.
+        let _finest = crate::dem::split::finest();
         let mut w = clumps_in_box(500, 11, settling_params(0.3));
         w.run(1500).expect("stable");
         let b = w.bodies();

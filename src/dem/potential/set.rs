@@ -291,7 +291,7 @@ impl PotentialSet {
             .par_iter_mut()
             .zip(pair_out.par_iter_mut())
             .enumerate()
-            .with_min_len(64)
+            .with_min_len(crate::dem::split::piece(64))
             .map(|(s, (slot, out))| {
                 let r = this.pair_force(bodies, params, slot, out, dt);
                 ((r.0, s as u64), r.1)
@@ -304,7 +304,7 @@ impl PotentialSet {
             .par_iter_mut()
             .zip(wall_out.par_iter_mut())
             .enumerate()
-            .with_min_len(64)
+            .with_min_len(crate::dem::split::piece(64))
             .map(|(s, (slot, out))| {
                 let r = this.wall_force(bodies, walls, params, slot, out, dt);
                 ((r.0, WALL_CODE + s as u64), r.1)

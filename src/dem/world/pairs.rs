@@ -225,7 +225,7 @@ impl SpherePairs {
         self.owner.truncate(m);
         self.ab
             .par_iter_mut()
-            .with_min_len(4096)
+            .with_min_len(crate::dem::split::piece(crate::dem::split::CANDIDATE_PIECE))
             .for_each(|(a, b)| {
                 if key[*b as usize] < key[*a as usize] {
                     std::mem::swap(a, b);

@@ -147,7 +147,7 @@ impl World {
         let settled = |k: usize| b.asleep[k] || b.calm_steps[k] >= rule.calm_steps;
         let falling: Vec<usize> = (0..b.len())
             .into_par_iter()
-            .with_min_len(256)
+            .with_min_len(crate::dem::split::piece(crate::dem::split::SLEEP_PIECE))
             .filter(|&k| {
                 if b.asleep[k] || b.calm_steps[k] < rule.calm_steps {
                     return false;
