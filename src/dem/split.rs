@@ -30,6 +30,8 @@ pub(crate) const PAIR_PIECE_BLOCKS: usize = 12;
 pub(crate) const BOOK_PIECE_BLOCKS: usize = 8;
 /// Candidates reoriented after a rebuild (a compare and a swap each).
 pub(crate) const CANDIDATE_PIECE: usize = 65_536;
+/// Potential-particle pairs or wall slots (a minimax solve each: microseconds).
+pub(crate) const POTENTIAL_PIECE: usize = 64;
 /// Spheres of a scan in the broad phase (a bound, a cell index: a nanosecond or two each).
 pub(crate) const SCAN_PIECE: usize = 65_536;
 

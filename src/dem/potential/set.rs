@@ -24,6 +24,7 @@ use crate::dem::energy::{ClosedContacts, EnergyReport};
 use crate::dem::material::{pair_identity, wall_identity};
 use crate::dem::neighbors::{candidate_pairs, in_key_order};
 use crate::dem::slots::merge;
+use crate::dem::split::{POTENTIAL_PIECE, piece};
 use crate::dem::walls::Wall;
 use crate::dem::world::{ContactView, Params, Partner};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -291,7 +292,7 @@ impl PotentialSet {
             .par_iter_mut()
             .zip(pair_out.par_iter_mut())
             .enumerate()
-            .with_min_len(crate::dem::split::piece(64))
+            .with_min_len(piece(POTENTIAL_PIECE))
             .map(|(s, (slot, out))| {
                 let r = this.pair_force(bodies, params, slot, out, dt);
                 ((r.0, s as u64), r.1)
@@ -304,7 +305,7 @@ impl PotentialSet {
             .par_iter_mut()
             .zip(wall_out.par_iter_mut())
             .enumerate()
-            .with_min_len(crate::dem::split::piece(64))
+            .with_min_len(piece(POTENTIAL_PIECE))
             .map(|(s, (slot, out))| {
                 let r = this.wall_force(bodies, walls, params, slot, out, dt);
                 ((r.0, WALL_CODE + s as u64), r.1)
