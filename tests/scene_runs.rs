@@ -1,6 +1,7 @@
 //! Complete small runs of both devices: generation, collapse, repose, measurements.
 //! Reduced boxes (150 grains) keep each run to a few seconds in `cargo test --release`.
 
+use aor_campaign::dem::split::finest_on;
 use aor_campaign::measure::{MeasureSettings, StateKind, measure_heap, read_state};
 use aor_campaign::run::{Job, RunOptions, RunResult, WallSpeedFactor, run_job};
 use aor_campaign::scene::{DeviceKind, RunStatus};
@@ -149,18 +150,9 @@ fn a_wall_that_never_opens_keeps_the_box() {
 #[test]
 fn the_result_does_not_depend_on_the_thread_count() {
     let job = small_job(DeviceKind::PlaneStrain, 1e4);
-    let in_pool = |threads| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| {
-                // Every loop split, so that a difference between 1 and 2 threads could
-                // show (a small scene's loops would not split in sized pieces).
-                let _finest = aor_campaign::dem::split::finest();
-                physics_of(&run(&job))
-            })
-    };
+    // Every loop split, so that a difference between 1 and 2 threads could show (a small
+    // scene's loops would not split in sized pieces).
+    let in_pool = |threads| finest_on(threads, || physics_of(&run(&job))).unwrap();
     assert_eq!(in_pool(1), in_pool(2));
 }
 

@@ -242,14 +242,8 @@ fn peak_rss_kib() -> Option<u64> {
 fn same_on_1_and_2_threads(w: &crate::dem::World, steps: u64) -> anyhow::Result<bool> {
     let run = |threads: usize| -> anyhow::Result<crate::dem::Bodies> {
         let mut copy = w.clone();
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()?
-            .install(|| {
-                // Every loop split: the 2,150-grain packing's would not in sized pieces.
-                let _finest = crate::dem::split::finest();
-                copy.run(steps)
-            })?;
+        // Every loop split: the 2,150-grain packing's would not in sized pieces.
+        crate::dem::split::finest_on(threads, || copy.run(steps))??;
         Ok(copy.bodies().clone())
     };
     let (one, two) = (run(1)?, run(2)?);

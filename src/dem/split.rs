@@ -47,8 +47,8 @@ pub(crate) fn piece(piece: usize) -> usize {
 }
 
 /// While alive, every loop started on this thread splits down to single items wherever
-/// another thread steals: see [`finest`].
-pub struct Finest {
+/// another thread steals: see [`finest_on`].
+struct Finest {
     was: bool,
 }
 
@@ -58,15 +58,27 @@ impl Drop for Finest {
     }
 }
 
-/// While the guard lives, every loop of the steps run on this thread splits down to single
-/// items wherever another thread steals, whatever the scene's size: how checks that results
-/// do not depend on the thread count make sure that loops do split (a small scene's would
-/// not, in sized pieces, and the check could not fail). Take it inside the pool's
-/// `install`, on the thread that runs the steps.
-pub fn finest() -> Finest {
+fn finest() -> Finest {
     Finest {
         was: FINEST.with(|f| f.replace(true)),
     }
+}
+
+/// Runs `f` on a new pool of `threads` threads, every loop of the steps it runs split down
+/// to single items wherever another thread steals, whatever the scene's size: how checks
+/// that results do not depend on the thread count make sure that loops do split (a small
+/// scene's would not, in sized pieces, and the check could not fail).
+pub fn finest_on<T: Send>(
+    threads: usize,
+    f: impl FnOnce() -> T + Send,
+) -> Result<T, rayon::ThreadPoolBuildError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    Ok(pool.install(|| {
+        let _finest = finest();
+        f()
+    }))
 }
 
 #[cfg(test)]
@@ -91,19 +103,20 @@ mod tests {
     /// The bits of a falling, settling box of 300 grains after 1,500 steps on `threads`
     /// threads, in sized pieces or the finest.
     fn bits(threads: usize, finest_pieces: bool) -> Vec<u64> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let _finest = finest_pieces.then(finest);
+        let settle = || {
             let mut w = crate::dem::world::lattice_box(7);
             w.run(1500).unwrap();
             let b = w.bodies();
             (b.position.iter().chain(&b.velocity))
                 .flat_map(|v| v.iter().map(|c| c.to_bits()).collect::<Vec<_>>())
                 .collect()
-        })
+        };
+        if finest_pieces {
+            finest_on(threads, settle).unwrap()
+        } else {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads);
+            pool.build().unwrap().install(settle)
+        }
     }
 
     #[test]

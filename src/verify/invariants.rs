@@ -113,13 +113,8 @@ pub fn energy_balance() -> CaseResult {
 
 /// Final body state, as bits, of a short settling run on `threads` threads.
 fn final_bits(threads: usize) -> Vec<u64> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .expect("thread pool");
-    pool.install(|| {
-        // Every loop split, so that a difference between 1 and 2 threads could show.
-        let _finest = crate::dem::split::finest();
+    // Every loop split, so that a difference between 1 and 2 threads could show.
+    crate::dem::split::finest_on(threads, || {
         let mut w = clumps_in_box(500, 11, settling_params(0.3));
         w.run(1500).expect("stable");
         let b = w.bodies();
@@ -137,6 +132,7 @@ fn final_bits(threads: usize) -> Vec<u64> {
         }
         bits
     })
+    .expect("thread pool")
 }
 
 pub fn determinism() -> CaseResult {

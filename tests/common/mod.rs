@@ -164,12 +164,5 @@ pub fn packed_clumps(cells: usize, spacing: f64, seed: u64) -> Vec<Body> {
 /// loop of its steps split down to single items: a small scene's would not split at all in
 /// sized pieces, and the test could not fail.
 pub fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(|| {
-            let _finest = aor_campaign::dem::split::finest();
-            f()
-        })
+    aor_campaign::dem::split::finest_on(threads, f).unwrap()
 }

@@ -16,6 +16,7 @@
 use super::{ContactOut, NO_FORCE};
 use crate::dem::bodies::{inverse, permute, renumber, retain_by};
 use crate::dem::contact_law::{ContactState, Dissipation};
+use crate::dem::split::{CANDIDATE_PIECE, piece};
 use rayon::prelude::*;
 
 /// `SpherePairs::contact` of a candidate without contact state.
@@ -225,7 +226,7 @@ impl SpherePairs {
         self.owner.truncate(m);
         self.ab
             .par_iter_mut()
-            .with_min_len(crate::dem::split::piece(crate::dem::split::CANDIDATE_PIECE))
+            .with_min_len(piece(CANDIDATE_PIECE))
             .for_each(|(a, b)| {
                 if key[*b as usize] < key[*a as usize] {
                     std::mem::swap(a, b);

@@ -10,6 +10,7 @@
 //! and wake requests are flags whose final set does not depend on the order they are set in.
 
 use super::World;
+use crate::dem::split::{SLEEP_PIECE, piece};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -147,7 +148,7 @@ impl World {
         let settled = |k: usize| b.asleep[k] || b.calm_steps[k] >= rule.calm_steps;
         let falling: Vec<usize> = (0..b.len())
             .into_par_iter()
-            .with_min_len(crate::dem::split::piece(crate::dem::split::SLEEP_PIECE))
+            .with_min_len(piece(SLEEP_PIECE))
             .filter(|&k| {
                 if b.asleep[k] || b.calm_steps[k] < rule.calm_steps {
                     return false;
