@@ -10,7 +10,9 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 /// Bump when the layout below or anything that changes a generated sample changes.
-pub const FORMAT_VERSION: u32 = 1;
+/// 2: large worlds (8,192 bodies and more) renumber their bodies in slabs, not in Morton
+/// order, which changes the bits of their generation.
+pub const FORMAT_VERSION: u32 = 2;
 const MAGIC: &[u8; 8] = b"AORSMPL\0";
 
 /// Hex SHA-256 of the key (with the format version mixed in).

@@ -1,8 +1,11 @@
-//! Bodies renumbered along a space-filling curve (issue 7's linear cost). The contact pass
-//! reads both spheres of every candidate pair and the gather every pair of a body; with
-//! bodies numbered in the order they were placed, a large packing's neighbours lie
-//! thousands of entries apart and every such read leaves the caches. In Morton order of
-//! their cells, neighbours in space are mostly neighbours in memory.
+//! Bodies renumbered in slabs across the longest axis (issue 7's linear cost). The contact
+//! pass reads both spheres of every candidate pair and the gather every pair of a body;
+//! with bodies numbered in the order they were placed, a large packing's neighbours lie
+//! thousands of entries apart and every such read leaves the caches. Numbered by cells along
+//! the longest axis first, then the second, then the shortest, a body's neighbours lie
+//! within about one slab of cells of it in memory, which stays in a core's cache while the
+//! contact pass sweeps through it. (A Morton order, used before, put 4 % of a 50,000-grain
+//! packing's partners more than 16,384 spheres away: 12 % slower there.)
 //!
 //! Only large worlds are renumbered (a small one fits in the caches in any order, and the
 //! study's reference runs keep their bits); the order is a function of the positions and
@@ -11,6 +14,7 @@
 use super::World;
 use crate::dem::bodies::{inverse, permute};
 use crate::dem::rows::csr;
+use nalgebra::Vector3;
 
 /// Worlds with fewer bodies keep their order.
 pub const REORDER_MIN_BODIES: usize = 8192;
@@ -24,27 +28,14 @@ impl World {
             && self.rebuilds.is_multiple_of(REORDER_INTERVAL)
     }
 
-    /// Renumbers the bodies (and so their spheres) in Morton order of the cells of a grid
-    /// one sphere diameter wide; every list that names a body or a sphere follows, and the
-    /// pair list is sorted again by its spheres. Called at a rebuild, with the layout current.
+    /// Renumbers the bodies (and so their spheres) in slab order of the cells of a grid one
+    /// sphere diameter wide; every list that names a body or a sphere follows, and the pair
+    /// list is sorted again by its spheres. Called at a rebuild, with the layout current.
     pub(super) fn reorder_bodies(&mut self) {
         let b = &self.bodies;
         let n = b.len();
-        let h = 2.0
-            * self
-                .spheres
-                .radius
-                .iter()
-                .copied()
-                .fold(f64::MIN_POSITIVE, f64::max);
-        let lo = b
-            .position
-            .iter()
-            .fold(nalgebra::Vector3::repeat(f64::INFINITY), |lo, p| lo.inf(p));
-        let code = |k: usize| {
-            let c = (b.position[k] - lo) / h;
-            morton(c.map(|v| (v.max(0.0) as u64).min(MORTON_MAX)))
-        };
+        let grid = SlabGrid::of(self);
+        let code = |k: usize| grid.code(&b.position[k]);
         let mut order: Vec<u32> = (0..n as u32).collect();
         order.sort_by_cached_key(|&k| (code(k as usize), k));
         if order.iter().enumerate().all(|(k, &o)| o as usize == k) {
@@ -83,20 +74,48 @@ impl World {
     }
 }
 
-/// Largest cell coordinate a 64-bit Morton code holds (21 bits per axis).
-const MORTON_MAX: u64 = (1 << 21) - 1;
+/// Largest cell coordinate a code holds (21 bits per axis).
+const CELL_MAX: u64 = (1 << 21) - 1;
 
-/// Interleaves the bits of the three coordinates (x lowest).
-fn morton(c: nalgebra::Vector3<u64>) -> u64 {
-    let spread = |mut v: u64| {
-        v &= MORTON_MAX;
-        v = (v | (v << 32)) & 0x001f_0000_0000_ffff;
-        v = (v | (v << 16)) & 0x001f_0000_ff00_00ff;
-        v = (v | (v << 8)) & 0x100f_00f0_0f00_f00f;
-        v = (v | (v << 4)) & 0x10c3_0c30_c30c_30c3;
-        (v | (v << 2)) & 0x1249_2492_4924_9249
-    };
-    spread(c.x) | (spread(c.y) << 1) | (spread(c.z) << 2)
+/// Cells one sphere diameter wide over the bodies' positions, and the axes from the longest
+/// extent to the shortest.
+struct SlabGrid {
+    lo: Vector3<f64>,
+    h: f64,
+    axes: [usize; 3],
+}
+
+impl SlabGrid {
+    fn of(w: &World) -> Self {
+        let h = 2.0 * (w.spheres.radius.iter().copied()).fold(f64::MIN_POSITIVE, f64::max);
+        let p = &w.bodies.position;
+        let lo = p
+            .iter()
+            .fold(Vector3::repeat(f64::INFINITY), |lo, p| lo.inf(p));
+        let hi = p
+            .iter()
+            .fold(Vector3::repeat(f64::NEG_INFINITY), |hi, p| hi.sup(p));
+        let extent = hi - lo;
+        let mut axes = [0, 1, 2];
+        // Stable: equal extents keep x, y, z order.
+        axes.sort_by(|&a, &b| extent[b].total_cmp(&extent[a]));
+        Self { lo, h, axes }
+    }
+
+    fn cell(&self, p: &Vector3<f64>, axis: usize) -> u64 {
+        (((p[axis] - self.lo[axis]) / self.h).max(0.0) as u64).min(CELL_MAX)
+    }
+
+    /// The cell along the longest axis.
+    fn slab(&self, p: &Vector3<f64>) -> u64 {
+        self.cell(p, self.axes[0])
+    }
+
+    /// Sorts by slab, then by the cell along the second axis, then the third.
+    fn code(&self, p: &Vector3<f64>) -> u64 {
+        let [_, b, c] = self.axes;
+        (self.slab(p) << 42) | (self.cell(p, b) << 21) | self.cell(p, c)
+    }
 }
 
 #[cfg(test)]
@@ -165,13 +184,51 @@ mod tests {
         assert!((e1.total - e2.total).abs() <= 1e-12 * e1.total.abs().max(1e-12));
     }
 
+    /// The numbering follows the slabs, and every candidate pair lies within a few slabs:
+    /// so each sphere's partners are at most a few slabs' spheres ahead of it in memory.
     #[test]
-    fn morton_interleaves_bits() {
-        let m = |x, y, z| morton(nalgebra::Vector3::new(x, y, z));
-        assert_eq!(m(1, 0, 0), 0b001);
-        assert_eq!(m(0, 1, 0), 0b010);
-        assert_eq!(m(0, 0, 1), 0b100);
-        assert_eq!(m(3, 0, 0), 0b001_001);
-        assert_eq!(m(MORTON_MAX, MORTON_MAX, MORTON_MAX), (1u64 << 63) - 1);
+    fn renumbered_bodies_lie_in_slabs_with_their_partners_near() {
+        let mut w = super::super::lattice_box(5);
+        w.run(1500).unwrap();
+        w.reorder_bodies();
+        let grid = SlabGrid::of(&w);
+        let slab_of_sphere: Vec<u64> = (w.spheres.body.iter())
+            .map(|&k| grid.slab(&w.bodies.position[k as usize]))
+            .collect();
+        assert!(slab_of_sphere.windows(2).all(|s| s[0] <= s[1]));
+        let slabs = slab_of_sphere.last().unwrap() - slab_of_sphere[0] + 1;
+        assert!(slabs >= 8, "a column of {slabs} slabs");
+        assert!(!w.pairs.ab.is_empty());
+        // A clump is about two sphere diameters across: partners' centres are at most about
+        // three cells apart along any axis.
+        for &(a, b) in &w.pairs.ab {
+            let (sa, sb) = (slab_of_sphere[a as usize], slab_of_sphere[b as usize]);
+            assert!(
+                sa.abs_diff(sb) <= 3,
+                "spheres {a} and {b}: slabs {sa} and {sb}"
+            );
+        }
+    }
+
+    #[test]
+    fn slab_codes_sort_by_the_longest_axis_first() {
+        let mut w = super::super::lattice_box(5);
+        w.run(10).unwrap();
+        let grid = SlabGrid::of(&w);
+        // The lattice box is a column: z is its longest extent.
+        assert_eq!(grid.axes[0], 2);
+        let [a, b, c] = grid.axes;
+        let at = |cells: [(usize, f64); 3]| {
+            let mut p = grid.lo;
+            for (axis, cell) in cells {
+                p[axis] += cell * grid.h;
+            }
+            grid.code(&p)
+        };
+        // One cell further along the longest axis outweighs five along the others...
+        assert!(at([(a, 0.5), (b, 5.5), (c, 5.5)]) < at([(a, 1.5), (b, 0.5), (c, 0.5)]));
+        // ...and one along the second outweighs five along the third.
+        assert!(at([(a, 1.5), (b, 0.5), (c, 5.5)]) < at([(a, 1.5), (b, 1.5), (c, 0.5)]));
+        assert!(at([(a, 1.5), (b, 1.5), (c, 0.5)]) < at([(a, 1.5), (b, 1.5), (c, 1.5)]));
     }
 }
