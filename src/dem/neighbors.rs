@@ -125,7 +125,6 @@ pub fn candidate_pairs(
     let ordered = |a: u32, b: u32| if a < b { (a, b) } else { (b, a) };
     let chunks: Vec<Vec<(u32, u32)>> = (0..n_cells.div_ceil(CELL_CHUNK))
         .into_par_iter()
-        .with_min_len(piece(1))
         .map(|chunk| {
             let first = chunk * CELL_CHUNK;
             let last = (first + CELL_CHUNK).min(n_cells);

@@ -5,7 +5,8 @@
 //! the longest axis first, then the second, then the shortest, a body's neighbours lie
 //! within about one slab of cells of it in memory, which stays in a core's cache while the
 //! contact pass sweeps through it. (A Morton order, used before, put 4 % of a 50,000-grain
-//! packing's partners more than 16,384 spheres away: 12 % slower there.)
+//! packing's partners more than 16,384 spheres away; side by side it ran about 3 % slower
+//! there: docs/performance.md, "Ninth session".)
 //!
 //! Only large worlds are renumbered (a small one fits in the caches in any order, and the
 //! study's reference runs keep their bits); the order is a function of the positions and
