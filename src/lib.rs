@@ -2,6 +2,7 @@
 pub mod bench;
 pub mod campaign;
 pub mod cli;
+pub mod codec;
 pub mod dem;
 pub mod measure;
 pub mod report;

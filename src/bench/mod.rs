@@ -3,6 +3,7 @@
 
 pub mod compare;
 pub mod lattice;
+pub mod packings;
 
 use crate::dem::{ClumpTemplate, ContactModel, Params, Unstable, World, walls::open_box};
 use lattice::Lattice;
@@ -71,6 +72,15 @@ pub enum SettlePhase {
     Undamped,
 }
 
+/// The empty box that [`dense_packing`] fills with `n` grains.
+pub fn packing_box(n: usize, seed: u64) -> World {
+    let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
+    for wall in open_box(box_side(n)) {
+        w.add_wall(wall);
+    }
+    w
+}
+
 /// `n` grains dropped from a loose lattice into a square box and settled by `settle`; the
 /// packing comes back without local damping, as in a collapse.
 pub fn dense_packing(
@@ -79,11 +89,8 @@ pub fn dense_packing(
     settle: Settle,
     mut progress: impl FnMut(SettlePhase, u64, f64),
 ) -> Result<World, Unstable> {
-    let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
+    let mut w = packing_box(n, seed);
     let l = box_side(n);
-    for wall in open_box(l) {
-        w.add_wall(wall);
-    }
     let spacing = 2.05 * 5e-3;
     Lattice {
         per_side: ((l / spacing).floor() as usize).max(1),

@@ -1,7 +1,7 @@
 //! `aor-campaign bench kernel`: sphere-steps per second on dense settled packings.
 
 use crate::bench::compare::median;
-use crate::bench::{SettlePhase, dense_packing, time_steps};
+use crate::bench::{Settle, SettlePhase, dense_packing, packings, time_steps};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -49,6 +49,11 @@ pub struct KernelArgs {
     /// compare every body's position and velocity bit for bit (0: skip).
     #[arg(long, default_value_t = 0)]
     check_threads: u64,
+    /// Keep the settled packings in this folder: one saved there by an earlier run with the
+    /// same size and settling is restored instead of settled again (the same state, bit for
+    /// bit), and a packing settled now is saved there.
+    #[arg(long)]
+    packings: Option<std::path::PathBuf>,
 }
 
 pub fn run(cmd: &BenchCommand) -> anyhow::Result<ExitCode> {
@@ -79,23 +84,8 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
     };
     let mut packings = Vec::new();
     for &n in &a.sizes {
-        let mut last_ratio = f64::NAN;
-        let mut w = dense_packing(n, 1, settle, |phase, step, ratio| {
-            last_ratio = ratio;
-            let phase = match phase {
-                SettlePhase::Damped => "damped",
-                SettlePhase::Undamped => "undamped",
-            };
-            eprint!("\rsettling {n} grains ({phase}): step {step}, KE/peak {ratio:.1e}   ");
-            let _ = std::io::stderr().flush();
-        })?;
-        eprintln!();
+        let mut w = settled_packing(n, settle, a.packings.as_deref())?;
         let spheres = w.spheres().len();
-        eprintln!(
-            "{n} grains settled at t = {:.3} s ({} steps), KE/peak {last_ratio:.1e}",
-            w.time(),
-            w.step_count()
-        );
         packings.push(Timed {
             contacts: w.contacts().count() as f64 / spheres as f64,
             candidates: w.candidate_pair_count() as f64 / spheres as f64,
@@ -179,6 +169,48 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The packing of `n` grains: restored from `dir` where it was saved, else settled (and then
+/// saved there).
+fn settled_packing(
+    n: usize,
+    settle: Settle,
+    dir: Option<&std::path::Path>,
+) -> anyhow::Result<crate::dem::World> {
+    const SEED: u64 = 1;
+    if let Some(dir) = dir
+        && let Some(w) = packings::load(dir, n, SEED, &settle).map_err(anyhow::Error::msg)?
+    {
+        eprintln!(
+            "{n} grains restored from {} (settled to t = {:.3} s, {} steps)",
+            packings::path_for(dir, n, SEED, &settle).display(),
+            w.time(),
+            w.step_count()
+        );
+        return Ok(w);
+    }
+    let mut last_ratio = f64::NAN;
+    let w = dense_packing(n, SEED, settle, |phase, step, ratio| {
+        last_ratio = ratio;
+        let phase = match phase {
+            SettlePhase::Damped => "damped",
+            SettlePhase::Undamped => "undamped",
+        };
+        eprint!("\rsettling {n} grains ({phase}): step {step}, KE/peak {ratio:.1e}   ");
+        let _ = std::io::stderr().flush();
+    })?;
+    eprintln!();
+    eprintln!(
+        "{n} grains settled at t = {:.3} s ({} steps), KE/peak {last_ratio:.1e}",
+        w.time(),
+        w.step_count()
+    );
+    if let Some(dir) = dir {
+        let path = packings::store(dir, n, SEED, &settle, &w)?;
+        eprintln!("saved to {}", path.display());
+    }
+    Ok(w)
 }
 
 /// The ratios issue 7 sets targets on, each the median of its per-round ratios: the last

@@ -120,25 +120,47 @@ impl std::ops::AddAssign for Dissipation {
 }
 
 /// The persistent part of a contact: its drawn properties, the tangential spring and what
-/// the next evaluation needs to book the last one's work. 80 bytes, read and written by
-/// every step of every contact: what it dissipates is returned to the caller (who sums it
-/// where it likes, a block of contacts at a time for the sphere pairs), not kept here.
-#[derive(Clone, Copy, Debug, Default)]
+/// the next evaluation needs to book the last one's work. 64 bytes, one cache line, read
+/// and written by every step of every contact (the largest stream of a large packing's
+/// step, issue 7): what it dissipates is returned to the caller (who sums it where it
+/// likes, a block of contacts at a time for the sphere pairs), not kept here; the normal
+/// force is derived ([`Self::normal_force`]); and its two flags live in values that mean
+/// nothing while the flag is down: `props.mu` is NaN until the properties are drawn, the
+/// overlap NaN while the pair does not touch.
+#[derive(Clone, Copy, Debug)]
 pub struct ContactState {
+    /// Drawn at first touch ([`Self::has_props`]).
     pub props: ContactProps,
-    /// Whether `props` has been drawn for this pair (drawn at first touch).
-    pub has_props: bool,
-    pub touching: bool,
     /// Tangential spring elongation, kept in the tangent plane.
     pub ut: Vector3<f64>,
-    /// Overlap and normal force at the last evaluation.
-    pub overlap: f64,
-    pub normal_force: f64,
+    /// Overlap at the last evaluation; NaN while the pair does not touch.
+    overlap: f64,
     /// Non-elastic part of the last normal force, `F_n - K_n u_n`, and the overlap rate it
     /// was computed with: leapfrog applies that force over the step centred on it, so its
     /// work is booked at the next evaluation, with the mean of the two rates.
     pending_force: f64,
     pending_rate: f64,
+}
+
+impl Default for ContactState {
+    /// Not touching, properties not drawn.
+    fn default() -> Self {
+        Self {
+            props: ContactProps::UNDRAWN,
+            ut: Vector3::zeros(),
+            overlap: f64::NAN,
+            pending_force: 0.0,
+            pending_rate: 0.0,
+        }
+    }
+}
+
+impl ContactProps {
+    /// Properties not drawn yet.
+    pub const UNDRAWN: Self = Self {
+        cn: f64::NAN,
+        mu: f64::NAN,
+    };
 }
 
 /// What one evaluation of the law returns.
@@ -150,6 +172,48 @@ pub struct LawOutput {
 }
 
 impl ContactState {
+    /// Whether the properties have been drawn for this pair (at first touch).
+    #[inline]
+    pub fn has_props(&self) -> bool {
+        !self.props.mu.is_nan()
+    }
+
+    /// The properties are drawn again at next touch (a new contact model).
+    pub fn forget_props(&mut self) {
+        self.props = ContactProps::UNDRAWN;
+    }
+
+    /// Whether the pair touched at the last evaluation.
+    #[inline]
+    pub fn touching(&self) -> bool {
+        !self.overlap.is_nan()
+    }
+
+    /// Overlap at the last evaluation, m (0 while not touching).
+    pub fn overlap(&self) -> f64 {
+        if self.touching() { self.overlap } else { 0.0 }
+    }
+
+    /// Normal force at the last evaluation, N (0 while not touching): the elastic part
+    /// `K_n u_n` plus the pending rest, `F_n` to within a rounding of it (exact where the
+    /// force was cut at zero).
+    pub fn normal_force(&self, k: Stiffness) -> f64 {
+        if self.touching() {
+            self.pending_force + k.kn * self.overlap
+        } else {
+            0.0
+        }
+    }
+
+    /// A state touching at `overlap` (tests of the lists that carry states about).
+    #[cfg(test)]
+    pub(crate) fn touching_at(overlap: f64) -> Self {
+        Self {
+            overlap,
+            ..Self::default()
+        }
+    }
+
     /// Evaluates the law for a touching pair: `n` the unit normal from the first to the second
     /// body, `un > 0` the overlap, `vrel` the velocity of the second surface relative to the
     /// first at the contact point, `spin` the bodies' mean angular velocity about `n`.
@@ -168,7 +232,8 @@ impl ContactState {
         let un_dot = -vrel.dot(&n);
         let fn_trial = k.kn * un + p.cn * un_dot;
         let fn_ = fn_trial.max(0.0);
-        if self.touching {
+        let touching = self.touching();
+        if touching {
             dissipated.normal = self.pending_force * 0.5 * (self.pending_rate + un_dot) * dt;
         }
         self.pending_force = fn_ - k.kn * un;
@@ -177,7 +242,7 @@ impl ContactState {
         // Carry the spring into the current tangent plane (and along the bodies' twist),
         // keeping its length, as YADE's ScGeom does.
         let mut ut = self.ut;
-        if self.touching {
+        if touching {
             let len2 = ut.norm_squared();
             if len2 > 0.0 {
                 ut -= n * n.dot(&ut);
@@ -211,8 +276,6 @@ impl ContactState {
         };
         self.ut = ut_new;
         self.overlap = un;
-        self.normal_force = fn_;
-        self.touching = true;
         LawOutput {
             force: n * fn_ - ut_new * k.kt,
             dissipated,
@@ -223,7 +286,7 @@ impl ContactState {
     /// a pair that was not touching). Returns what the last force dissipated.
     #[inline]
     pub fn release<T: Default>(&mut self, out: &mut T, dt: f64) -> Dissipation {
-        if self.touching {
+        if self.touching() {
             *out = T::default();
             self.separate(dt)
         } else {
@@ -238,7 +301,7 @@ impl ContactState {
         // The last rate stands in for the unknown centred one.
         let normal = self.pending_force * self.pending_rate * dt;
         self.pending_force = 0.0;
-        self.touching = false;
+        self.overlap = f64::NAN;
         self.ut = Vector3::zeros();
         Dissipation {
             normal,
@@ -246,9 +309,49 @@ impl ContactState {
         }
     }
 
+    /// The state as ten exact words, for a saved world (`world::saved`): the two flags
+    /// in one word, the values, and the normal force (`k`'s, for a reader that wants it;
+    /// derived again on reading).
+    pub(crate) fn to_words(self, k: Stiffness) -> [u64; 10] {
+        let flags = self.has_props() as u64 | (self.touching() as u64) << 1;
+        let f = [
+            self.props.cn,
+            self.props.mu,
+            self.ut.x,
+            self.ut.y,
+            self.ut.z,
+            self.overlap(),
+            self.normal_force(k),
+            self.pending_force,
+            self.pending_rate,
+        ];
+        let mut w = [flags; 10];
+        for (w, f) in w[1..].iter_mut().zip(f) {
+            *w = f.to_bits();
+        }
+        w
+    }
+
+    /// The state [`Self::to_words`] gave.
+    pub(crate) fn from_words(w: [u64; 10]) -> Self {
+        let f = |i: usize| f64::from_bits(w[i]);
+        let (has_props, touching) = (w[0] & 1 == 1, w[0] & 2 == 2);
+        Self {
+            props: if has_props {
+                ContactProps { cn: f(1), mu: f(2) }
+            } else {
+                ContactProps::UNDRAWN
+            },
+            ut: Vector3::new(f(3), f(4), f(5)),
+            overlap: if touching { f(6) } else { f64::NAN },
+            pending_force: f(8),
+            pending_rate: f(9),
+        }
+    }
+
     /// Elastic energy stored in the springs.
     pub fn elastic_energy(&self, k: Stiffness) -> f64 {
-        if !self.touching {
+        if !self.touching() {
             return 0.0;
         }
         0.5 * k.kn * self.overlap * self.overlap + 0.5 * k.kt * self.ut.norm_squared()
@@ -262,7 +365,36 @@ mod tests {
     /// The state the law rewrites every step stays small: it is the largest stream of a
     /// large packing's step (issue 7).
     #[test]
-    fn contact_state_is_80_bytes() {
-        assert_eq!(std::mem::size_of::<ContactState>(), 80);
+    fn contact_state_is_one_cache_line() {
+        assert_eq!(std::mem::size_of::<ContactState>(), 64);
+    }
+
+    /// The flags kept in NaNs, and the derived normal force: `F_n = K_n u_n + C_n du_n/dt`
+    /// to within a rounding of it (the elastic part added back to the pending rest; 1e-15
+    /// relative covers the two roundings), exactly zero where the dashpot pulls harder than
+    /// the spring pushes (the force cut at zero), and zero once the pair has parted.
+    #[test]
+    fn flags_and_normal_force_come_from_the_values_kept() {
+        let k = Stiffness { kn: 1e5, kt: 5e4 };
+        let mut s = ContactState::default();
+        assert!(!s.touching() && !s.has_props());
+        s.props = ContactProps { cn: 2.0, mu: 0.5 };
+        assert!(s.has_props() && !s.touching());
+        let n = Vector3::z();
+        let (un, dt) = (1e-5, 1e-6);
+        // Approaching at 0.1 m/s: the dashpot adds to the spring.
+        s.evaluate(k, n, un, -n * 0.1, 0.0, dt);
+        assert!(s.touching());
+        let expected = k.kn * un + 2.0 * 0.1;
+        assert!((s.normal_force(k) - expected).abs() <= 1e-15 * expected);
+        assert_eq!(s.overlap(), un);
+        // Parting at 10 m/s: the dashpot's pull exceeds the spring, the force is cut at 0.
+        s.evaluate(k, n, un, n * 10.0, 0.0, dt);
+        assert_eq!(s.normal_force(k), 0.0);
+        s.release(&mut (), dt);
+        assert!(!s.touching() && s.has_props());
+        assert_eq!((s.normal_force(k), s.overlap()), (0.0, 0.0));
+        s.forget_props();
+        assert!(!s.has_props());
     }
 }

@@ -24,6 +24,7 @@ use std::time::{Duration, Instant};
 mod order;
 mod pairs;
 mod removal;
+mod saved;
 mod sleep;
 use super::split::{
     BODY_PIECE, BOOK_PIECE_BLOCKS, PAIR_PIECE_BLOCKS, POSE_PIECE, WALL_PIECE, piece,
@@ -379,10 +380,10 @@ impl World {
         self.params.contact = model;
         self.wake_all();
         for p in &mut self.pairs.state {
-            p.has_props = false;
+            p.forget_props();
         }
         for w in &mut self.wall_slots {
-            w.state.has_props = false;
+            w.state.forget_props();
         }
         if let Some(pp) = &mut self.potential {
             pp.redraw_properties();
@@ -748,12 +749,11 @@ impl World {
                     wake.request(sleeper);
                 }
             }
-            if !state.has_props {
+            if !state.has_props() {
                 let m_eff = b.mass[ba] * b.mass[bb] / (b.mass[ba] + b.mass[bb]);
                 state.props =
                     p.contact
                         .draw(p.seed, pair_identity(s.key[i], s.key[j]), false, m_eff);
-                state.has_props = true;
             }
             let point = s.position[i] + n * (ri - 0.5 * un);
             let (wa, wb) = (b.angular_velocity[ba], b.angular_velocity[bb]);
@@ -869,14 +869,13 @@ impl World {
                 if b.asleep[body] {
                     wake.request(body);
                 }
-                if !slot.state.has_props {
+                if !slot.state.has_props() {
                     slot.state.props = p.contact.draw(
                         p.seed,
                         wall_identity(slot.key, slot.wall),
                         true,
                         b.mass[body],
                     );
-                    slot.state.has_props = true;
                 }
                 let n = touch.normal;
                 let point = s.position[i] - n * (r - 0.5 * touch.overlap);
@@ -1078,10 +1077,11 @@ impl World {
     /// The touching contacts with their forces (pairs in key order, then walls).
     pub fn contacts(&self) -> impl Iterator<Item = ContactView> + '_ {
         let s = &self.spheres;
+        let springs = self.params.contact.stiffness();
         let pp = &self.pairs;
         let pairs = (0..pp.len()).filter_map(move |k| {
             let c = pp.contact[k] as usize;
-            let state = pp.state_of(k).filter(|state| state.touching)?;
+            let state = pp.state_of(k).filter(|state| state.touching())?;
             let (out, (a, b)) = (&pp.out[c], pp.ab[k]);
             Some(ContactView {
                 body_a: s.body[a as usize] as usize,
@@ -1092,27 +1092,27 @@ impl World {
                 },
                 point: out.point,
                 force_on_a: -out.force,
-                overlap: state.overlap,
-                normal_force: state.normal_force,
+                overlap: state.overlap(),
+                normal_force: state.normal_force(springs),
             })
         });
         let walls = self
             .wall_slots
             .iter()
             .zip(&self.wall_out)
-            .filter(|(w, _)| w.state.touching)
+            .filter(|(w, _)| w.state.touching())
             .map(move |(w, out)| ContactView {
                 body_a: s.body[w.sphere as usize] as usize,
                 member_a: s.member[w.sphere as usize],
                 other: Partner::Wall(w.wall as usize),
                 point: out.point,
                 force_on_a: out.force,
-                overlap: w.state.overlap,
-                normal_force: w.state.normal_force,
+                overlap: w.state.overlap(),
+                normal_force: w.state.normal_force(springs),
             });
         pairs
             .chain(walls)
-            .chain(self.potential.iter().flat_map(|pp| pp.views()))
+            .chain(self.potential.iter().flat_map(move |pp| pp.views(springs)))
     }
 
     /// Number of candidate pairs in the broad-phase list (for the benchmark's statistics).

@@ -4,9 +4,9 @@
 //! very state a fresh generation hands to the collapse.
 
 use super::sample::{Sample, SampleBody, SettleReport};
-use nalgebra::Vector3;
+use crate::codec::{Reader, Writer, write_atomically};
 use sha2::{Digest, Sha256};
-use std::io::{self, Write};
+use std::io;
 use std::path::{Path, PathBuf};
 
 /// Bump when the layout below or anything that changes a generated sample changes.
@@ -43,82 +43,37 @@ pub fn load(dir: &Path, key_json: &str) -> Option<Sample> {
 
 /// Writes the sample (temporary file, then rename: readers never see half a file).
 pub fn store(dir: &Path, key_json: &str, sample: &Sample) -> io::Result<PathBuf> {
-    std::fs::create_dir_all(dir)?;
     let path = path_for(dir, key_json);
-    // Unique per process and per writer: two workers of one pool may write the same sample.
-    static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-    let n = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let tmp = path.with_extension(format!("tmp{}-{n}", std::process::id()));
-    {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(&encode(key_json, sample))?;
-        f.sync_all()?;
-    }
-    std::fs::rename(&tmp, &path)?;
+    write_atomically(&path, &encode(key_json, sample))?;
     Ok(path)
 }
 
 fn encode(key_json: &str, s: &Sample) -> Vec<u8> {
-    let mut b = Vec::with_capacity(64 + key_json.len() + s.bodies.len() * 132);
-    b.extend_from_slice(MAGIC);
-    b.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    b.extend_from_slice(&(key_json.len() as u64).to_le_bytes());
-    b.extend_from_slice(key_json.as_bytes());
+    let mut w = Writer {
+        bytes: Vec::with_capacity(64 + key_json.len() + s.bodies.len() * (4 + 8 * 13)),
+    };
+    w.bytes.extend_from_slice(MAGIC);
+    w.u32(FORMAT_VERSION);
+    w.blob(key_json.as_bytes());
     let r = &s.settle;
-    b.extend_from_slice(&r.steps.to_le_bytes());
+    w.u64(r.steps);
     for v in [r.sim_time_s, r.ke_ratio, r.unbalanced] {
-        b.extend_from_slice(&v.to_bits().to_le_bytes());
+        w.f64(v);
     }
-    b.extend_from_slice(&(r.generated as u64).to_le_bytes());
-    b.extend_from_slice(&(s.bodies.len() as u64).to_le_bytes());
+    w.u64(r.generated as u64);
+    w.u64(s.bodies.len() as u64);
     for body in &s.bodies {
-        b.extend_from_slice(&body.template.to_le_bytes());
-        let floats = body
-            .position
-            .iter()
-            .chain(&body.orientation)
-            .chain(body.velocity.iter())
-            .chain(body.angular_velocity.iter());
-        for v in floats {
-            b.extend_from_slice(&v.to_bits().to_le_bytes());
-        }
+        w.u32(body.template);
+        w.vec3(&body.position);
+        body.orientation.iter().for_each(|&c| w.f64(c));
+        w.vec3(&body.velocity);
+        w.vec3(&body.angular_velocity);
     }
-    b
-}
-
-struct Reader<'a> {
-    bytes: &'a [u8],
-    at: usize,
-}
-
-impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Result<&[u8], String> {
-        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len());
-        let end = end.ok_or("the file is truncated")?;
-        let s = &self.bytes[self.at..end];
-        self.at = end;
-        Ok(s)
-    }
-    fn u32(&mut self) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(
-            self.take(4)?.try_into().expect("4 bytes"),
-        ))
-    }
-    fn u64(&mut self) -> Result<u64, String> {
-        Ok(u64::from_le_bytes(
-            self.take(8)?.try_into().expect("8 bytes"),
-        ))
-    }
-    fn f64(&mut self) -> Result<f64, String> {
-        Ok(f64::from_bits(self.u64()?))
-    }
-    fn vec3(&mut self) -> Result<Vector3<f64>, String> {
-        Ok(Vector3::new(self.f64()?, self.f64()?, self.f64()?))
-    }
+    w.bytes
 }
 
 fn decode(bytes: &[u8], key_json: &str) -> Result<Sample, String> {
-    let mut r = Reader { bytes, at: 0 };
+    let mut r = Reader::new(bytes);
     if r.take(8)? != MAGIC {
         return Err("not a sample file".into());
     }
@@ -128,15 +83,14 @@ fn decode(bytes: &[u8], key_json: &str) -> Result<Sample, String> {
             "format version {version}, this program writes {FORMAT_VERSION}"
         ));
     }
-    let key_len = r.u64()? as usize;
-    if r.take(key_len)? != key_json.as_bytes() {
+    if r.blob()? != key_json.as_bytes() {
         return Err("it holds another generation key".into());
     }
     let steps = r.u64()?;
     let (sim_time_s, ke_ratio, unbalanced) = (r.f64()?, r.f64()?, r.f64()?);
     let generated = r.u64()? as usize;
-    let n = r.u64()? as usize;
-    let mut bodies = Vec::with_capacity(n.min(bytes.len() / 132));
+    let n = r.count(4 + 8 * 13)?;
+    let mut bodies = Vec::with_capacity(n);
     for _ in 0..n {
         bodies.push(SampleBody {
             template: r.u32()?,
@@ -146,9 +100,7 @@ fn decode(bytes: &[u8], key_json: &str) -> Result<Sample, String> {
             angular_velocity: r.vec3()?,
         });
     }
-    if r.at != bytes.len() {
-        return Err("trailing bytes after the last grain".into());
-    }
+    r.finish("the last grain")?;
     Ok(Sample {
         bodies,
         settle: SettleReport {
@@ -164,6 +116,7 @@ fn decode(bytes: &[u8], key_json: &str) -> Result<Sample, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
 
     #[test]
     fn round_trip_keeps_exact_bits_and_rejects_another_key() {

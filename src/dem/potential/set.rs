@@ -142,10 +142,10 @@ impl PotentialSet {
     /// Contact properties are drawn again at next touch (a new contact model).
     pub fn redraw_properties(&mut self) {
         for s in &mut self.pairs {
-            s.state.has_props = false;
+            s.state.forget_props();
         }
         for s in &mut self.walls {
-            s.state.has_props = false;
+            s.state.forget_props();
         }
     }
 
@@ -365,7 +365,7 @@ impl PotentialSet {
             // Unresolved (counted): the previous step's force stands for this one.
             Err(()) => return (0.0, stats),
         };
-        if !slot.state.has_props {
+        if !slot.state.has_props() {
             let m_eff = b.mass[ka] * b.mass[kb] / (b.mass[ka] + b.mass[kb]);
             let (kya, kyb) = (
                 Spheres::key_of(slot.key.0, 0),
@@ -374,7 +374,6 @@ impl PotentialSet {
             slot.state.props = p
                 .contact
                 .draw(p.seed, pair_identity(kya, kyb), false, m_eff);
-            slot.state.has_props = true;
         }
         let PairGeometry {
             normal: n,
@@ -439,12 +438,11 @@ impl PotentialSet {
             }
             Err(()) => return (0.0, stats),
         };
-        if !slot.state.has_props {
+        if !slot.state.has_props() {
             let key = Spheres::key_of(slot.key.1, 0);
             slot.state.props =
                 p.contact
                     .draw(p.seed, wall_identity(key, slot.wall), true, b.mass[k]);
-            slot.state.has_props = true;
         }
         let w = b.angular_velocity[k];
         let v = b.velocity[k] + w.cross(&(g.point - b.position[k]));
@@ -500,13 +498,13 @@ impl PotentialSet {
 
     /// Touching contacts (pairs, then walls); a potential particle has no members: `member_a`
     /// and `member` are 0.
-    pub fn views(&self) -> impl Iterator<Item = ContactView> + '_ {
+    pub fn views(&self, k: Stiffness) -> impl Iterator<Item = ContactView> + '_ {
         let pairs = self
             .pairs
             .iter()
             .zip(&self.pair_out)
-            .filter(|(s, _)| s.state.touching)
-            .map(|(s, out)| ContactView {
+            .filter(|(s, _)| s.state.touching())
+            .map(move |(s, out)| ContactView {
                 body_a: s.a as usize,
                 member_a: 0,
                 other: Partner::Body {
@@ -515,22 +513,22 @@ impl PotentialSet {
                 },
                 point: out.point,
                 force_on_a: -out.force,
-                overlap: s.state.overlap,
-                normal_force: s.state.normal_force,
+                overlap: s.state.overlap(),
+                normal_force: s.state.normal_force(k),
             });
         let walls = self
             .walls
             .iter()
             .zip(&self.wall_out)
-            .filter(|(s, _)| s.state.touching)
-            .map(|(s, out)| ContactView {
+            .filter(|(s, _)| s.state.touching())
+            .map(move |(s, out)| ContactView {
                 body_a: s.body as usize,
                 member_a: 0,
                 other: Partner::Wall(s.wall as usize),
                 point: out.point,
                 force_on_a: out.force,
-                overlap: s.state.overlap,
-                normal_force: s.state.normal_force,
+                overlap: s.state.overlap(),
+                normal_force: s.state.normal_force(k),
             });
         pairs.chain(walls)
     }

@@ -168,6 +168,24 @@ impl SpherePairs {
         self.owner.push(k);
     }
 
+    /// Gives every candidate `(a, b)` that `found` names a contact with that state and output, in
+    /// candidate order; for a restored world (`world::saved`), right after its first rebuild
+    /// (no contacts yet).
+    pub fn install(
+        &mut self,
+        mut found: impl FnMut((u32, u32)) -> Option<(ContactState, ContactOut)>,
+    ) {
+        assert!(self.state.is_empty(), "contacts installed over contacts");
+        for k in 0..self.ab.len() {
+            if let Some((state, out)) = found(self.ab[k]) {
+                self.open(k as u32);
+                self.state[self.contact[k] as usize] = state;
+                self.out[self.contact[k] as usize] = out;
+            }
+        }
+        self.index_blocks();
+    }
+
     /// Replaces the candidates by `pairs` (`(i, j)`, `i < j`, sorted, from the broad phase).
     /// A pair that persists and touches keeps its contact; every other contact is handed to
     /// `close` (to book what it dissipated and stored). `key` orients each pair.
@@ -192,7 +210,7 @@ impl SpherePairs {
             }
             if o < old_ab.len() && sorted(old_ab[o]) == pair {
                 let c = old_contact[o];
-                if c != NO_CONTACT && self.state[c as usize].touching {
+                if c != NO_CONTACT && self.state[c as usize].touching() {
                     self.contact[k] = carried;
                     self.owner[c as usize] = k as u32;
                     goes_to[c as usize] = carried;
@@ -311,10 +329,14 @@ mod tests {
         p
     }
 
-    /// A state told apart by its normal force.
-    fn state(touching: bool, overlap: f64, normal_force: f64) -> ContactState {
-        let mut s = ContactState::default();
-        (s.touching, s.overlap, s.normal_force) = (touching, overlap, normal_force);
+    /// A state told apart by its spring's `x`.
+    fn state(touching: bool, tag: f64) -> ContactState {
+        let mut s = if touching {
+            ContactState::touching_at(1e-5)
+        } else {
+            ContactState::default()
+        };
+        s.ut.x = tag;
         s
     }
 
@@ -323,18 +345,16 @@ mod tests {
     #[test]
     fn rebuild_carries_touching_contacts_only() {
         let mut p = with_contacts(&[(0, 1), (0, 2), (1, 3)], &[0, 1, 2]);
-        p.state[0] = state(true, 1.0, 0.0);
-        p.state[1] = state(false, 0.0, 2.0); // parted
-        p.state[2] = state(true, 0.0, 3.0); // its pair leaves the list
+        p.state[0] = state(true, 1.0);
+        p.state[1] = state(false, 2.0); // parted
+        p.state[2] = state(true, 3.0); // its pair leaves the list
         let mut closed = Vec::new();
         let key = [10u64, 20, 30, 5];
-        p.rebuild(vec![(0, 1), (0, 2), (2, 3)], &key, |s| {
-            closed.push(s.normal_force)
-        });
+        p.rebuild(vec![(0, 1), (0, 2), (2, 3)], &key, |s| closed.push(s.ut.x));
         assert_eq!(p.ab, vec![(0, 1), (0, 2), (3, 2)]);
         assert_eq!(p.contact, vec![0, NO_CONTACT, NO_CONTACT]);
         assert_eq!(p.state.len(), 1);
-        assert_eq!(p.state[0].overlap, 1.0);
+        assert_eq!(p.state[0].ut.x, 1.0);
         assert_eq!(p.owner, vec![0]);
         closed.sort_by(f64::total_cmp);
         assert_eq!(closed, vec![2.0, 3.0]);
@@ -352,7 +372,7 @@ mod tests {
             let p = &w.pairs;
             for k in 0..p.len() {
                 let c = p.contact[k];
-                let is_live = c != NO_CONTACT && p.state[c as usize].touching;
+                let is_live = c != NO_CONTACT && p.state[c as usize].touching();
                 let out = p.gather_out(k);
                 assert!(out.point.iter().all(|x| x.is_finite()));
                 if is_live {
@@ -384,7 +404,7 @@ mod tests {
         let touching: Vec<u32> = (0..n as u32).filter(|k| k % 7 == 3).collect();
         let mut p = with_contacts(&ab, &touching);
         for s in &mut p.state {
-            s.touching = true;
+            *s = ContactState::touching_at(1e-5);
         }
         p.rebuild(ab.clone(), &key, |_| panic!("nothing closes"));
         assert_eq!(p.ordered, touching.len());
@@ -428,12 +448,12 @@ mod tests {
     #[test]
     fn retain_drops_the_pairs_of_removed_spheres() {
         let mut p = with_contacts(&[(0, 1), (0, 2), (1, 2)], &[2, 0]);
-        p.state[0].overlap = 12.0;
-        p.state[1].overlap = 1.0;
+        p.state[0].ut.x = 12.0;
+        p.state[1].ut.x = 1.0;
         let mut closed = Vec::new();
         // Sphere 1 goes: pairs (0, 1) and (1, 2) with it, and both contacts.
         p.retain(&[true, false, true], &[0, u32::MAX, 1], |s| {
-            closed.push(s.overlap)
+            closed.push(s.ut.x)
         });
         assert_eq!(p.ab, vec![(0, 1)]);
         assert_eq!(p.contact, vec![NO_CONTACT]);

@@ -158,12 +158,12 @@ impl World {
                     let other = if e & 1 == 1 { a } else { b };
                     let touching = pairs
                         .state_of((e >> 1) as usize)
-                        .is_some_and(|p| p.touching);
+                        .is_some_and(|p| p.touching());
                     !touching || settled(spheres.body[other as usize] as usize)
                 });
                 let no_moving_wall = adj_w.of(k).iter().all(|&e| {
                     let w = &slots[e as usize];
-                    !w.state.touching
+                    !w.state.touching()
                         || walls[w.wall as usize].velocity == nalgebra::Vector3::zeros()
                 });
                 partners_settled && no_moving_wall

@@ -1,0 +1,119 @@
+//! Settled packings kept on disk (`bench kernel --packings DIR`): a packing of the same size,
+//! seed and settling saved by an earlier run is restored instead of settled again (17–19
+//! minutes for 50,000 grains), so that two builds of the program can time the very same
+//! packing, one after the other. The file holds its key (checked on loading: a stale or
+//! colliding file is settled again) and the world's state (`dem::world::saved`).
+
+use super::{Settle, packing_box};
+use crate::codec::{Reader, Writer, write_atomically};
+use crate::dem::World;
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+
+const MAGIC: &[u8; 8] = b"AORPACK\0";
+
+/// The packing's identity: what [`super::dense_packing`] builds it from.
+pub fn key_json(n: usize, seed: u64, settle: &Settle) -> String {
+    serde_json::json!({
+        "grains": n,
+        "seed": seed,
+        "settle": {
+            "ke_ratio": settle.ke_ratio,
+            "max_time_s": settle.max_time_s,
+            "rest_ratio": settle.rest_ratio,
+            "rest_max_time_s": settle.rest_max_time_s,
+        },
+    })
+    .to_string()
+}
+
+/// The file a packing is kept in.
+pub fn path_for(dir: &Path, n: usize, seed: u64, settle: &Settle) -> PathBuf {
+    let hash = Sha256::digest(key_json(n, seed, settle).as_bytes());
+    let short: String = hash[..8].iter().map(|b| format!("{b:02x}")).collect();
+    dir.join(format!("packing-{n}-seed{seed}-{short}.bin"))
+}
+
+/// The saved packing, or `None` when there is none; a file that holds another key or
+/// cannot be read is reported as the error.
+pub fn load(dir: &Path, n: usize, seed: u64, settle: &Settle) -> Result<Option<World>, String> {
+    let path = path_for(dir, n, seed, settle);
+    let Ok(bytes) = std::fs::read(&path) else {
+        return Ok(None);
+    };
+    let in_file = |why: String| format!("{}: {why}", path.display());
+    let mut r = Reader::new(&bytes);
+    if r.take(8).map_err(in_file)? != MAGIC {
+        return Err(in_file("not a saved packing".into()));
+    }
+    if r.blob().map_err(in_file)? != key_json(n, seed, settle).as_bytes() {
+        return Err(in_file("it holds another packing".into()));
+    }
+    let mut w = packing_box(n, seed);
+    // Saved after the settling, which ends without local damping.
+    w.params.local_damping = 0.0;
+    w.restore_state(r.rest()).map_err(in_file)?;
+    Ok(Some(w))
+}
+
+/// Saves a settled packing; returns its file.
+pub fn store(
+    dir: &Path,
+    n: usize,
+    seed: u64,
+    settle: &Settle,
+    w: &World,
+) -> anyhow::Result<PathBuf> {
+    let path = path_for(dir, n, seed, settle);
+    let mut out = Writer::default();
+    out.bytes.extend_from_slice(MAGIC);
+    out.blob(key_json(n, seed, settle).as_bytes());
+    out.bytes
+        .extend_from_slice(&w.save_state().map_err(anyhow::Error::msg)?);
+    write_atomically(&path, &out.bytes)?;
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A short settling of 150 grains, saved and loaded: the same bodies, the same contacts,
+    /// and the next 200 steps bit for bit; another settling is another file.
+    #[test]
+    fn a_saved_packing_loads_as_it_was_settled() {
+        let dir = std::env::temp_dir().join(format!("aor-packings-{}", std::process::id()));
+        let settle = Settle {
+            ke_ratio: 1e-2,
+            max_time_s: 0.4,
+            rest_ratio: 1e-3,
+            rest_max_time_s: 0.0,
+        };
+        assert!(load(&dir, 150, 2, &settle).unwrap().is_none());
+        let mut settled = super::super::dense_packing(150, 2, settle, |_, _, _| {}).unwrap();
+        store(&dir, 150, 2, &settle, &settled).unwrap();
+        let mut loaded = load(&dir, 150, 2, &settle).unwrap().expect("saved");
+        assert_eq!(loaded.params, settled.params);
+        assert_eq!(loaded.contacts().count(), settled.contacts().count());
+        settled.run(200).unwrap();
+        loaded.run(200).unwrap();
+        assert_eq!(loaded.bodies().position, settled.bodies().position);
+        assert_eq!(loaded.bodies().velocity, settled.bodies().velocity);
+        let other = Settle {
+            max_time_s: 0.5,
+            ..settle
+        };
+        assert!(load(&dir, 150, 2, &other).unwrap().is_none());
+        // A file under the right name holding another key is named, not trusted.
+        std::fs::copy(
+            path_for(&dir, 150, 2, &settle),
+            path_for(&dir, 150, 2, &other),
+        )
+        .unwrap();
+        let why = load(&dir, 150, 2, &other)
+            .err()
+            .expect("a stale file refused");
+        assert!(why.contains("another packing"), "{why}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,392 @@
+//! A clump world's state saved as bytes and restored into a world built the same way (the
+//! same params, templates and walls: the caller's to build), which then goes on bit for bit
+//! as the saved one would have. What a benchmark needs to time a settled packing again
+//! without settling it again (17–19 minutes for 50,000 grains).
+//!
+//! Saved: the step and time, every per-body column, the walls' positions and velocities,
+//! the energy books, the touching sphere pairs (by their spheres' keys) with their states
+//! and outputs, and the wall contacts (by wall and key) that touch or keep books of their
+//! own. Not saved: the candidate
+//! lists, rebuilt at the restore (a pair found apart reads a zero output, and the gather
+//! adds those without changing a bit, so which apart pairs are candidates does not show);
+//! contacts parted since the last rebuild (their properties are drawn again from the seed
+//! if they touch again); the stage times and the sleep counters, which start again.
+
+use super::{ContactOut, World};
+use crate::codec::{Reader, Writer};
+use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use std::collections::HashMap;
+
+const MAGIC: &[u8; 8] = b"AORWRLD\0";
+/// Bump when the layout below changes.
+pub const STATE_VERSION: u32 = 1;
+
+fn put_out(w: &mut Writer, o: &ContactOut) {
+    w.vec3(&o.force);
+    w.vec3(&o.point);
+}
+
+fn put_state(w: &mut Writer, s: &ContactState, k: Stiffness) {
+    s.to_words(k).iter().for_each(|&v| w.u64(v));
+}
+
+fn read_out(r: &mut Reader) -> Result<ContactOut, String> {
+    Ok(ContactOut {
+        force: r.vec3()?,
+        point: r.vec3()?,
+    })
+}
+
+fn read_state(r: &mut Reader) -> Result<ContactState, String> {
+    let mut w = [0u64; 10];
+    for v in &mut w {
+        *v = r.u64()?;
+    }
+    Ok(ContactState::from_words(w))
+}
+
+/// Reads `n` items of one column.
+fn column<T>(
+    r: &mut Reader,
+    n: usize,
+    mut item: impl FnMut(&mut Reader) -> Result<T, String>,
+) -> Result<Vec<T>, String> {
+    (0..n).map(|_| item(r)).collect()
+}
+
+impl World {
+    /// The world's state as bytes (see the module note). A world of potential particles, or
+    /// one changed since its last step (bodies added or removed), is refused.
+    pub fn save_state(&self) -> Result<Vec<u8>, String> {
+        if self.potential.is_some() {
+            return Err("a world of potential particles cannot be saved".into());
+        }
+        if self.layout_dirty {
+            return Err("the world has changed since its last step: step it first".into());
+        }
+        let mut w = Writer::default();
+        w.bytes.extend_from_slice(MAGIC);
+        w.u32(STATE_VERSION);
+        w.u64(self.step);
+        w.f64(self.time);
+        w.u32(self.next_uid);
+        let l = &self.ledger;
+        let books = [
+            l.contacts.dissipated.normal,
+            l.contacts.dissipated.friction,
+            l.contacts.wall_work,
+            l.contacts.elastic,
+            l.closed_damping,
+            l.removed,
+            l.slept,
+            l.peak_mechanical,
+        ];
+        books.iter().for_each(|&v| w.f64(v));
+        w.u32(l.baseline.is_some() as u32);
+        w.f64(l.baseline.unwrap_or(0.0));
+
+        let b = &self.bodies;
+        w.u64(b.len() as u64);
+        for k in 0..b.len() {
+            w.u32(b.uid[k]);
+            w.u32(b.template[k]);
+            w.vec3(&b.position[k]);
+            b.orientation[k].coords.iter().for_each(|&c| w.f64(c));
+            for v in [
+                &b.velocity[k],
+                &b.angular_momentum[k],
+                &b.angular_velocity[k],
+                &b.inertia[k],
+                &b.force[k],
+            ] {
+                w.vec3(v);
+            }
+            w.f64(b.mass[k]);
+            w.f64(b.kinetic_at_step[k]);
+            w.f64(b.damping_dissipated[k]);
+            w.u32(b.asleep[k] as u32);
+            w.u32(b.calm_steps[k]);
+        }
+
+        w.u64(self.walls.len() as u64);
+        for wall in &self.walls {
+            w.vec3(&wall.position);
+            w.vec3(&wall.velocity);
+            w.u32(wall.active as u32);
+        }
+
+        let (p, key) = (&self.pairs, &self.spheres.key);
+        let k_springs = self.params.contact.stiffness();
+        let touching: Vec<usize> = (0..p.state.len())
+            .filter(|&c| p.state[c].touching())
+            .collect();
+        w.u64(touching.len() as u64);
+        for &c in &touching {
+            let (a, b) = p.ab[p.owner[c] as usize];
+            w.u64(key[a as usize]);
+            w.u64(key[b as usize]);
+            put_state(&mut w, &p.state[c], k_springs);
+            put_out(&mut w, &p.out[c]);
+        }
+
+        // A wall contact keeps its own books while it is listed, parted or not.
+        let slots: Vec<usize> = (0..self.wall_slots.len())
+            .filter(|&k| {
+                let s = &self.wall_slots[k];
+                s.state.touching() || s.dissipated != Dissipation::default() || s.work != 0.0
+            })
+            .collect();
+        w.u64(slots.len() as u64);
+        for &k in &slots {
+            let s = &self.wall_slots[k];
+            w.u32(s.wall);
+            w.u64(s.key);
+            put_state(&mut w, &s.state, k_springs);
+            w.f64(s.dissipated.normal);
+            w.f64(s.dissipated.friction);
+            w.f64(s.work);
+            put_out(&mut w, &self.wall_out[k]);
+        }
+        Ok(w.bytes)
+    }
+
+    /// Restores a state [`Self::save_state`] gave into this world, which must be built the
+    /// same way (params, templates, walls) and hold no bodies yet.
+    pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        if !self.bodies.is_empty() || self.potential.is_some() {
+            return Err("a state is restored into an empty clump world only".into());
+        }
+        let mut r = Reader::new(bytes);
+        if r.take(8)? != MAGIC {
+            return Err("not a saved world".into());
+        }
+        let version = r.u32()?;
+        if version != STATE_VERSION {
+            return Err(format!(
+                "saved world format {version}, this program reads {STATE_VERSION}"
+            ));
+        }
+        let (step, time, next_uid) = (r.u64()?, r.f64()?, r.u32()?);
+        let mut books = [0.0; 8];
+        for v in &mut books {
+            *v = r.f64()?;
+        }
+        let (has_baseline, baseline) = (r.u32()? == 1, r.f64()?);
+
+        let n = r.count(4 * 2 + 8 * 25 + 4 * 2)?;
+        let (mut bodies, templates) = (super::Bodies::default(), self.templates.len());
+        for _ in 0..n {
+            let b = &mut bodies;
+            b.uid.push(r.u32()?);
+            let t = r.u32()?;
+            if t as usize >= templates {
+                return Err(format!("a body of template {t}; the world has {templates}"));
+            }
+            b.template.push(t);
+            b.position.push(r.vec3()?);
+            let c: Vec<f64> = column(&mut r, 4, |r| r.f64())?;
+            let q = Quaternion::new(c[3], c[0], c[1], c[2]);
+            b.orientation.push(UnitQuaternion::new_unchecked(q));
+            b.velocity.push(r.vec3()?);
+            b.angular_momentum.push(r.vec3()?);
+            b.angular_velocity.push(r.vec3()?);
+            b.inertia.push(r.vec3()?);
+            b.force.push(r.vec3()?);
+            b.mass.push(r.f64()?);
+            b.kinetic_at_step.push(r.f64()?);
+            b.damping_dissipated.push(r.f64()?);
+            b.asleep.push(r.u32()? == 1);
+            b.calm_steps.push(r.u32()?);
+        }
+
+        let n_walls = r.count(8 * 6 + 4)?;
+        if n_walls != self.walls.len() {
+            return Err(format!(
+                "the saved world has {n_walls} walls, this one {}",
+                self.walls.len()
+            ));
+        }
+        let walls: Vec<(Vector3<f64>, Vector3<f64>, bool)> = column(&mut r, n_walls, |r| {
+            Ok((r.vec3()?, r.vec3()?, r.u32()? == 1))
+        })?;
+
+        let n_pairs = r.count(8 * 2 + 8 * 10 + 8 * 6)?;
+        let mut pairs = HashMap::with_capacity(n_pairs);
+        for _ in 0..n_pairs {
+            let keys = (r.u64()?, r.u64()?);
+            pairs.insert(keys, (read_state(&mut r)?, read_out(&mut r)?));
+        }
+        let n_slots = r.count(4 + 8 + 8 * 10 + 8 * 3 + 8 * 6)?;
+        let mut slots = HashMap::with_capacity(n_slots);
+        for _ in 0..n_slots {
+            let id = (r.u32()?, r.u64()?);
+            let state = read_state(&mut r)?;
+            let dissipated = Dissipation {
+                normal: r.f64()?,
+                friction: r.f64()?,
+            };
+            let work = r.f64()?;
+            slots.insert(id, (state, dissipated, work, read_out(&mut r)?));
+        }
+        r.finish("the last wall contact")?;
+
+        for (wall, (position, velocity, active)) in self.walls.iter_mut().zip(walls) {
+            (wall.position, wall.velocity, wall.active) = (position, velocity, active);
+        }
+        self.bodies = bodies;
+        (self.step, self.time, self.next_uid) = (step, time, next_uid);
+        let l = &mut self.ledger;
+        [
+            l.contacts.dissipated.normal,
+            l.contacts.dissipated.friction,
+            l.contacts.wall_work,
+            l.contacts.elastic,
+            l.closed_damping,
+            l.removed,
+            l.slept,
+            l.peak_mechanical,
+        ] = books;
+        l.baseline = has_baseline.then_some(baseline);
+        self.layout_dirty = true;
+        self.refresh_layout();
+        self.rebuild_lists();
+
+        let key = &self.spheres.key;
+        self.pairs
+            .install(|(a, b)| pairs.remove(&(key[a as usize], key[b as usize])));
+        if let Some(((a, b), _)) = pairs.iter().next() {
+            return Err(format!(
+                "the contact of spheres {a:#x} and {b:#x} is not a candidate of the restored world"
+            ));
+        }
+        for (k, slot) in self.wall_slots.iter_mut().enumerate() {
+            if let Some((state, dissipated, work, out)) = slots.remove(&(slot.wall, slot.key)) {
+                (slot.state, slot.dissipated, slot.work) = (state, dissipated, work);
+                self.wall_out[k] = out;
+            }
+        }
+        // A parted wall contact that is no longer a candidate closes, as at a rebuild (in
+        // the order of the lists: the same sums on every restore).
+        let k_springs = self.params.contact.stiffness();
+        let mut left: Vec<_> = slots.into_iter().collect();
+        left.sort_unstable_by_key(|(id, _)| *id);
+        for ((wall, key), (state, dissipated, work, _)) in left {
+            if state.touching() {
+                return Err(format!(
+                    "the contact of sphere {key:#x} with wall {wall} is not a candidate of the restored world"
+                ));
+            }
+            self.ledger
+                .contacts
+                .close(&state, k_springs, dissipated, work);
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench::lattice::Lattice;
+    use crate::dem::{ClumpTemplate, walls::open_box};
+
+    /// 120 grains thrown about a box of 4 cm: contacts open, slide and part, lists rebuild.
+    fn shaken_box() -> World {
+        let mut w = World::new(
+            crate::bench::packing_params(5),
+            vec![ClumpTemplate::jgs_tetra()],
+        );
+        for wall in open_box(0.04) {
+            w.add_wall(wall);
+        }
+        w
+    }
+
+    fn thrown() -> World {
+        let mut w = shaken_box();
+        let lattice = Lattice {
+            per_side: 3,
+            spacing: 0.0115,
+            z0: 0.001,
+            jitter: 1e-3,
+            speed: 0.3,
+        };
+        lattice.fill(&mut w, 120, crate::bench::RHO, 9);
+        w
+    }
+
+    /// The restored world goes on bit for bit as the saved one: every body's pose and
+    /// velocities after 1,500 more steps (through rebuilds, contacts opening and parting, at
+    /// the walls too). The energy books are summed in another order after the restore (all
+    /// its contacts in candidate order), so the balance agrees to rounding only.
+    #[test]
+    fn a_restored_world_goes_on_bit_for_bit() {
+        let mut a = thrown();
+        a.run(4000).unwrap();
+        let on_walls =
+            |c: &super::super::ContactView| matches!(c.other, super::super::Partner::Wall(_));
+        let pair_contacts = a.contacts().filter(|c| !on_walls(c)).count();
+        let wall_contacts = a.contacts().count() - pair_contacts;
+        assert!(
+            pair_contacts > 50 && wall_contacts > 20,
+            "{pair_contacts} {wall_contacts}"
+        );
+        let bytes = a.save_state().unwrap();
+        let mut b = shaken_box();
+        b.restore_state(&bytes).unwrap();
+        assert_eq!(b.step_count(), a.step_count());
+        let rebuilds = a.rebuild_count();
+        a.run(1500).unwrap();
+        b.run(1500).unwrap();
+        assert!(
+            a.rebuild_count() > rebuilds,
+            "no rebuild in the steps compared"
+        );
+        let (ba, bb) = (a.bodies(), b.bodies());
+        assert_eq!(ba.uid, bb.uid);
+        assert_eq!(ba.position, bb.position);
+        assert_eq!(ba.orientation, bb.orientation);
+        assert_eq!(ba.velocity, bb.velocity);
+        assert_eq!(ba.angular_momentum, bb.angular_momentum);
+        assert_eq!(a.contacts().count(), b.contacts().count());
+        let (ea, eb) = (a.energy(), b.energy());
+        assert!(
+            (ea.total - eb.total).abs() <= 1e-9 * ea.total.abs(),
+            "{} {}",
+            ea.total,
+            eb.total
+        );
+    }
+
+    #[test]
+    fn a_state_goes_only_into_an_empty_world_built_the_same_way() {
+        let mut a = thrown();
+        a.run(50).unwrap();
+        let bytes = a.save_state().unwrap();
+        assert!(a.restore_state(&bytes).unwrap_err().contains("empty"));
+        let mut bare = World::new(
+            crate::bench::packing_params(5),
+            vec![ClumpTemplate::jgs_tetra()],
+        );
+        assert!(bare.restore_state(&bytes).unwrap_err().contains("5 walls"));
+        let cut = &bytes[..bytes.len() - 3];
+        let why = shaken_box().restore_state(cut).unwrap_err();
+        assert!(why.contains("the file"), "{why}");
+        assert!(
+            shaken_box()
+                .restore_state(b"AORSMPL\0")
+                .unwrap_err()
+                .contains("not a saved")
+        );
+        let mut unstepped = thrown();
+        assert!(
+            unstepped
+                .save_state()
+                .unwrap_err()
+                .contains("step it first")
+        );
+        unstepped.run(1).unwrap();
+        assert!(unstepped.save_state().is_ok());
+    }
+}
