@@ -1,5 +1,5 @@
 //! Settled packings kept on disk (`bench kernel --packings DIR`): a packing of the same size,
-//! seed and settling saved by an earlier run is restored instead of settled again (17–19
+//! seed and settling saved by an earlier run is restored instead of settled again (12–19
 //! minutes for 50,000 grains), so that two builds of the program can time the very same
 //! packing, one after the other. The file holds its key (checked on loading: a stale or
 //! colliding file is settled again) and the world's state (`dem::world::saved`).
@@ -35,7 +35,7 @@ pub fn path_for(dir: &Path, n: usize, seed: u64, settle: &Settle) -> PathBuf {
 }
 
 /// The saved packing, or `None` when there is none; a file that holds another key or
-/// cannot be read is reported as the error.
+/// cannot be read is the error (its path and why), for the caller to settle again.
 pub fn load(dir: &Path, n: usize, seed: u64, settle: &Settle) -> Result<Option<World>, String> {
     let path = path_for(dir, n, seed, settle);
     let Ok(bytes) = std::fs::read(&path) else {

@@ -179,16 +179,21 @@ fn settled_packing(
     dir: Option<&std::path::Path>,
 ) -> anyhow::Result<crate::dem::World> {
     const SEED: u64 = 1;
-    if let Some(dir) = dir
-        && let Some(w) = packings::load(dir, n, SEED, &settle).map_err(anyhow::Error::msg)?
-    {
-        eprintln!(
-            "{n} grains restored from {} (settled to t = {:.3} s, {} steps)",
-            packings::path_for(dir, n, SEED, &settle).display(),
-            w.time(),
-            w.step_count()
-        );
-        return Ok(w);
+    if let Some(dir) = dir {
+        match packings::load(dir, n, SEED, &settle) {
+            Ok(Some(w)) => {
+                eprintln!(
+                    "{n} grains restored from {} (settled to t = {:.3} s, {} steps)",
+                    packings::path_for(dir, n, SEED, &settle).display(),
+                    w.time(),
+                    w.step_count()
+                );
+                return Ok(w);
+            }
+            Ok(None) => {}
+            // Settled again and saved over it.
+            Err(why) => eprintln!("ignoring {why}"),
+        }
     }
     let mut last_ratio = f64::NAN;
     let w = dense_packing(n, SEED, settle, |phase, step, ratio| {

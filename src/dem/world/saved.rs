@@ -1,7 +1,7 @@
 //! A clump world's state saved as bytes and restored into a world built the same way (the
 //! same params, templates and walls: the caller's to build), which then goes on bit for bit
 //! as the saved one would have. What a benchmark needs to time a settled packing again
-//! without settling it again (17–19 minutes for 50,000 grains).
+//! without settling it again (12–19 minutes for 50,000 grains).
 //!
 //! Saved: the step and time, every per-body column, the walls' positions and velocities,
 //! the energy books, the touching sphere pairs (by their spheres' keys) with their states
@@ -12,7 +12,7 @@
 //! contacts parted since the last rebuild (their properties are drawn again from the seed
 //! if they touch again); the stage times and the sleep counters, which start again.
 
-use super::{ContactOut, World};
+use super::{ContactOut, Ledger, World};
 use crate::codec::{Reader, Writer};
 use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -46,6 +46,21 @@ fn read_state(r: &mut Reader) -> Result<ContactState, String> {
     Ok(ContactState::from_words(w))
 }
 
+/// The energy books' values, in the file's order (the baseline apart: it may be unset).
+fn books(l: &mut Ledger) -> [&mut f64; 8] {
+    let c = &mut l.contacts;
+    [
+        &mut c.dissipated.normal,
+        &mut c.dissipated.friction,
+        &mut c.wall_work,
+        &mut c.elastic,
+        &mut l.closed_damping,
+        &mut l.removed,
+        &mut l.slept,
+        &mut l.peak_mechanical,
+    ]
+}
+
 /// Reads `n` items of one column.
 fn column<T>(
     r: &mut Reader,
@@ -71,20 +86,10 @@ impl World {
         w.u64(self.step);
         w.f64(self.time);
         w.u32(self.next_uid);
-        let l = &self.ledger;
-        let books = [
-            l.contacts.dissipated.normal,
-            l.contacts.dissipated.friction,
-            l.contacts.wall_work,
-            l.contacts.elastic,
-            l.closed_damping,
-            l.removed,
-            l.slept,
-            l.peak_mechanical,
-        ];
-        books.iter().for_each(|&v| w.f64(v));
-        w.u32(l.baseline.is_some() as u32);
-        w.f64(l.baseline.unwrap_or(0.0));
+        let mut ledger = self.ledger.clone();
+        books(&mut ledger).into_iter().for_each(|v| w.f64(*v));
+        w.u32(ledger.baseline.is_some() as u32);
+        w.f64(ledger.baseline.unwrap_or(0.0));
 
         let b = &self.bodies;
         w.u64(b.len() as u64);
@@ -168,11 +173,12 @@ impl World {
             ));
         }
         let (step, time, next_uid) = (r.u64()?, r.f64()?, r.u32()?);
-        let mut books = [0.0; 8];
-        for v in &mut books {
+        let mut ledger = Ledger::default();
+        for v in books(&mut ledger) {
             *v = r.f64()?;
         }
         let (has_baseline, baseline) = (r.u32()? == 1, r.f64()?);
+        ledger.baseline = has_baseline.then_some(baseline);
 
         let n = r.count(4 * 2 + 8 * 25 + 4 * 2)?;
         let (mut bodies, templates) = (super::Bodies::default(), self.templates.len());
@@ -236,18 +242,7 @@ impl World {
         }
         self.bodies = bodies;
         (self.step, self.time, self.next_uid) = (step, time, next_uid);
-        let l = &mut self.ledger;
-        [
-            l.contacts.dissipated.normal,
-            l.contacts.dissipated.friction,
-            l.contacts.wall_work,
-            l.contacts.elastic,
-            l.closed_damping,
-            l.removed,
-            l.slept,
-            l.peak_mechanical,
-        ] = books;
-        l.baseline = has_baseline.then_some(baseline);
+        self.ledger = ledger;
         self.layout_dirty = true;
         self.refresh_layout();
         self.rebuild_lists();
