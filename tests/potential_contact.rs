@@ -11,7 +11,7 @@ use rand_chacha::ChaCha8Rng;
 
 proptest! {
     // A fixed seed: the same 2,000 poses on every run, so that CI cannot fail by the draw
-    // (a random draw found the pose below that the solver does not resolve).
+    // (a random draw found the pose below, which the solver did not resolve then).
     #![proptest_config(ProptestConfig {
         cases: 2000,
         rng_seed: proptest::test_runner::RngSeed::Fixed(9),
@@ -26,13 +26,11 @@ proptest! {
     }
 }
 
-/// A pose the minimax solver does not resolve (found by a random draw on 2026-12-17:
-/// `NotConverged { iterations: 99, gap: 1.0e-5, dual_residual: 0.040 }`). The kernel counts
-/// such a solve and keeps the previous step's force (`PotentialSet`), but the solver should
-/// converge here: a known fault, ignored until fixed (`cargo test --release --test
-/// potential_contact -- --ignored`).
+/// A pose the minimax solver did not resolve (found by a random draw on 2026-12-17:
+/// `NotConverged { iterations: 99, gap: 1.0e-5, dual_residual: 0.040 }`, the iterate stuck
+/// against one constraint's boundary); it converges since a failed solve restarts where it
+/// stopped (`minimax::minimise_max`).
 #[test]
-#[ignore]
 fn minimax_resolves_the_pose_of_seed_10778105299225258851() {
     check_pose(10778105299225258851, 12, 10, 4001).unwrap();
 }

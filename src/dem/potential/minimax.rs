@@ -59,12 +59,43 @@ const MAX_ITER: u32 = 100;
 const MU: f64 = 10.0;
 
 /// Minimises `max(a, b)` from `start`; `scale` is the length `L` of the scaled coordinates.
+///
+/// A solve that fails is started once more where it stopped, as a warm start. Some poses
+/// (grains barely touching, one constraint's linearisation far off its curvature) drive the
+/// iterate against one constraint's boundary, off the central path: every later Newton step
+/// is cut to a few thousandths to stay feasible, and 100 iterations bring the gap only from
+/// 1e-5 to 1e-5. The restart gives both constraints the same slack again and converges.
+/// A solve that converges the first time is not touched (the same bits as without it).
 pub fn minimise_max(
     a: &impl Potential,
     b: &impl Potential,
     start: Start,
     scale: f64,
 ) -> Result<Minimax, NotConverged> {
+    let (first, stopped) = match solve(a, b, start, scale) {
+        Ok(m) => return Ok(m),
+        Err(e) => e,
+    };
+    let spent = first.iterations + 1;
+    match solve(a, b, stopped, scale) {
+        Ok(m) => Ok(Minimax {
+            iterations: m.iterations + spent,
+            ..m
+        }),
+        Err((e, _)) => Err(NotConverged {
+            iterations: e.iterations + spent,
+            ..e
+        }),
+    }
+}
+
+/// One run of the interior-point iteration; a failure comes with where it stopped.
+fn solve(
+    a: &impl Potential,
+    b: &impl Potential,
+    start: Start,
+    scale: f64,
+) -> Result<Minimax, (NotConverged, Start)> {
     let origin = start.point;
     let at = |xi: &Vector3<f64>| origin + xi * scale;
     // Scaled evaluations: gradient times L, Hessian times L^2.
@@ -128,8 +159,12 @@ pub fn minimise_max(
             m[(4 + c, 3)] = l;
             m[(4 + c, 4 + c)] = -gi;
         }
+        let stopped = Start {
+            point: at(&xi),
+            lambda_a: Some(lam[0]),
+        };
         let Some(step) = m.lu().solve(&(-r)) else {
-            return Err(last);
+            return Err((last, stopped));
         };
         let (dx, dt) = (step.fixed_rows::<3>(0).into_owned(), step[3]);
         let dl = [step[4], step[5]];
@@ -161,10 +196,14 @@ pub fn minimise_max(
             s *= 0.5;
         }
         if !accepted {
-            return Err(last);
+            return Err((last, stopped));
         }
     }
-    Err(last)
+    let stopped = Start {
+        point: at(&xi),
+        lambda_a: Some(lam[0]),
+    };
+    Err((last, stopped))
 }
 
 /// `[grad t + sum lambda_i grad g_i; -lambda_i g_i - 1/tau]`.
