@@ -25,6 +25,11 @@ impl Writer {
     pub fn vec3(&mut self, v: &Vector3<f64>) {
         v.iter().for_each(|&c| self.f64(c));
     }
+    /// A file's header: its magic bytes and its format version.
+    pub fn header(&mut self, magic: &[u8; 8], version: u32) {
+        self.bytes.extend_from_slice(magic);
+        self.u32(version);
+    }
     /// A length-prefixed byte string.
     pub fn blob(&mut self, b: &[u8]) {
         self.u64(b.len() as u64);
@@ -64,6 +69,20 @@ impl<'a> Reader<'a> {
     }
     pub fn vec3(&mut self) -> Result<Vector3<f64>, String> {
         Ok(Vector3::new(self.f64()?, self.f64()?, self.f64()?))
+    }
+    /// Checks the header [`Writer::header`] wrote: `what` names the kind of file in the
+    /// errors ("not a sample file").
+    pub fn header(&mut self, magic: &[u8; 8], version: u32, what: &str) -> Result<(), String> {
+        if self.take(8)? != magic {
+            return Err(format!("not {what}"));
+        }
+        let found = self.u32()?;
+        if found != version {
+            return Err(format!(
+                "{what} of format version {found}; this program reads {version}"
+            ));
+        }
+        Ok(())
     }
     /// A length-prefixed byte string.
     pub fn blob(&mut self) -> Result<&'a [u8], String> {
@@ -134,6 +153,17 @@ mod tests {
         );
         assert_eq!(r.blob().unwrap(), b"key");
         r.finish("the values").unwrap();
+        let mut h = Writer::default();
+        h.header(b"TESTFILE", 3);
+        assert!(
+            Reader::new(&h.bytes)
+                .header(b"TESTFILE", 3, "a test file")
+                .is_ok()
+        );
+        let why = Reader::new(&h.bytes).header(b"TESTFILE", 4, "a test file");
+        assert!(why.unwrap_err().contains("format version 3"));
+        let why = Reader::new(&h.bytes).header(b"OTHERFIL", 3, "a test file");
+        assert_eq!(why.unwrap_err(), "not a test file");
         let mut short = Reader::new(&w.bytes[..6]);
         short.u32().unwrap();
         assert!(short.f64().unwrap_err().contains("truncated"));

@@ -52,8 +52,7 @@ fn encode(key_json: &str, s: &Sample) -> Vec<u8> {
     let mut w = Writer {
         bytes: Vec::with_capacity(64 + key_json.len() + s.bodies.len() * (4 + 8 * 13)),
     };
-    w.bytes.extend_from_slice(MAGIC);
-    w.u32(FORMAT_VERSION);
+    w.header(MAGIC, FORMAT_VERSION);
     w.blob(key_json.as_bytes());
     let r = &s.settle;
     w.u64(r.steps);
@@ -74,15 +73,7 @@ fn encode(key_json: &str, s: &Sample) -> Vec<u8> {
 
 fn decode(bytes: &[u8], key_json: &str) -> Result<Sample, String> {
     let mut r = Reader::new(bytes);
-    if r.take(8)? != MAGIC {
-        return Err("not a sample file".into());
-    }
-    let version = r.u32()?;
-    if version != FORMAT_VERSION {
-        return Err(format!(
-            "format version {version}, this program writes {FORMAT_VERSION}"
-        ));
-    }
+    r.header(MAGIC, FORMAT_VERSION, "a sample file")?;
     if r.blob()? != key_json.as_bytes() {
         return Err("it holds another generation key".into());
     }

@@ -107,6 +107,11 @@ fn solve(
             hess: e.hess * (scale * scale),
         }
     };
+    // Where a failed run stopped, for the restart.
+    let stopped = |xi: &Vector3<f64>, lam: &[f64; 2]| Start {
+        point: at(xi),
+        lambda_a: Some(lam[0]),
+    };
     let ea = |xi: &Vector3<f64>| eval(&|x| a.eval(x), xi);
     let eb = |xi: &Vector3<f64>| eval(&|x| b.eval(x), xi);
 
@@ -159,12 +164,8 @@ fn solve(
             m[(4 + c, 3)] = l;
             m[(4 + c, 4 + c)] = -gi;
         }
-        let stopped = Start {
-            point: at(&xi),
-            lambda_a: Some(lam[0]),
-        };
         let Some(step) = m.lu().solve(&(-r)) else {
-            return Err((last, stopped));
+            return Err((last, stopped(&xi, &lam)));
         };
         let (dx, dt) = (step.fixed_rows::<3>(0).into_owned(), step[3]);
         let dl = [step[4], step[5]];
@@ -196,14 +197,10 @@ fn solve(
             s *= 0.5;
         }
         if !accepted {
-            return Err((last, stopped));
+            return Err((last, stopped(&xi, &lam)));
         }
     }
-    let stopped = Start {
-        point: at(&xi),
-        lambda_a: Some(lam[0]),
-    };
-    Err((last, stopped))
+    Err((last, stopped(&xi, &lam)))
 }
 
 /// `[grad t + sum lambda_i grad g_i; -lambda_i g_i - 1/tau]`.

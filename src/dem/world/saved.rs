@@ -6,8 +6,7 @@
 //! Saved: the step and time, every per-body column, the walls' positions and velocities,
 //! the energy books, the touching sphere pairs (by their spheres' keys) with their states
 //! and outputs, and the wall contacts (by wall and key) that touch or keep books of their
-//! own. Not saved: the candidate
-//! lists, rebuilt at the restore (a pair found apart reads a zero output, and the gather
+//! own. Not saved: the candidate lists, rebuilt at the restore (a pair found apart reads a zero output, and the gather
 //! adds those without changing a bit, so which apart pairs are candidates does not show);
 //! contacts parted since the last rebuild (their properties are drawn again from the seed
 //! if they touch again); the stage times and the sleep counters, which start again.
@@ -61,15 +60,6 @@ fn books(l: &mut Ledger) -> [&mut f64; 8] {
     ]
 }
 
-/// Reads `n` items of one column.
-fn column<T>(
-    r: &mut Reader,
-    n: usize,
-    mut item: impl FnMut(&mut Reader) -> Result<T, String>,
-) -> Result<Vec<T>, String> {
-    (0..n).map(|_| item(r)).collect()
-}
-
 impl World {
     /// The world's state as bytes (see the module note). A world of potential particles, or
     /// one changed since its last step (bodies added or removed), is refused.
@@ -81,8 +71,7 @@ impl World {
             return Err("the world has changed since its last step: step it first".into());
         }
         let mut w = Writer::default();
-        w.bytes.extend_from_slice(MAGIC);
-        w.u32(STATE_VERSION);
+        w.header(MAGIC, STATE_VERSION);
         w.u64(self.step);
         w.f64(self.time);
         w.u32(self.next_uid);
@@ -163,15 +152,7 @@ impl World {
             return Err("a state is restored into an empty clump world only".into());
         }
         let mut r = Reader::new(bytes);
-        if r.take(8)? != MAGIC {
-            return Err("not a saved world".into());
-        }
-        let version = r.u32()?;
-        if version != STATE_VERSION {
-            return Err(format!(
-                "saved world format {version}, this program reads {STATE_VERSION}"
-            ));
-        }
+        r.header(MAGIC, STATE_VERSION, "a saved world")?;
         let (step, time, next_uid) = (r.u64()?, r.f64()?, r.u32()?);
         let mut ledger = Ledger::default();
         for v in books(&mut ledger) {
@@ -191,8 +172,9 @@ impl World {
             }
             b.template.push(t);
             b.position.push(r.vec3()?);
-            let c: Vec<f64> = column(&mut r, 4, |r| r.f64())?;
-            let q = Quaternion::new(c[3], c[0], c[1], c[2]);
+            // Stored as nalgebra's coordinates, `(i, j, k, w)`.
+            let (i, j, k, w) = (r.f64()?, r.f64()?, r.f64()?, r.f64()?);
+            let q = Quaternion::new(w, i, j, k);
             b.orientation.push(UnitQuaternion::new_unchecked(q));
             b.velocity.push(r.vec3()?);
             b.angular_momentum.push(r.vec3()?);
@@ -213,9 +195,9 @@ impl World {
                 self.walls.len()
             ));
         }
-        let walls: Vec<(Vector3<f64>, Vector3<f64>, bool)> = column(&mut r, n_walls, |r| {
-            Ok((r.vec3()?, r.vec3()?, r.u32()? == 1))
-        })?;
+        let walls: Vec<(Vector3<f64>, Vector3<f64>, bool)> = (0..n_walls)
+            .map(|_| Ok((r.vec3()?, r.vec3()?, r.u32()? == 1)))
+            .collect::<Result<_, String>>()?;
 
         let n_pairs = r.count(8 * 2 + 8 * 10 + 8 * 6)?;
         let mut pairs = HashMap::with_capacity(n_pairs);
