@@ -1,4 +1,4 @@
--- Kernel counters of a run (issue 7): the collapse's list rebuilds, its wall time by
+-- Kernel counters of a run: the collapse's list rebuilds, its wall time by
 -- kernel stage (JSON object, s) and what the sleep switch did (JSON object, or null when
 -- the job did not enable it).
 

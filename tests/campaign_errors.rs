@@ -70,16 +70,27 @@ fn each_kind_of_mistake_is_named_where_it_is() {
         ),
         (
             TINY.replace("[\"instant\", 10000]", "[\"instant\", \"fast\"]"),
-            "vary[1].values[1]: wall_speed_factor must be a positive number or \"instant\", got \"fast\"",
+            "vary[1].values[1]: wall_speed_factor must be a number or \"instant\", got \"fast\"",
         ),
         (
             TINY.replace("[30, 40]", "[-1, 40]")
                 .replace("\"n_part\"", "\"contact.kn\""),
-            "vary[0].values[0]: contact.kn must be a positive stiffness in N/m, got -1",
+            "vary[0].values[0]: contact.kn must lie in [1e-3, 1e12] N/m, got -1.0",
         ),
         (
             TINY.replace("\"seeds\": 2", "\"seeds\": [1, 1]"),
             "seeds: seeds: a seed is listed twice",
+        ),
+        (
+            TINY.replace("\"seeds\": 2", "\"seeds\": 100000000000"),
+            "seeds: seeds: a count of 100000000000 is above the 100000 seeds a campaign may have",
+        ),
+        (
+            TINY.replace(
+                "\"seeds\": 2",
+                "\"seeds\": {\"count\": 2, \"first\": 18446744073709551615}",
+            ),
+            "seeds: seeds: 2 seeds from 18446744073709551615 pass the largest seed",
         ),
         (
             TINY.replace(

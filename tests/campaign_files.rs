@@ -1,5 +1,6 @@
-//! The shipped campaign files expand to the study's run counts (method.md §6), the README's
-//! quick campaign stays small, and expansion is deterministic.
+//! The shipped campaign files expand to the study's run counts
+//! (docs/physics.md#series-of-the-study), the README's quick campaign stays small, and
+//! expansion is deterministic.
 
 use aor_campaign::campaign::{Campaign, load};
 use aor_campaign::run::WallSpeedFactor;
@@ -147,8 +148,8 @@ fn the_yade_comparison_campaign_is_set_as_the_yade_script() {
 
 #[test]
 fn the_potential_particle_series_have_their_run_counts() {
-    // method.md §6: PP1 90 runs (sets A, B, C x 30 seeds), PP-CLP 60 (two models x 30);
-    // the potential JGS variant 20 seeds per device.
+    // docs/physics.md#series-of-the-study: PP1 90 runs (sets A, B, C x 30 seeds), PP-CLP 60
+    // (two models x 30); the potential JGS variant 20 seeds per device.
     for (file, runs) in [("pp1.json", 90), ("pp-clp.json", 60), ("jgs-pp.json", 40)] {
         let c = shipped(file);
         assert_eq!(c.jobs.len(), runs, "{file}");

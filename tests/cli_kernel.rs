@@ -38,7 +38,7 @@ fn verify_rejects_an_unknown_case_by_name() {
 }
 
 #[test]
-fn shape_json_matches_the_spec_values() {
+fn shape_json_matches_the_reference_values() {
     let out = aor(&["shape", "jgs-tetra", "--json"]);
     assert!(
         out.status.success(),
@@ -46,7 +46,8 @@ fn shape_json_matches_the_spec_values() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON object");
-    // method.md §1 reference values; 0.5 % for mass properties, 1 % for the descriptors.
+    // Reference values of docs/physics.md#the-grain; 0.5 % for mass properties, 1 % for the
+    // descriptors.
     let close = |field: &str, expected: f64, tol: f64| {
         let got = v[field]
             .as_f64()

@@ -25,8 +25,8 @@ fn exact_recipe_inverts_the_restitution_formula() {
 }
 
 #[test]
-fn ratio_recipe_matches_the_spec_value() {
-    // method.md: beta_n ≈ 0.071 for e_n = 0.8.
+fn ratio_recipe_matches_the_study_value() {
+    // docs/physics.md#damping-recipes: beta_n ≈ 0.071 for e_n = 0.8.
     let b = damping_for_restitution(0.8, DampingRecipe::Ratio);
     assert!((b - 0.0709).abs() < 5e-4, "{b}");
 }

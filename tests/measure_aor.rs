@@ -61,7 +61,7 @@ fn plane_of_known_slope_gives_its_angle_and_zero_std() {
 #[test]
 fn cone_of_known_slope_gives_its_angle() {
     // Axisymmetric: surface spheres on z = b + tan(alpha) (R - r), one per (theta, z) cell
-    // of the spec's grid (N_theta = round(2 pi 0.08 / 0.01) - 1 = 49, N_z = round(9) - 1 =
+    // of the study's grid (N_theta = round(2 pi 0.08 / 0.01) - 1 = 49, N_z = round(9) - 1 =
     // 8, cells 1..=4 in z), each with a buried sphere 5 mm further in. The grid keeps the
     // outermost; the angle is exact to rounding (1e-9 degrees).
     let (r_cyl, alpha, b) = (0.08, 28.0f64.to_radians(), 0.012);

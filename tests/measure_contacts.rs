@@ -162,7 +162,7 @@ fn static_column(nx: usize, ny: usize, nz: usize, r: f64, fx: f64, fy: f64) -> S
 
 #[test]
 fn static_column_between_frictionless_walls() {
-    // sigma_zz = -M g z_G / V exactly (method.md §5.4): the floor's forces act at z = 0 and
+    // sigma_zz = -M g z_G / V exactly (docs/physics.md#stress): the floor's forces act at z = 0 and
     // the frictionless side walls' have no z component, so only gravity is left in zz.
     // The side loads give sigma_xx = -ny nz fx L / V and sigma_yy = -nx nz fy W / V; the
     // balanced forces make the off-diagonal terms vanish. Tolerances: 1e-12 relative

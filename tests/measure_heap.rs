@@ -36,10 +36,10 @@ fn plane_strain_heap() -> Vec<Body> {
 }
 
 #[test]
-fn final_heap_fills_every_field_of_the_issue() {
+fn final_heap_fills_every_measured_field() {
     // The surface of the synthetic heap is the 30 degree plane up to the clumps' size (the
     // kept member centres scatter by about a = 1.9 mm about it): tolerance 3 degrees for
-    // the linear and JGS angles. Every quantity of the issue is present in the JSON; the
+    // the linear and JGS angles. Every measured quantity is present in the JSON; the
     // state has no contacts, so phi_mob fails and says why.
     let snap = snapshot(plane_strain(), plane_strain_heap());
     let m = measure_heap(&snap, &MeasureSettings::default(), StateKind::Final);

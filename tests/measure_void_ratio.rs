@@ -191,8 +191,9 @@ fn face_centred_cubic_tetrahedra() {
 #[test]
 fn clump_inside_test_is_the_union_of_its_spheres() {
     // Monte Carlo volume of one tetra clump from the point-in-particle test: the union
-    // volume 3.3304e-7 m^3 (method.md §1), not the 4.9965e-7 of the summed spheres. 400k
-    // points, hit fraction about 0.35 of the box: relative sigma 0.2 %, tolerance 1 %.
+    // volume 3.3304e-7 m^3 (docs/physics.md#the-grain), not the 4.9965e-7 of the summed
+    // spheres. 400k points, hit fraction about 0.35 of the box: relative sigma 0.2 %,
+    // tolerance 1 %.
     let q = UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -1.1, 0.7));
     let clump = tetra_clump(0, Point3::new(0.01, 0.02, 0.03), &q);
     let bb = body_aabb(&clump);

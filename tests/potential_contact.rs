@@ -1,6 +1,6 @@
-//! Potential-particle contact detection against brute force (issue 9): the minimax point
-//! and value agree with a dense sampling of `max(f_A, f_B)`, the overlap with a dense
-//! sampling of the chord, and no solve fails (checks in `verify::pp_poses`).
+//! Potential-particle contact detection against brute force: the minimax point and value
+//! agree with a dense sampling of `max(f_A, f_B)`, the overlap with a dense sampling of the
+//! chord, and no solve fails (checks in `verify::pp_poses`).
 
 use aor_campaign::dem::potential::{Posed, PotentialShape, Start, detect};
 use aor_campaign::verify::pp_poses::{check_pose, random_rotation};

@@ -1,5 +1,5 @@
-//! The potential particle's shape (method.md §7): derivatives, mass properties against the
-//! spec's reference values, and the k = 1 sphere.
+//! The potential particle's shape (docs/physics.md#the-potential-particle): derivatives,
+//! mass properties against the reference values given there, and the k = 1 sphere.
 
 use aor_campaign::dem::potential::{PotentialGrain, PotentialMass, PotentialShape};
 use nalgebra::Vector3;
@@ -9,18 +9,18 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// The spec's values are given to 4-5 digits; 0.5 % is the tolerance.
-const SPEC_TOL: f64 = 5e-3;
+/// The reference values are given to 4-5 digits; 0.5 % is their tolerance.
+const REF_TOL: f64 = 5e-3;
 
 #[test]
-fn jgs_tetra_pp_mass_properties_match_the_spec() {
+fn jgs_tetra_pp_mass_properties_match_the_study() {
     let g = PotentialGrain::jgs_tetra_pp();
     let m = &g.mass;
-    assert!(rel(m.volume, 3.9248e-7) < SPEC_TOL, "volume {:e}", m.volume);
+    assert!(rel(m.volume, 3.9248e-7) < REF_TOL, "volume {:e}", m.volume);
     let i = m.inertia_per_density;
     for k in 0..3 {
         assert!(
-            rel(i[(k, k)], 3.286e-12) < SPEC_TOL,
+            rel(i[(k, k)], 3.286e-12) < REF_TOL,
             "I_{k}{k} {:e}",
             i[(k, k)]
         );
@@ -28,16 +28,16 @@ fn jgs_tetra_pp_mass_properties_match_the_spec() {
     // Isotropic: off-diagonal terms are quadrature noise (1e-6 of the diagonal).
     assert!(i[(0, 1)].abs().max(i[(0, 2)].abs()).max(i[(1, 2)].abs()) < 1e-5 * i[(0, 0)]);
     assert!(
-        rel(m.surface_area, 2.632e-4) < SPEC_TOL,
+        rel(m.surface_area, 2.632e-4) < REF_TOL,
         "area {:e}",
         m.surface_area
     );
     assert!(
-        rel(m.sphericity, 0.9849) < SPEC_TOL,
+        rel(m.sphericity, 0.9849) < REF_TOL,
         "sphericity {}",
         m.sphericity
     );
-    // "Its bounding sphere has radius about 5.09e-3 m": the spec gives 3 digits.
+    // The bounding sphere's radius is given as about 5.09e-3 m, to 3 digits.
     assert!(
         rel(m.bounding_radius, 5.09e-3) < 2e-3,
         "bound {:e}",

@@ -78,7 +78,15 @@ fn validation_messages_name_the_field() {
         ),
         (
             r#"{"device": "plane-strain", "rho": 0}"#,
-            "rho must be positive",
+            "rho must lie in [1, 1e6] kg/m^3, got 0.0",
+        ),
+        (
+            r#"{"device": "plane-strain", "rho": 1e300}"#,
+            "rho must lie in [1, 1e6] kg/m^3, got 1e300",
+        ),
+        (
+            r#"{"device": "plane-strain", "n_part": 100000000000}"#,
+            "n_part 100000000000 is above the largest sample this program runs, 1000000 grains",
         ),
         (
             r#"{"device": "plane-strain", "n_part": 0}"#,
@@ -98,7 +106,23 @@ fn validation_messages_name_the_field() {
         ),
         (
             r#"{"device": "plane-strain", "contact": {"kn": -1}}"#,
-            "contact.kn must be positive",
+            "contact.kn must lie in [1e-3, 1e12] N/m, got -1.0",
+        ),
+        (
+            r#"{"device": "plane-strain", "contact": {"kn": 5.825e300}}"#,
+            "contact.kn must lie in [1e-3, 1e12] N/m, got 5.825e300",
+        ),
+        (
+            r#"{"device": "plane-strain", "dt": 1e-12}"#,
+            "this job could need 2.442e13 steps (dt 1.000e-12 s;",
+        ),
+        (
+            r#"{"device": "axisymmetric", "wall_speed_factor": 1e-9}"#,
+            "s of wall travel",
+        ),
+        (
+            r#"{"device": "plane-strain", "stop": {"repose_max_time_s": 1e12}}"#,
+            "check dt, dt_fraction, rho, contact.kn, wall_speed_factor and stop.*_max_time_s",
         ),
         (
             r#"{"device": "plane-strain", "contact": {"e_n_pp": {"fixed": 1.5}}}"#,
@@ -111,6 +135,10 @@ fn validation_messages_name_the_field() {
         (
             r#"{"device": "plane-strain", "geometry": {"l_par": -0.1}}"#,
             "geometry.l_par must be a positive length",
+        ),
+        (
+            r#"{"device": "plane-strain", "geometry": {"w_par": 1e6}}"#,
+            "geometry.w_par is 1000000.0 m, above the 10 m this program runs",
         ),
         (
             r#"{"device": "axisymmetric", "geometry": {"rim_height": 0.2}}"#,

@@ -5,7 +5,6 @@ use aor_campaign::dem::split::finest_on;
 use aor_campaign::measure::{MeasureSettings, StateKind, measure_heap, read_state};
 use aor_campaign::run::{Job, RunOptions, RunResult, WallSpeedFactor, run_job};
 use aor_campaign::scene::{DeviceKind, RunStatus};
-use serde_json::Value;
 use std::path::PathBuf;
 
 fn small_job(device: DeviceKind, factor: f64) -> Job {
@@ -25,27 +24,6 @@ fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("aor-scene-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     d
-}
-
-/// The result without what legitimately differs between two runs of one job (wall-clock
-/// times and where the sample came from).
-fn physics_of(r: &RunResult) -> Value {
-    let mut v = serde_json::to_value(r).unwrap();
-    let o = v.as_object_mut().unwrap();
-    for k in [
-        "wall_s_generation",
-        "wall_s_collapse",
-        "wall_s_measure",
-        "steps_per_s",
-        "cundall_number",
-        "wall_time_s",
-        "stage_s_collapse",
-        "sample_from_cache",
-        "sample_file",
-    ] {
-        o.remove(k);
-    }
-    v
 }
 
 fn assert_heap(r: &RunResult) {
@@ -111,9 +89,9 @@ fn a_cache_hit_gives_the_fresh_run_identically() {
     assert!(hit.sample_from_cache);
     assert_eq!(fresh.sample_file, hit.sample_file);
     assert!(std::path::Path::new(fresh.sample_file.as_ref().unwrap()).exists());
-    assert_eq!(physics_of(&fresh), physics_of(&hit));
+    assert_eq!(fresh.physics(), hit.physics());
     // Without a cache at all the run is the same too.
-    assert_eq!(physics_of(&fresh), physics_of(&run(&job)));
+    assert_eq!(fresh.physics(), run(&job).physics());
     // Another seed is another key: a second file.
     let mut other = job.clone();
     other.seed = 2;
@@ -152,7 +130,7 @@ fn the_result_does_not_depend_on_the_thread_count() {
     let job = small_job(DeviceKind::PlaneStrain, 1e4);
     // Every loop split, so that a difference between 1 and 2 threads could show (a small
     // scene's loops would not split in sized pieces).
-    let in_pool = |threads| finest_on(threads, || physics_of(&run(&job))).unwrap();
+    let in_pool = |threads| finest_on(threads, || run(&job).physics()).unwrap();
     assert_eq!(in_pool(1), in_pool(2));
 }
 
@@ -222,7 +200,7 @@ fn the_saved_end_state_re_measures_to_the_same_angle_and_vtk_frames_exist() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The default runs of the issue (minutes each):
+/// The default runs of each device (minutes each):
 /// `cargo test --release --test scene_runs -- --ignored --nocapture`
 #[test]
 #[ignore]
@@ -232,7 +210,7 @@ fn default_plane_strain_run() {
     job.rho = 10_000.0;
     job.wall_speed_factor = WallSpeedFactor::Factor(1e4);
     let r = run(&job);
-    println!("{}", serde_json::to_string(&physics_of(&r)).unwrap());
+    println!("{}", serde_json::to_string(&r.physics()).unwrap());
     assert_heap(&r);
 }
 
@@ -244,6 +222,6 @@ fn default_axisymmetric_run() {
     job.rho = 10_000.0;
     job.wall_speed_factor = WallSpeedFactor::Factor(10.0);
     let r = run(&job);
-    println!("{}", serde_json::to_string(&physics_of(&r)).unwrap());
+    println!("{}", serde_json::to_string(&r.physics()).unwrap());
     assert_heap(&r);
 }

@@ -1,4 +1,4 @@
-//! Sleeping grains (issue 7's switch): a settled pile falls asleep, keeps its energy
+//! Sleeping grains (the `sleep` switch): a settled pile falls asleep, keeps its energy
 //! balance, wakes where something moving touches it, and does so identically on any number
 //! of threads.
 

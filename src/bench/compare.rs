@@ -1,7 +1,9 @@
 //! Side-by-side speed against the reference codes on the same scene (`bench compare`):
-//! LAMMPS on the dense packing of 2,150 clumps (`../shared/bench/lammps/in.clumps`), YADE
-//! on the study's plane-strain test (`../shared/bench/yade/plane_strain.py`), and ours on
-//! both, alternately, so that the ratios come from one run on one machine.
+//! LAMMPS on the dense packing of 2,150 clumps (`benches/reference/lammps/in.clumps`), YADE
+//! on the study's plane-strain test (`benches/reference/yade/plane_strain.py`), and ours on
+//! both, alternately, so that the ratios come from one run on one machine. The reference
+//! scenes ship with the repository; [`default_reference`] finds them, and [`preflight`]
+//! checks that the programs and scenes a comparison needs are there before anything runs.
 
 use super::lattice::Lattice;
 use crate::dem::{
@@ -10,9 +12,98 @@ use crate::dem::{
 };
 use crate::run::{Job, RunOptions, RunResult, WallSpeedFactor, run_job};
 use crate::scene::DeviceKind;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
+
+/// The reference scenes' folder, relative to the repository's root (and so to the current
+/// folder when the program runs from there).
+pub const REFERENCE_DIR: &str = "benches/reference";
+/// The same folder in the source tree the program was built from.
+pub const BUILT_IN_REFERENCE_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/reference");
+/// The files of `<reference>/yade/` that a comparison runs.
+pub const YADE_FILES: [&str; 1] = ["plane_strain.py"];
+/// The files of `<reference>/lammps/` that a comparison runs.
+pub const LAMMPS_FILES: [&str; 2] = ["in.clumps", "tetra4.mol"];
+
+/// The default reference folder: `benches/reference` under the current folder when it is
+/// there, else the one in the source tree the program was built from.
+pub fn default_reference() -> PathBuf {
+    let here = Path::new(REFERENCE_DIR);
+    if here.is_dir() {
+        here.to_path_buf()
+    } else {
+        PathBuf::from(BUILT_IN_REFERENCE_DIR)
+    }
+}
+
+/// `program`'s path on `PATH` (a plain executable file), if any.
+pub fn find_program(program: &str) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .map(|dir| dir.join(program))
+        .find(|p| is_executable(p))
+}
+
+#[cfg(unix)]
+fn is_executable(p: &Path) -> bool {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::metadata(p).is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
+}
+
+#[cfg(not(unix))]
+fn is_executable(p: &Path) -> bool {
+    p.is_file()
+}
+
+/// Checks, before anything runs, that the programs (`yade`, `lmp`) and the reference scenes
+/// a comparison needs are there; the error lists every one that is missing and how to get
+/// it. `explicit` says whether the folder was given with `--reference`.
+pub fn preflight(reference: &Path, explicit: bool, yade: bool, lammps: bool) -> anyhow::Result<()> {
+    let mut missing = Vec::new();
+    let codes = [
+        (yade, "yade", "yade", "--skip-yade", "yade", &YADE_FILES[..]),
+        (
+            lammps,
+            "lmp",
+            "lammps",
+            "--skip-lammps",
+            "lammps",
+            &LAMMPS_FILES[..],
+        ),
+    ];
+    for (wanted, program, package, skip, dir, files) in codes {
+        if !wanted {
+            continue;
+        }
+        if find_program(program).is_none() {
+            missing.push(format!(
+                "{program} not found on PATH: install it with `apt-get install {package}` \
+                 (or pass {skip})"
+            ));
+        }
+        for f in files {
+            let path = reference.join(dir).join(f);
+            if !path.is_file() {
+                let whose = if explicit {
+                    "under --reference"
+                } else {
+                    "in the default reference folder"
+                };
+                missing.push(format!(
+                    "reference scene {} not found ({whose}): pass --reference DIR, a folder \
+                     holding {dir}/{f} (the repository's {REFERENCE_DIR}), or {skip}",
+                    path.display()
+                ));
+            }
+        }
+    }
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        anyhow::bail!("bench compare cannot start:\n  {}", missing.join("\n  "))
+    }
+}
 
 /// Spheres in the reference packing (2,150 clumps of 4).
 pub const REFERENCE_SPHERES: f64 = 8600.0;

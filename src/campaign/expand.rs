@@ -243,6 +243,8 @@ fn probe(device: DeviceKind, assigned: &[(String, Value)]) -> Result<(), String>
             .find(|(p, _)| detail.contains(p.rsplit('.').next().unwrap_or(p)))
             .unwrap_or(&assigned[0]);
         match expectation(path) {
+            // The job's own check names the field, its bounds and the value: keep it.
+            _ if detail.starts_with(&format!("{path} ")) => detail,
             Some(expected) if assigned.len() == 1 || detail.contains(path.as_str()) => {
                 format!("{path} must be {expected}, got {value}")
             }

@@ -171,6 +171,10 @@ pub fn parse(file: &str, text: &str) -> Result<CampaignSpec, CampaignError> {
     })
 }
 
+/// Seeds per campaign at most: a typo such as `1e11` would otherwise expand into more jobs
+/// than memory holds (the study's largest series has 100 seeds).
+pub const MAX_SEEDS: usize = 100_000;
+
 fn seed_policy(v: &Value) -> Result<SeedPolicy, String> {
     let expected = "seeds must be a count (e.g. 10), a list of seeds ([1, 2, 3]) or {\"count\": N, \"first\": S}";
     let policy = match v {
@@ -198,6 +202,19 @@ fn seed_policy(v: &Value) -> Result<SeedPolicy, String> {
         }
         _ => return Err(expected.into()),
     };
+    if let SeedPolicy::Count { count, first } = policy {
+        if count > MAX_SEEDS {
+            return Err(format!(
+                "seeds: a count of {count} is above the {MAX_SEEDS} seeds a campaign may have"
+            ));
+        }
+        if first.checked_add(count as u64).is_none() {
+            return Err(format!(
+                "seeds: {count} seeds from {first} pass the largest seed, {}",
+                u64::MAX
+            ));
+        }
+    }
     let seeds = policy.seeds();
     if seeds.is_empty() {
         return Err("seeds: at least one seed is needed".into());

@@ -218,9 +218,9 @@ fn settled_packing(
     Ok(w)
 }
 
-/// The ratios issue 7 sets targets on, each the median of its per-round ratios: the last
-/// packing against the first on the first thread count (linear cost), and every other
-/// thread count against the first on the last packing (parallel gain).
+/// The two scaling ratios, each the median of its per-round ratios: the last packing
+/// against the first on the first thread count (linear cost), and every other thread count
+/// against the first on the last packing (parallel gain).
 fn print_ratios(a: &KernelArgs, packings: &[Timed]) {
     let per_round =
         |x: &[f64], y: &[f64]| -> Vec<f64> { x.iter().zip(y).map(|(x, y)| x / y).collect() };

@@ -1,6 +1,7 @@
-//! The contact law of method.md §2: a linear spring–dashpot without tension in the normal
-//! direction, an incremental tangential spring with a Coulomb slider, and the two recipes
-//! that turn a restitution coefficient into the normal dashpot `c_n`.
+//! The contact law (docs/physics.md#contact-law): a linear spring–dashpot without tension in
+//! the normal direction, an incremental tangential spring with a Coulomb slider, and the two
+//! recipes that turn a restitution coefficient into the normal dashpot `c_n`
+//! (docs/physics.md#damping-recipes).
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -122,11 +123,11 @@ impl std::ops::AddAssign for Dissipation {
 /// The persistent part of a contact: its drawn properties, the tangential spring and what
 /// the next evaluation needs to book the last one's work. 64 bytes, one cache line, read
 /// and written by every step of every contact (the largest stream of a large packing's
-/// step, issue 7): what it dissipates is returned to the caller (who sums it where it
-/// likes, a block of contacts at a time for the sphere pairs), not kept here; the normal
-/// force is derived ([`Self::normal_force`]); and its two flags live in values that mean
-/// nothing while the flag is down: `props.mu` is NaN until the properties are drawn, the
-/// overlap NaN while the pair does not touch.
+/// step): what it dissipates is returned to the caller (who sums it where it likes, a block
+/// of contacts at a time for the sphere pairs), not kept here; the normal force is derived
+/// ([`Self::normal_force`]); and its two flags live in values that mean nothing while the
+/// flag is down: `props.mu` is NaN until the properties are drawn, the overlap NaN while
+/// the pair does not touch.
 #[derive(Clone, Copy, Debug)]
 pub struct ContactState {
     /// Drawn at first touch ([`Self::has_props`]).
@@ -363,7 +364,7 @@ mod tests {
     use super::*;
 
     /// The state the law rewrites every step stays small: it is the largest stream of a
-    /// large packing's step (issue 7).
+    /// large packing's step.
     #[test]
     fn contact_state_is_one_cache_line() {
         assert_eq!(std::mem::size_of::<ContactState>(), 64);

@@ -1,4 +1,4 @@
-//! Distributions of contact properties, given as data (contact-distributions.md).
+//! Distributions of contact properties, given as data (docs/physics.md#contact-properties).
 
 use rand::RngExt;
 use rand_distr::Distribution as _;

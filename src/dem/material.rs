@@ -1,7 +1,7 @@
 //! Contact materials and the per-contact draw of friction and restitution
-//! (contact-distributions.md): each contact's values come from a random stream that depends
-//! only on the run seed and the contact's identity, so any thread count gives the same values
-//! and a pair that separates and touches again gets the same ones.
+//! (docs/physics.md#contact-properties): each contact's values come from a random stream
+//! that depends only on the run seed and the contact's identity, so any thread count gives
+//! the same values and a pair that separates and touches again gets the same ones.
 
 use super::contact_law::{ContactProps, DampingRecipe, Stiffness, damping_for_restitution};
 use super::distribution::Distribution;
@@ -30,7 +30,7 @@ pub struct ContactModel {
 }
 
 impl ContactModel {
-    /// The study's default "measured" set (contact-distributions.md), until measured
+    /// The study's default "measured" set (docs/physics.md#contact-properties), until measured
     /// histograms replace it.
     pub fn study_default() -> Self {
         Self {
@@ -110,8 +110,8 @@ impl ContactModel {
         }
     }
 
-    /// Draws the properties of the contact `identity` (see [`contact_identity`]) whose
-    /// reduced mass is `m_eff`.
+    /// Draws the properties of the contact `identity` (see [`pair_identity`] and
+    /// [`wall_identity`]) whose reduced mass is `m_eff`.
     pub fn draw(&self, seed: u64, identity: u64, wall: bool, m_eff: f64) -> ContactProps {
         let mut rng =
             rand_chacha::ChaCha8Rng::seed_from_u64(mix(seed ^ 0x05ee_dc04_7ac7, identity));

@@ -1,5 +1,6 @@
-//! The DEM kernel: rigid clumps of spheres with the study's contact law (method.md §1–2).
-//! No I/O: files, databases and campaigns live elsewhere.
+//! The DEM kernel: rigid clumps of spheres (docs/physics.md#the-grain) with the study's
+//! contact law (docs/physics.md#contact-law). No I/O: files, databases and campaigns live
+//! elsewhere.
 
 pub mod bodies;
 pub mod contact_law;

@@ -1,9 +1,9 @@
 //! Clump templates: rigid unions of member spheres and their mass properties.
 //!
-//! Mass properties count each point of the union once (method.md §1), by integrating the
-//! union column by column: on a grid over `(x, y)`, each column's intersection with the
-//! union is a set of `z` intervals known exactly, so the `z` moments are exact and only the
-//! 2D quadrature is refined until it has converged.
+//! Mass properties count each point of the union once (docs/physics.md#the-grain), by
+//! integrating the union column by column: on a grid over `(x, y)`, each column's
+//! intersection with the union is a set of `z` intervals known exactly, so the `z` moments
+//! are exact and only the 2D quadrature is refined until it has converged.
 
 use nalgebra::{Matrix3, SymmetricEigen, UnitQuaternion, Vector3};
 use serde::Serialize;
@@ -50,7 +50,8 @@ pub enum ShapeError {
 /// Names accepted by [`ClumpTemplate::named`].
 pub const KNOWN_SHAPES: &[&str] = &["jgs-tetra", "sphere"];
 
-/// The study's grain (method.md §1): four spheres of radius `R_S` on a regular tetrahedron.
+/// The study's grain (docs/physics.md#the-grain): four spheres of radius `R_S` on a regular
+/// tetrahedron.
 pub const JGS_SPHERE_RADIUS: f64 = 3.101e-3;
 /// Radius of the sphere circumscribing the study's grain.
 pub const JGS_CLUMP_RADIUS: f64 = 5e-3;

@@ -8,8 +8,8 @@
 //! threads took 51–56 µs and a cache line's round trip 350–580 ns, and the 2,150-grain
 //! collapse ran 60 % slower on 2 threads than on 1 with pieces of 256 bodies or 1,024
 //! spheres; with the sizes below it runs as fast on 2 threads as on 1, and a 50,000-grain
-//! packing still splits into tens of pieces (docs/performance.md, "Eighth session"). The
-//! sizes change where loops split, never what they compute: the same bits either way.
+//! packing still splits into tens of pieces (docs/performance.md). The sizes change where
+//! loops split, never what they compute: the same bits either way.
 //!
 //! Each size is 100 µs over the cost per item measured in that collapse on 1 thread
 //! (`stage_s_collapse`), rounded to a power of two.

@@ -1,7 +1,6 @@
-//! Rigid walls (devices.md, "Walls and their contacts"). Faces are one-sided: they push
-//! along their normal, toward the inside of the container, and a sphere whose centre has
-//! passed the face's plane no longer touches it. Edges marked live are line contacts from
-//! every side.
+//! Rigid walls (docs/physics.md#walls). Faces are one-sided: they push along their normal,
+//! toward the inside of the container, and a sphere whose centre has passed the face's
+//! plane no longer touches it. Edges marked live are line contacts from every side.
 
 use nalgebra::Vector3;
 

@@ -1,4 +1,4 @@
-//! The simulated world and its time step, in named stages (architecture.md):
+//! The simulated world and its time step, in named stages (ARCHITECTURE.md):
 //! sphere poses → broad phase (when stale) → contact law per pair → gather per body and
 //! integrate → move walls → checks.
 //!
@@ -430,7 +430,7 @@ impl World {
         b.kinetic_at_step[k] - b.mass[k] * self.params.gravity.dot(&b.position[k])
     }
 
-    /// `sqrt(m_min / K_n)`, the time scale of the stiffest contact (method.md §4).
+    /// `sqrt(m_min / K_n)`, the time scale of the stiffest contact (docs/physics.md#time-step).
     pub fn t_ref(&self) -> f64 {
         let m_min = self
             .bodies

@@ -1,4 +1,4 @@
-//! Angle-of-repose fits on the projected outer surface (method.md §5.2).
+//! Angle-of-repose fits on the projected outer surface (docs/physics.md#angle-of-repose).
 
 use super::error::MeasureError;
 use nalgebra::{Matrix3, Vector3};

@@ -1,4 +1,4 @@
-//! Coordination numbers (method.md §5.4).
+//! Coordination numbers (docs/physics.md#coordination-number).
 
 use super::error::MeasureError;
 use super::snapshot::{Other, Snapshot};

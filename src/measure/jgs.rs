@@ -1,4 +1,4 @@
-//! The JGS (experimental) angle-of-repose method (method.md §5.2, devices.md).
+//! The JGS (experimental) angle-of-repose method (docs/physics.md#jgs-method).
 
 use super::error::MeasureError;
 use super::snapshot::{Device, Snapshot};

@@ -17,9 +17,10 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-/// The measured quantities of a run (method.md §5). `measure_heap` fills the `*_initial`
-/// fields for an initial sample and the others for a final heap; [`Measurements::merged`]
-/// joins the two. A method that fails leaves its fields `None` and says why in `errors`.
+/// The measured quantities of a run (docs/physics.md#measurements). `measure_heap` fills
+/// the `*_initial` fields for an initial sample and the others for a final heap;
+/// [`Measurements::merged`] joins the two. A method that fails leaves its fields `None` and
+/// says why in `errors`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Measurements {
     /// Linear-fit angle of repose, degrees.

@@ -1,4 +1,4 @@
-//! Measurements of a state (method.md §5), on a plain [`Snapshot`].
+//! Measurements of a state (docs/physics.md#measurements), on a plain [`Snapshot`].
 
 pub mod aor;
 pub mod coordination;

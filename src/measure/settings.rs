@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Which state is measured; it decides the sub-volume's shape (method.md §5.3).
+/// Which state is measured; it decides the sub-volume's shape (docs/physics.md#void-ratio).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum StateKind {
@@ -12,7 +12,7 @@ pub enum StateKind {
     Final,
 }
 
-/// Parameters of the measurements, with the defaults of method.md §5.
+/// Parameters of the measurements, with the defaults of docs/physics.md#measurements.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MeasureSettings {

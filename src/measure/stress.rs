@@ -1,4 +1,4 @@
-//! The global stress tensor of a heap at rest, with the gravity term (method.md §5.4).
+//! The global stress tensor of a heap at rest, with the gravity term (docs/physics.md#stress).
 
 use super::delaunay::delaunay_volume;
 use super::error::MeasureError;

@@ -1,5 +1,6 @@
-//! The sub-volume void-ratio method (method.md §5.3): a sub-volume homothetic to the sample
-//! and centred in it, whole particles counted exactly and the cut ones by Monte Carlo.
+//! The sub-volume void-ratio method (docs/physics.md#void-ratio): a sub-volume homothetic to
+//! the sample and centred in it, whole particles counted exactly and the cut ones by Monte
+//! Carlo.
 
 use super::error::MeasureError;
 use super::particles::{Aabb, bodies_aabb, body_aabb, body_contains};
@@ -215,7 +216,7 @@ mod tests {
     }
 
     #[test]
-    fn sub_box_spans_the_spec_fractions() {
+    fn sub_box_spans_the_study_fractions() {
         let s = SubVolume::new(SubVolumeShape::Box, &unit_sample(), 0.8).unwrap();
         assert!((s.sub_box.min.x - 0.2).abs() < 1e-15 && (s.sub_box.max.z - 0.8).abs() < 1e-15);
         assert!((s.volume() - 0.6f64.powi(3)).abs() < 1e-15);

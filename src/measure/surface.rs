@@ -1,5 +1,5 @@
-//! Outer-surface detection (method.md §5.1) and the projection onto the vertical plane of
-//! the AOR fits (§5.2).
+//! Outer-surface detection (docs/physics.md#outer-surface) and the projection onto the
+//! vertical plane of the AOR fits (docs/physics.md#angle-of-repose).
 
 use super::snapshot::{Device, Snapshot};
 use nalgebra::Point3;
@@ -127,7 +127,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn interval_count_follows_the_spec() {
+    fn interval_count_follows_the_study() {
         // L_par = 0.10 m, d = 0.01 m: round(10) - 1 = 9 intervals.
         assert_eq!(interval_count(0.10, 0.01), 9);
         // L_theta = 2 pi 0.08 m = 0.5027 m: round(50.27) - 1 = 49.

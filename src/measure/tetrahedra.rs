@@ -1,5 +1,5 @@
-//! The tetrahedra void-ratio method (method.md §5.3): Monte Carlo points drawn uniformly in
-//! each Delaunay tetrahedron of the grain centres, tested against the grains.
+//! The tetrahedra void-ratio method (docs/physics.md#void-ratio): Monte Carlo points drawn
+//! uniformly in each Delaunay tetrahedron of the grain centres, tested against the grains.
 
 use super::delaunay::{delaunay_tetrahedra, tetrahedron_volume};
 use super::error::MeasureError;

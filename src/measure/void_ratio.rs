@@ -1,4 +1,4 @@
-//! The reference void ratio (method.md §5.3): bounding box over summed grain volumes.
+//! The reference void ratio (docs/physics.md#void-ratio): bounding box over summed grain volumes.
 
 use super::error::MeasureError;
 use super::particles::bodies_aabb;

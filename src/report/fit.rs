@@ -1,5 +1,6 @@
-//! The size-effect fit `alpha(N) = a + b exp(c N)` (method.md §6): nonlinear least squares
-//! by Levenberg–Marquardt, standard errors from `s^2 (J^T J)^-1`, and `alpha(inf) = a`.
+//! The size-effect fit `alpha(N) = a + b exp(c N)` (docs/physics.md#analyses): nonlinear
+//! least squares by Levenberg–Marquardt, standard errors from `s^2 (J^T J)^-1`, and
+//! `alpha(inf) = a`.
 
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;

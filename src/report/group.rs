@@ -9,7 +9,8 @@ use crate::store::columns::numeric_columns;
 use serde::Serialize;
 use serde_json::Value;
 
-/// The metrics a report shows unless told otherwise (method.md §6's quantities).
+/// The metrics a report shows unless told otherwise (the quantities of
+/// docs/physics.md#series-of-the-study).
 pub const DEFAULT_METRICS: &[&str] = &[
     "aor_deg",
     "aor_jgs_deg",

@@ -1,6 +1,6 @@
-//! The size effect of a campaign (method.md §6): the settled runs' `(N, alpha)` per series
-//! (the other varying parameters, device included), the fit `alpha(N) = a + b exp(c N)`,
-//! and `N_side = (N_part / V_box)^(1/3) L_eta`.
+//! The size effect of a campaign (docs/physics.md#analyses): the settled runs' `(N, alpha)`
+//! per series (the other varying parameters, device included), the fit
+//! `alpha(N) = a + b exp(c N)`, and `N_side = (N_part / V_box)^(1/3) L_eta`.
 
 use super::fit::{FitError, SizeFit, fit_size_effect};
 use super::series::{LeftOut, left_out, metric, param, series_params, settled, split_rows};

@@ -12,10 +12,10 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Model {
-    /// The four-sphere clump of method.md §1.
+    /// The four-sphere clump (docs/physics.md#the-grain).
     #[default]
     Clump,
-    /// The potential particle `jgs-tetra-pp` of method.md §7.
+    /// The potential particle `jgs-tetra-pp` (docs/physics.md#the-potential-particle).
     Potential,
 }
 
@@ -105,7 +105,8 @@ pub struct ContactSpec {
 }
 
 impl Default for ContactSpec {
-    /// The study's "measured" set (contact-distributions.md), until real histograms exist.
+    /// The study's "measured" set (docs/physics.md#contact-properties), until real
+    /// histograms exist.
     fn default() -> Self {
         let m = ContactModel::study_default();
         Self {
@@ -139,8 +140,12 @@ impl ContactSpec {
     }
 
     fn validate(&self) -> Result<(), String> {
-        if !(self.kn.is_finite() && self.kn > 0.0) {
-            return Err(format!("contact.kn must be positive, got {}", self.kn));
+        let (kn_lo, kn_hi) = limits::KN;
+        if !(self.kn.is_finite() && self.kn >= kn_lo && self.kn <= kn_hi) {
+            return Err(format!(
+                "contact.kn must lie in [{kn_lo:e}, {kn_hi:e}] N/m, got {:?}",
+                self.kn
+            ));
         }
         if !(self.ks_over_kn.is_finite() && self.ks_over_kn >= 0.0) {
             return Err(format!(
@@ -251,7 +256,26 @@ fn default_rho() -> f64 {
 
 pub const DEFAULT_DT_FRACTION: f64 = 0.3;
 
-/// Above this factor the axisymmetric AOR drops (method.md §3): warned, not refused.
+/// Bounds that catch a typo before anything runs: each is far beyond what the study or
+/// any laboratory grain needs, and below where the run would exhaust memory or never end.
+pub mod limits {
+    /// Grains in one run: 1,000,000 grains of 4 spheres take about 3 GB in the kernel
+    /// (about 700 B a sphere) and as much again in the measurements; the study's largest
+    /// sample has 50,000.
+    pub const MAX_GRAINS: usize = 1_000_000;
+    /// Grain density, kg/m^3 (the study: 100 to 10,000; osmium: 22,600).
+    pub const RHO: (f64, f64) = (1.0, 1e6);
+    /// Contact stiffness `K_n`, N/m (the study: 1,200 and 58,250).
+    pub const KN: (f64, f64) = (1e-3, 1e12);
+    /// Any container length, m: the surface grid has `(L / d_clump)^2` cells, 10^6 at 10 m.
+    pub const MAX_LENGTH_M: f64 = 10.0;
+    /// Steps a run may need at most (generation, the wall's travel and the repose at their
+    /// time limits): 10^9 is about a year of one core at the reference size.
+    pub const MAX_STEPS: f64 = 1e9;
+}
+
+/// Above this factor the axisymmetric AOR drops (docs/physics.md#devices): warned, not
+/// refused.
 pub const AXISYMMETRIC_FACTOR_LIMIT: f64 = 10.0;
 
 impl Job {
@@ -288,9 +312,19 @@ impl Job {
         if n_part == 0 {
             return Err("n_part must be at least 1, got 0".into());
         }
+        if n_part > limits::MAX_GRAINS {
+            return Err(format!(
+                "n_part {n_part} is above the largest sample this program runs, {} grains (about 3 GB of memory in the kernel alone)",
+                limits::MAX_GRAINS
+            ));
+        }
         job.n_part = Some(n_part);
-        if !(job.rho.is_finite() && job.rho > 0.0) {
-            return Err(format!("rho must be positive, got {}", job.rho));
+        let (rho_lo, rho_hi) = limits::RHO;
+        if !(job.rho.is_finite() && job.rho >= rho_lo && job.rho <= rho_hi) {
+            return Err(format!(
+                "rho must lie in [{rho_lo}, {rho_hi:e}] kg/m^3, got {:?}",
+                job.rho
+            ));
         }
         match job.wall_speed_factor {
             WallSpeedFactor::Factor(f) if !(f.is_finite() && f > 0.0) => {
@@ -328,7 +362,7 @@ impl Job {
         job.contact.validate()?;
         if job.model == Model::Potential && job.contact.damping != DampingRecipe::Ratio {
             warnings.push(
-                "model \"potential\" with contact.damping \"exact\": the study's potential-particle runs use \"ratio\" (method.md §2, recipe 2)".into(),
+                "model \"potential\" with contact.damping \"exact\": the study's potential-particle runs use \"ratio\" (docs/physics.md#damping-recipes)".into(),
             );
         }
         let phi_gen = job.phi_gen.unwrap_or(job.contact.phi_pp.mean());
@@ -350,7 +384,47 @@ impl Job {
             );
         }
         validate_measure(&job.measure)?;
+        job.check_step_count()?;
         Ok((job, warnings))
+    }
+
+    /// The time step of a filled job and `t_ref = sqrt(m_min / K_n)`, s.
+    pub fn time_step(&self) -> (f64, f64) {
+        let template = self.model.grain_model().template();
+        let t_ref = (self.rho * template.volume / self.contact.kn).sqrt();
+        let dt = self
+            .dt
+            .unwrap_or_else(|| self.dt_fraction.expect("filled job") * t_ref);
+        (dt, t_ref)
+    }
+
+    /// Refuses a filled job whose time limits, wall speed and step could need more than
+    /// [`limits::MAX_STEPS`] steps: a tiny `dt` or wall speed, or an hour-long limit typed
+    /// for a second.
+    fn check_step_count(&self) -> Result<(), String> {
+        let (dt, _) = self.time_step();
+        let g = self.device_geometry();
+        let travel = g.wall_travel().unwrap_or(match g {
+            DeviceGeometry::PlaneStrain { h_par, .. } => h_par,
+            DeviceGeometry::Axisymmetric {
+                h_cyl, rim_height, ..
+            } => h_cyl - rim_height,
+        });
+        let wall_time = match self.release() {
+            Release::Speed(v) => travel / v,
+            Release::Instant => 0.0,
+        };
+        let sim_time = self.stop.generation_max_time_s + wall_time + self.stop.repose_max_time_s;
+        let steps = sim_time / dt;
+        if steps.is_nan() || steps > limits::MAX_STEPS {
+            return Err(format!(
+                "this job could need {steps:.3e} steps (dt {dt:.3e} s; {:.3e} s of generation, {wall_time:.3e} s of wall travel and {:.3e} s of repose at their limits), above the {:e} this program runs: check dt, dt_fraction, rho, contact.kn, wall_speed_factor and stop.*_max_time_s",
+                self.stop.generation_max_time_s,
+                self.stop.repose_max_time_s,
+                limits::MAX_STEPS
+            ));
+        }
+        Ok(())
     }
 
     /// The resolved device lengths (of a filled job, its `geometry` as given).
@@ -403,6 +477,12 @@ fn validate_geometry(g: &DeviceGeometry) -> Result<(), String> {
         if !(v.is_finite() && v > 0.0) {
             return Err(format!(
                 "geometry.{name} must be a positive length, got {v}"
+            ));
+        }
+        if v > limits::MAX_LENGTH_M {
+            return Err(format!(
+                "geometry.{name} is {v:?} m, above the {} m this program runs (the study's containers are 0.1-0.2 m)",
+                limits::MAX_LENGTH_M
             ));
         }
     }

@@ -107,10 +107,7 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
     let model = job.model.grain_model();
     let template = model.template();
     let r_clump = crate::scene::circumscribed_radius(&template);
-    let t_ref = (job.rho * template.volume / job.contact.kn).sqrt();
-    let dt = job
-        .dt
-        .unwrap_or_else(|| job.dt_fraction.expect("filled") * t_ref);
+    let (dt, t_ref) = job.time_step();
     let n_part = job.n_part();
     let mut r = RunResult {
         status: RunStatus::Unstable,

@@ -5,7 +5,7 @@ use crate::measure::Measurements;
 use crate::scene::{DeviceKind, RunStatus};
 use serde::{Deserialize, Serialize};
 
-/// One run. The measurements of issue 4 (`aor_deg`, `aor_std_deg`, `aor_jgs_deg`,
+/// One run. The measurements (`aor_deg`, `aor_std_deg`, `aor_jgs_deg`,
 /// `void_ratio_initial`, ..., with their `errors` and per-method `wall_time_s`) are
 /// flattened into the top level.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -33,8 +33,8 @@ pub struct RunResult {
     pub wall_s_measure: f64,
     /// Steps per second of the collapse phase.
     pub steps_per_s: f64,
-    /// `N_C = N_part S` (method.md §5.4) with the grains at the collapse's start and `S`
-    /// the collapse's steps per second.
+    /// `N_C = N_part S` (docs/physics.md#run-figures) with the grains at the collapse's
+    /// start and `S` the collapse's steps per second.
     pub cundall_number: f64,
     /// Grains in the real container at the start of the collapse.
     pub initial_particles: usize,
@@ -62,6 +62,33 @@ pub struct RunResult {
     pub measurements: Measurements,
     /// The filled job.
     pub job: Job,
+}
+
+/// The fields of a result that depend on the machine or the file system, not on the
+/// physics: wall-clock times, speeds derived from them, and where the sample came from.
+pub const MACHINE_FIELDS: [&str; 9] = [
+    "wall_s_generation",
+    "wall_s_collapse",
+    "wall_s_measure",
+    "steps_per_s",
+    "cundall_number",
+    "wall_time_s",
+    "stage_s_collapse",
+    "sample_from_cache",
+    "sample_file",
+];
+
+impl RunResult {
+    /// The result as JSON without its [`MACHINE_FIELDS`]: what two runs of one job must
+    /// agree on bit for bit, on any machine and any number of threads.
+    pub fn physics(&self) -> serde_json::Value {
+        let mut v = serde_json::to_value(self).expect("plain data");
+        let o = v.as_object_mut().expect("a result is an object");
+        for k in MACHINE_FIELDS {
+            o.remove(k);
+        }
+        v
+    }
 }
 
 /// How each phase ended: enough to see why a run is `not_settled` or `unstable`.

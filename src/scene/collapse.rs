@@ -1,9 +1,10 @@
-//! Collapse and repose (method.md §4, steps 2–3): the run's contact properties and no local
-//! damping, the moving wall driven by its schedule, lost grains counted and deleted, and the
-//! stopping rule: at least `repose_min_time_s` after the wall finished, the kinetic energy
-//! of the grains left in the container (`loss::is_in_container`) is below `repose_ke_ratio` of its peak, or the unbalanced-force ratio
-//! is below `repose_unbalanced` with the kinetic energy below `repose_ke_ratio_unbalanced`
-//! of its peak; `repose_max_time_s` after the wall finished the run is `not_settled`.
+//! Collapse and repose (docs/physics.md#collapse-and-repose): the run's contact properties
+//! and no local damping, the moving wall driven by its schedule, lost grains counted and
+//! deleted, and the stopping rule: at least `repose_min_time_s` after the wall finished,
+//! the kinetic energy of the grains left in the container (`loss::is_in_container`) is
+//! below `repose_ke_ratio` of its peak, or the unbalanced-force ratio is below
+//! `repose_unbalanced` with the kinetic energy below `repose_ke_ratio_unbalanced` of its
+//! peak; `repose_max_time_s` after the wall finished the run is `not_settled`.
 
 use super::device::DeviceGeometry;
 use super::loss::{is_in_container, lost_mask};

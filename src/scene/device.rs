@@ -1,5 +1,5 @@
-//! The two devices of the study (devices.md) with their default lengths, and the scaling of
-//! the container with the number of grains.
+//! The two devices of the study (docs/physics.md#devices) with their default lengths, and
+//! the scaling of the container with the number of grains.
 
 use serde::{Deserialize, Serialize};
 
@@ -72,11 +72,11 @@ pub struct Geometry {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cloud_fraction: Option<f64>,
     /// Plane strain: a grain is lost past `x > l_par + loss_margin` (default: `r_clump`,
-    /// the spec's rule; YADE's reference script uses 0.01 m).
+    /// the study's rule; YADE's reference script uses 0.01 m).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub loss_margin: Option<f64>,
     /// Plane strain: how far the side walls reach past `x = l_par` in the run (default 0,
-    /// the spec's box; YADE's reference script's walls reach 0.01 m further).
+    /// the study's box; YADE's reference script's walls reach 0.01 m further).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub side_wall_extension: Option<f64>,
     /// Plane strain: the ridge as a block this thick past `x = l_par` in the run (a top
@@ -118,7 +118,7 @@ pub enum DeviceGeometry {
 pub const DEFAULT_CLOUD_FRACTION: f64 = 0.2;
 
 impl DeviceGeometry {
-    /// The spec's lengths, the container's scaled by `(n_part / N_ref)^(1/3)` (not the ridge
+    /// The study's lengths, the container's scaled by `(n_part / N_ref)^(1/3)` (not the ridge
     /// or the rim), then the overrides.
     pub fn resolve(kind: DeviceKind, n_part: usize, o: &Geometry) -> Self {
         let s = (n_part as f64 / kind.reference_count() as f64).cbrt();

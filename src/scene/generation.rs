@@ -1,7 +1,7 @@
-//! Sample generation (method.md §4, step 1): a loose random cloud of non-overlapping clumps
-//! with random orientations in a tall version of the container, settled under gravity with
-//! local damping and the generation friction `phi_gen`; then the grains inside the real
-//! container are kept.
+//! Sample generation (docs/physics.md#generation): a loose random cloud of non-overlapping
+//! clumps with random orientations in a tall version of the container, settled under
+//! gravity with local damping and the generation friction `phi_gen`; then the grains inside
+//! the real container are kept.
 //!
 //! Settling rule (logged when it fires): checked every `check_interval_steps`, after at
 //! least `generation_min_time_s`, the kinetic energy is below `generation_ke_ratio` of its

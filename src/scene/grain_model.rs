@@ -1,5 +1,6 @@
-//! Which shape model a scene's grains use: the four-sphere clump (method.md §1) or the
-//! potential particle of the same grain (§7). Everything else in a scene is shared.
+//! Which shape model a scene's grains use: the four-sphere clump (docs/physics.md#the-grain)
+//! or the potential particle of the same grain (docs/physics.md#the-potential-particle).
+//! Everything else in a scene is shared.
 
 use crate::dem::potential::PotentialGrain;
 use crate::dem::{ClumpTemplate, Params, World};

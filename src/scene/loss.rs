@@ -1,4 +1,4 @@
-//! Where grains are lost (devices.md): counted and deleted from the simulation.
+//! Where grains are lost (docs/physics.md#lost-grains): counted and deleted from the simulation.
 
 use super::device::DeviceGeometry;
 use nalgebra::Vector3;
@@ -14,7 +14,7 @@ pub fn is_lost(geom: &DeviceGeometry, p: &Vector3<f64>, r_clump: f64) -> bool {
     beyond(geom, p, margin, r_clump)
 }
 
-/// Whether a grain is still in the container by the spec's rule (`x <= L_par + r`,
+/// Whether a grain is still in the container by the study's rule (`x <= L_par + r`,
 /// `r_xy <= R_cyl + r`, above `z = -r`): the grains whose kinetic energy the stopping rule
 /// watches. With a wider `loss_margin` (YADE's scene) the grains between the two lines are
 /// leaving and are not watched, as YADE's script does not watch them.

@@ -1,5 +1,6 @@
 //! The two devices of the study, sample generation and its cache, and the phases of a run
-//! with their stopping rules (devices.md, method.md §3–4). Knows the kernel, not the store.
+//! with their stopping rules (docs/physics.md#devices, docs/physics.md#run-phases). Knows
+//! the kernel, not the store.
 
 pub mod cache;
 pub mod collapse;

@@ -1,4 +1,5 @@
-//! The stopping rules of method.md §4, every threshold a parameter (the job's `stop` block).
+//! The stopping rules (docs/physics.md#stopping-rules), every threshold a parameter (the
+//! job's `stop` block).
 
 use serde::{Deserialize, Serialize};
 
@@ -7,7 +8,8 @@ use serde::{Deserialize, Serialize};
 pub struct StopRules {
     /// Steps between two checks of a stopping rule.
     pub check_interval_steps: u64,
-    /// Cundall's local damping coefficient during generation (method.md: 0.2–0.4).
+    /// Cundall's local damping coefficient during generation, in `[0, 1)`
+    /// (docs/physics.md#generation).
     pub generation_damping: f64,
     /// Generation: no stop before this simulated time, s.
     pub generation_min_time_s: f64,

@@ -1,4 +1,4 @@
-//! The walls of each device (devices.md) and the schedule of its moving wall.
+//! The walls of each device (docs/physics.md#walls) and the schedule of its moving wall.
 //!
 //! Walls keep the same indices in generation and in the run (their index is part of each
 //! wall contact's identity). Plane strain: floor, `x = 0`, `y = 0`, `y = W`, the ridge and

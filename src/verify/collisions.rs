@@ -1,4 +1,4 @@
-//! Binary collisions against the analytic linear spring–dashpot (method.md §2).
+//! Binary collisions against the analytic linear spring–dashpot (docs/physics.md#contact-law).
 
 use super::CaseResult;
 use super::fixtures::{KN, head_on};

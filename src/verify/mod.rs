@@ -1,6 +1,6 @@
-//! The kernel's verification cases (issue: `aor-campaign verify`): each checks the physics
-//! against an analytic solution, a reference value of the spec or an invariant, and says its
-//! tolerance. The same cases run in `cargo test --release` (tests/verify.rs).
+//! The kernel's verification cases (`aor-campaign verify`): each checks the physics against
+//! an analytic solution, a reference value of the study (docs/physics.md) or an invariant,
+//! and says its tolerance. The same cases run in `cargo test --release` (tests/verify.rs).
 
 mod collisions;
 mod fixtures;

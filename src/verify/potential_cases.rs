@@ -1,4 +1,4 @@
-//! Verification of the potential-particle model (issue 9).
+//! Verification of the potential-particle model (docs/physics.md#the-potential-particle).
 
 use super::CaseResult;
 use super::pp_poses::check_pose;

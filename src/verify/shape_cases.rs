@@ -1,4 +1,4 @@
-//! Mass properties and surface descriptors of the study's grain against method.md §1.
+//! Mass properties and surface descriptors of the study's grain against docs/physics.md#the-grain.
 
 use super::CaseResult;
 use crate::dem::ClumpTemplate;

@@ -11,7 +11,7 @@ use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
 
 pub const G: f64 = 9.81;
-/// Member-sphere radius and centre distance of the study's tetra clump (method.md §1).
+/// Member-sphere radius and centre distance of the study's tetra clump (docs/physics.md#the-grain).
 pub const R_S: f64 = 3.101e-3;
 pub const A_CLUMP: f64 = 1.899e-3;
 pub const CLUMP_VOLUME: f64 = 3.3304e-7;

@@ -1,7 +1,8 @@
-//! Geometry of a contact between two potential particles (method.md §7): the minimax point
-//! `x*` of `max(f_A, f_B)`, the normal from the two gradients there, and the overlap as the
-//! length of the chord through `x*` along the normal between the two surfaces (each end a
-//! bracketed root of a convex function of one variable).
+//! Geometry of a contact between two potential particles
+//! (docs/physics.md#potential-particle-contact): the minimax point `x*` of `max(f_A, f_B)`,
+//! the normal from the two gradients there, and the overlap as the length of the chord
+//! through `x*` along the normal between the two surfaces (each end a bracketed root of a
+//! convex function of one variable).
 
 use super::minimax::{Minimax, NotConverged, Potential, Start, minimise_max};
 use super::shape::{Posed, bracketed_root};

@@ -1,8 +1,9 @@
-//! The second shape model: potential particles (method.md §7), convex rounded polyhedra
-//! given by a potential function. Shape and its derivatives (`shape`), mass properties by
-//! converged integration (`mass`), the grain as the kernel sees it (`grain`), the minimax
-//! contact problem (`minimax`), particle–particle and particle–wall geometry (`contact`,
-//! `wall_contact`) and the contact set that plugs into `World` (`set`).
+//! The second shape model: potential particles (docs/physics.md#the-potential-particle),
+//! convex rounded polyhedra given by a potential function. Shape and its derivatives
+//! (`shape`), mass properties by converged integration (`mass`), the grain as the kernel
+//! sees it (`grain`), the minimax contact problem (`minimax`), particle–particle and
+//! particle–wall geometry (`contact`, `wall_contact`) and the contact set that plugs into
+//! `World` (`set`).
 
 pub mod contact;
 pub mod grain;

@@ -1,5 +1,5 @@
-//! The potential function of method.md §7, its gradient and Hessian, in particle
-//! coordinates:
+//! The potential function (docs/physics.md#the-potential-particle), its gradient and
+//! Hessian, in particle coordinates:
 //!
 //! `f(x) = (1 - k) (sum_i <n_i . x - d_i>^2 / r^2 - 1) + k (|x|^2 / R^2 - 1)`.
 //!
@@ -96,8 +96,9 @@ impl PotentialShape {
         Ok(shape)
     }
 
-    /// The study's grain `jgs-tetra-pp` (method.md §7): the faces of the tetrahedron on the
-    /// clump's sphere centres, `r = r_s`, `R = sqrt(2) r_s`, `k = 0.65`.
+    /// The study's grain `jgs-tetra-pp` (docs/physics.md#the-potential-particle): the faces
+    /// of the tetrahedron on the clump's sphere centres, `r = r_s`, `R = sqrt(2) r_s`,
+    /// `k = 0.65`.
     pub fn jgs_tetra_pp() -> Self {
         let r_s = crate::dem::shape::JGS_SPHERE_RADIUS;
         // Each face is opposite one clump sphere centre: its outward normal is minus that

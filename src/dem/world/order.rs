@@ -1,12 +1,12 @@
-//! Bodies renumbered in slabs across the longest axis (issue 7's linear cost). The contact
-//! pass reads both spheres of every candidate pair and the gather every pair of a body;
-//! with bodies numbered in the order they were placed, a large packing's neighbours lie
-//! thousands of entries apart and every such read leaves the caches. Numbered by cells along
-//! the longest axis first, then the second, then the shortest, a body's neighbours lie
-//! within about one slab of cells of it in memory, which stays in a core's cache while the
-//! contact pass sweeps through it. (A Morton order, used before, put 4 % of a 50,000-grain
-//! packing's partners more than 16,384 spheres away; side by side it ran about 3 % slower
-//! there: docs/performance.md, "Ninth session".)
+//! Bodies renumbered in slabs across the longest axis, so that the cost per sphere stays
+//! flat with size. The contact pass reads both spheres of every candidate pair and the
+//! gather every pair of a body; with bodies numbered in the order they were placed, a large
+//! packing's neighbours lie thousands of entries apart and every such read leaves the
+//! caches. Numbered by cells along the longest axis first, then the second, then the
+//! shortest, a body's neighbours lie within about one slab of cells of it in memory, which
+//! stays in a core's cache while the contact pass sweeps through it. (A Morton order puts
+//! 4 % of a 50,000-grain packing's partners more than 16,384 spheres away, and runs about
+//! 3 % slower there than the slabs: docs/performance.md.)
 //!
 //! Only large worlds are renumbered (a small one fits in the caches in any order, and the
 //! study's reference runs keep their bits); the order is a function of the positions and

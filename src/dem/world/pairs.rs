@@ -3,9 +3,10 @@
 //!
 //! Most candidates (two per sphere) never touch (0.6 contacts per sphere in a dense
 //! packing). The contact pass reads every candidate's spheres, but the state (spring,
-//! properties: 80 bytes) and output of the touching ones only; kept in their
+//! properties: 64 bytes, one cache line) and output of the touching ones only; kept in their
 //! own dense arrays, those are read in order instead of scattered over a list three times
-//! as long, which in a large packing no longer fits in the caches (issue 7's linear cost).
+//! as long, which in a large packing no longer fits in the caches (so the cost per sphere
+//! stays flat with size).
 //!
 //! Contacts are stored in candidate order at each rebuild; a pair that starts touching in
 //! between gets a contact appended at the end (in candidate order, so the same on any

@@ -1,6 +1,6 @@
-//! Lost grains leave the contact lists at once (issue 7): their spheres and every slot that
-//! names them are dropped and the rest renumbered in place, in the lists' order, without a
-//! new broad phase (which a removal used to cost: a thousand rebuilds in a plane-strain run).
+//! Lost grains leave the contact lists at once: their spheres and every slot that names
+//! them are dropped and the rest renumbered in place, in the lists' order, without a new
+//! broad phase (a rebuild per removal would be a thousand rebuilds in a plane-strain run).
 
 use super::World;
 use crate::dem::bodies::{renumber, retain_by};

@@ -1,10 +1,10 @@
-//! Sleeping bodies ("model no more than the scene needs", issue 7): a body that has been
-//! calm for `calm_steps`, with every body it touches calm as long (or asleep) and no moving
-//! wall touching it, is frozen. A frozen body is not integrated, and a contact between two
+//! Sleeping bodies (model no more than the scene needs): a body that has been calm for
+//! `calm_steps`, with every body it touches calm as long (or asleep) and no moving wall
+//! touching it, is frozen. A frozen body is not integrated, and a contact between two
 //! frozen bodies is not evaluated (its spring and force stay as they were); a contact with
 //! an awake body is evaluated as against a fixed wall. It wakes at once when a moving body
-//! (faster than `WAKE_SPEED_FACTOR` times the calm speed) or a moving wall touches it; any change to the walls, the
-//! gravity or the contact model wakes every body.
+//! (faster than `WAKE_SPEED_FACTOR` times the calm speed) or a moving wall touches it; any
+//! change to the walls, the gravity or the contact model wakes every body.
 //!
 //! Deterministic for any thread count: each decision reads only per-body and per-slot data,
 //! and wake requests are flags whose final set does not depend on the order they are set in.

@@ -1,5 +1,5 @@
-//! Charts of the study (issue 6): a [`Figure`] built from the store or a state file, drawn
-//! as PNG or SVG by [`save`].
+//! Charts of the study: a [`Figure`] built from the store or a state file, drawn as PNG or
+//! SVG by [`save`].
 
 pub mod figure;
 pub mod hist;

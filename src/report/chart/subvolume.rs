@@ -1,6 +1,6 @@
 //! `chart subvolume`: the sub-volume void ratio of a saved state against `C` for several
 //! `N_mc`, with the tetrahedra value as a line: below about C = 0.7 the sub-volume method
-//! scatters and depends on `N_mc`, near 1 it feels the walls (method.md §5.3).
+//! scatters and depends on `N_mc`, near 1 it feels the walls (docs/physics.md#void-ratio).
 
 use super::SIZE;
 use super::figure::{Axis, Figure, Layer, Mark, Panel};

@@ -1,5 +1,5 @@
 //! `chart window`: the AOR of a saved state against the fit window's `x~_max / x~_box`,
-//! with its StD: where the slope measurement is stable (method.md §5.2).
+//! with its StD: where the slope measurement is stable (docs/physics.md#angle-of-repose).
 
 use super::SIZE;
 use super::figure::{Axis, Figure, Layer, Mark, Panel};
