@@ -212,3 +212,42 @@ fn a_moving_wall_enters_the_contact_and_its_work_is_booked() {
     );
     assert!(e.error.abs() < 1e-2 * e.wall_work, "{e:?}");
 }
+
+#[test]
+fn local_damping_slows_free_fall_only_when_it_acts_in_flight() {
+    // A grain falling from rest for 0.1 s, touching nothing: Cundall's damping opposes the
+    // net force |m g| along the velocity, so the fall accelerates at (1 - lambda) g; with
+    // `damp_in_flight` off it is a free fall at g. The leapfrog integrates a constant force
+    // exactly up to rounding, so the speeds agree to 1e-9 relative.
+    let (lambda, steps, dt) = (0.3, 10_000, 1e-5);
+    let fall = |damp_in_flight: bool| {
+        let mut w = World::new(
+            Params {
+                dt,
+                local_damping: lambda,
+                damp_in_flight,
+                ..Params::default()
+            },
+            vec![ClumpTemplate::jgs_tetra()],
+        );
+        w.add_body(
+            0,
+            1111.0,
+            Vector3::new(0.0, 0.0, 1.0),
+            UnitQuaternion::identity(),
+            Vector3::zeros(),
+            Vector3::zeros(),
+        );
+        w.run(steps).unwrap();
+        -w.bodies().velocity[0].z
+    };
+    let t = steps as f64 * dt;
+    for (in_flight, g_eff) in [(true, (1.0 - lambda) * 9.81), (false, 9.81)] {
+        let v = fall(in_flight);
+        assert!(
+            (v - g_eff * t).abs() < 1e-9 * g_eff * t,
+            "damp_in_flight {in_flight}: fell at {v} m/s after {t} s, expected {}",
+            g_eff * t
+        );
+    }
+}

@@ -275,7 +275,8 @@ fn grains_are_lost_past_the_ridge_or_rim_or_below_the_floor() {
 
 #[test]
 fn default_valued_switches_leave_the_job_and_its_key_unchanged() {
-    // `sleep`, `measure.tetrahedra` and the YADE-matching lengths are left out of a job's
+    // `sleep`, `measure.tetrahedra`, `stop.generation_damping_in_flight` and the
+    // YADE-matching lengths are left out of a job's
     // JSON while they hold their defaults: the jobs of existing campaigns keep their keys.
     let (job, _) = Job::from_json(r#"{"device": "plane-strain"}"#)
         .unwrap()
@@ -288,9 +289,21 @@ fn default_valued_switches_leave_the_job_and_its_key_unchanged() {
         "loss_margin",
         "side_wall_extension",
         "ridge_thickness",
+        "generation_damping_in_flight",
     ] {
         assert!(!text.contains(key), "{key} in {text}");
     }
+    let (off, _) = Job::from_json(
+        r#"{"device": "plane-strain", "stop": {"generation_damping_in_flight": false}}"#,
+    )
+    .unwrap()
+    .filled()
+    .unwrap();
+    assert!(
+        serde_json::to_string(&off)
+            .unwrap()
+            .contains("\"generation_damping_in_flight\":false")
+    );
     let (on, _) = Job::from_json(r#"{"device": "plane-strain", "sleep": {"enabled": true}}"#)
         .unwrap()
         .filled()

@@ -44,6 +44,9 @@ pub struct Params {
     pub seed: u64,
     /// Cundall's non-viscous local damping coefficient (0 switches it off).
     pub local_damping: f64,
+    /// Whether the local damping also acts on a body that touches nothing, where it lowers
+    /// gravity's net pull to `(1 - local_damping) g`; `false` damps only bodies in contact.
+    pub damp_in_flight: bool,
     /// Verlet skin as a fraction of the smallest member radius.
     pub skin_fraction: f64,
     /// An overlap beyond this fraction of the smaller radius stops the run as unstable.
@@ -65,6 +68,7 @@ impl Default for Params {
             contact: ContactModel::study_default(),
             seed: 0,
             local_damping: 0.0,
+            damp_in_flight: true,
             skin_fraction: 0.3,
             max_overlap_fraction: 0.3,
             check_interval: 100,
@@ -905,7 +909,7 @@ impl World {
     /// and how many sleeping bodies woke.
     fn integrate(&mut self) -> (Option<usize>, u64) {
         let p = &self.params;
-        let (dt, g, lambda) = (p.dt, p.gravity, p.local_damping);
+        let (dt, g, lambda, damp_in_flight) = (p.dt, p.gravity, p.local_damping, p.damp_in_flight);
         let (pairs, walls) = (&self.pairs, &self.wall_out);
         let (adj_p, adj_w) = (&self.body_pairs, &self.body_walls);
         let pp = self.potential.as_deref();
@@ -959,6 +963,7 @@ impl World {
                     t += tp;
                 }
                 let m = mass[k];
+                let touching = f != Vector3::zeros() || t != Vector3::zeros();
                 f += g * m;
                 *f_net = f;
                 let i = inertia[k];
@@ -972,7 +977,7 @@ impl World {
                     }
                 };
                 let (v_old, w_old) = (*v, *w);
-                if lambda > 0.0 {
+                if lambda > 0.0 && (damp_in_flight || touching) {
                     // Cundall: -lambda |F| sign(v) per degree of freedom, v estimated at t.
                     let v_t = *v + f * (0.5 * dt / m);
                     let w_t = *w;

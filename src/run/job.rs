@@ -236,7 +236,8 @@ pub struct Job {
 }
 
 /// A stored job's JSON with the blocks that are left out while they hold their defaults
-/// (`sleep`, `measure.tetrahedra`: left out so that older jobs keep their keys) put back,
+/// (`sleep`, `measure.tetrahedra`, `stop.generation_damping_in_flight`: left out so that
+/// older jobs keep their keys) put back,
 /// so that reports and charts can select on them (`sleep.enabled=false`).
 pub fn with_defaults_shown(mut job: serde_json::Value) -> serde_json::Value {
     if let Some(o) = job.as_object_mut() {
@@ -244,6 +245,10 @@ pub fn with_defaults_shown(mut job: serde_json::Value) -> serde_json::Value {
             .or_insert_with(|| serde_json::to_value(SleepSpec::default()).expect("plain data"));
         if let Some(m) = o.get_mut("measure").and_then(|m| m.as_object_mut()) {
             m.entry("tetrahedra")
+                .or_insert(serde_json::Value::Bool(true));
+        }
+        if let Some(s) = o.get_mut("stop").and_then(|s| s.as_object_mut()) {
+            s.entry("generation_damping_in_flight")
                 .or_insert(serde_json::Value::Bool(true));
         }
     }

@@ -65,6 +65,8 @@ struct GenerationKey<'a> {
     seed: u64,
     check_interval_steps: u64,
     damping: f64,
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    damping_in_flight_off: bool,
     min_time_s: f64,
     ke_ratio: f64,
     unbalanced: f64,
@@ -88,6 +90,7 @@ pub fn generation_key(job: &Job, dt: f64) -> String {
         seed: job.seed,
         check_interval_steps: s.check_interval_steps,
         damping: s.generation_damping,
+        damping_in_flight_off: !s.generation_damping_in_flight,
         min_time_s: s.generation_min_time_s,
         ke_ratio: s.generation_ke_ratio,
         unbalanced: s.generation_unbalanced,

@@ -78,6 +78,7 @@ pub fn generate(
         seed: spec.seed,
         contact,
         local_damping: spec.stop.generation_damping,
+        damp_in_flight: spec.stop.generation_damping_in_flight,
         ..Params::default()
     };
     let mut world = spec.model.world(params);

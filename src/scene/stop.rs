@@ -8,9 +8,15 @@ use serde::{Deserialize, Serialize};
 pub struct StopRules {
     /// Steps between two checks of a stopping rule.
     pub check_interval_steps: u64,
-    /// Cundall's local damping coefficient during generation, in `[0, 1)`
-    /// (docs/physics.md#generation).
+    /// Cundall's local damping coefficient during generation, in `[0, 1)`. Default 0.02: the
+    /// study does not give its coefficient, and 0.02 reproduces its plane-strain samples at
+    /// rho 10,000 and 1,111; 0.3 gives samples 0.2 looser (docs/physics.md#initial-void-ratio).
     pub generation_damping: f64,
+    /// Whether that damping also acts on a grain in free fall (touching nothing), where it
+    /// lowers gravity's net pull to `(1 - generation_damping) g`; left out of the job, and
+    /// so of its key, while it is the default `true`.
+    #[serde(skip_serializing_if = "is_true")]
+    pub generation_damping_in_flight: bool,
     /// Generation: no stop before this simulated time, s.
     pub generation_min_time_s: f64,
     /// Generation is settled when the kinetic energy is below this fraction of its peak...
@@ -34,7 +40,8 @@ impl Default for StopRules {
     fn default() -> Self {
         Self {
             check_interval_steps: 1000,
-            generation_damping: 0.3,
+            generation_damping: 0.02,
+            generation_damping_in_flight: true,
             generation_min_time_s: 0.3,
             generation_ke_ratio: 1e-6,
             generation_unbalanced: 0.01,
@@ -47,6 +54,10 @@ impl Default for StopRules {
             repose_max_time_s: 10.0,
         }
     }
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 /// A state at rest by the rule: `ke < ratio peak`, or `unbalanced < u` with `ke < ratio_u peak`.
