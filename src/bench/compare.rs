@@ -37,25 +37,6 @@ pub fn default_reference() -> PathBuf {
     }
 }
 
-/// `program`'s path on `PATH` (a plain executable file), if any.
-pub fn find_program(program: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|dir| dir.join(program))
-        .find(|p| is_executable(p))
-}
-
-#[cfg(unix)]
-fn is_executable(p: &Path) -> bool {
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::metadata(p).is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
-}
-
-#[cfg(not(unix))]
-fn is_executable(p: &Path) -> bool {
-    p.is_file()
-}
-
 /// Checks, before anything runs, that the programs (`yade`, `lmp`) and the reference scenes
 /// a comparison needs are there; the error lists every one that is missing and how to get
 /// it. `explicit` says whether the folder was given with `--reference`.
@@ -76,7 +57,7 @@ pub fn preflight(reference: &Path, explicit: bool, yade: bool, lammps: bool) -> 
         if !wanted {
             continue;
         }
-        if find_program(program).is_none() {
+        if which::which(program).is_err() {
             missing.push(format!(
                 "{program} not found on PATH: install it with `apt-get install {package}` \
                  (or pass {skip})"

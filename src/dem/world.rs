@@ -963,7 +963,9 @@ impl World {
                     t += tp;
                 }
                 let m = mass[k];
-                let touching = f != Vector3::zeros() || t != Vector3::zeros();
+                // Before gravity: a body with no contact force touches nothing.
+                let damped = lambda > 0.0
+                    && (damp_in_flight || f != Vector3::zeros() || t != Vector3::zeros());
                 f += g * m;
                 *f_net = f;
                 let i = inertia[k];
@@ -977,7 +979,7 @@ impl World {
                     }
                 };
                 let (v_old, w_old) = (*v, *w);
-                if lambda > 0.0 && (damp_in_flight || touching) {
+                if damped {
                     // Cundall: -lambda |F| sign(v) per degree of freedom, v estimated at t.
                     let v_t = *v + f * (0.5 * dt / m);
                     let w_t = *w;

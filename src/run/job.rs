@@ -408,13 +408,9 @@ impl Job {
     /// for a second.
     fn check_step_count(&self) -> Result<(), String> {
         let (dt, _) = self.time_step();
+        // The plate clears every grain once it has risen the container's height.
         let g = self.device_geometry();
-        let travel = g.wall_travel().unwrap_or(match g {
-            DeviceGeometry::PlaneStrain { h_par, .. } => h_par,
-            DeviceGeometry::Axisymmetric {
-                h_cyl, rim_height, ..
-            } => h_cyl - rim_height,
-        });
+        let travel = g.max_wall_travel().min(g.container_height());
         let wall_time = match self.release() {
             Release::Speed(v) => travel / v,
             Release::Instant => 0.0,

@@ -230,6 +230,19 @@ impl DeviceGeometry {
         }
     }
 
+    /// The most the moving wall travels in the collapse, m: `wall_travel` where the job gives
+    /// it, and the cylinder no further than down to the rim; the plate rises until it clears
+    /// every grain, which has no bound here.
+    pub fn max_wall_travel(&self) -> f64 {
+        let device = match *self {
+            Self::PlaneStrain { .. } => f64::INFINITY,
+            Self::Axisymmetric {
+                h_cyl, rim_height, ..
+            } => h_cyl - rim_height,
+        };
+        self.wall_travel().unwrap_or(f64::INFINITY).min(device)
+    }
+
     pub fn cloud_fraction(&self) -> f64 {
         match *self {
             Self::PlaneStrain { cloud_fraction, .. }

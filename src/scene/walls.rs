@@ -169,16 +169,8 @@ pub struct WallDrive {
 impl WallDrive {
     pub fn new(geom: &DeviceGeometry, release: Release, world: &World) -> Self {
         let index = moving_wall_index(geom);
-        let (rises, device_travel) = match *geom {
-            DeviceGeometry::PlaneStrain { .. } => (true, f64::INFINITY),
-            DeviceGeometry::Axisymmetric {
-                h_cyl, rim_height, ..
-            } => (false, h_cyl - rim_height),
-        };
-        let max_travel = geom
-            .wall_travel()
-            .unwrap_or(f64::INFINITY)
-            .min(device_travel);
+        let rises = matches!(geom, DeviceGeometry::PlaneStrain { .. });
+        let max_travel = geom.max_wall_travel();
         Self {
             index,
             release,
