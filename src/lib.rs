@@ -5,6 +5,7 @@ pub mod cli;
 pub mod codec;
 pub mod dem;
 pub mod measure;
+pub mod plan;
 pub mod report;
 pub mod run;
 pub mod scene;

@@ -12,7 +12,11 @@ use std::time::{Duration, Instant};
 #[test]
 fn a_killed_submit_is_finished_by_resume_with_each_job_done_once() {
     let dir = temp_dir("crash");
-    let file = write_campaign(&dir, "tiny.json", TINY);
+    // Six seeds of the tiny fixture (24 jobs): a few seconds of work, so that the kill
+    // finds jobs running even when `status` and `report` are slow to start.
+    assert!(TINY.contains(r#""seeds": 2"#));
+    let text = TINY.replace(r#""seeds": 2"#, r#""seeds": 6"#);
+    let file = write_campaign(&dir, "tiny.json", &text);
     let db = dir.join("aor.sqlite");
     let db_arg = db.to_str().unwrap();
     let mut child = binary()
@@ -71,7 +75,7 @@ fn a_killed_submit_is_finished_by_resume_with_each_job_done_once() {
         at_kill.running >= 1,
         "a job was running at the kill: {at_kill:?}"
     );
-    assert!(at_kill.done < 8);
+    assert!(at_kill.done < 24);
     // The owner is gone: resume reclaims its leases at once (no 30 s wait).
     let t = Instant::now();
     let out = run(&["resume", "--db", db_arg, "--workers", "2"]);
@@ -79,9 +83,9 @@ fn a_killed_submit_is_finished_by_resume_with_each_job_done_once() {
     assert!(stderr(&out).contains("reclaimed"), "{}", stderr(&out));
     assert!(t.elapsed() < Duration::from_secs(100));
     let c = store.counts("tiny").unwrap();
-    assert_eq!((c.done, c.pending, c.running, c.failed), (8, 0, 0, 0));
+    assert_eq!((c.done, c.pending, c.running, c.failed), (24, 0, 0, 0));
     // One result row per job, none for a job that is not done.
-    assert_eq!(store.consistency().unwrap(), (8, 8, 0));
+    assert_eq!(store.consistency().unwrap(), (24, 24, 0));
     let rows = store.job_rows(Some("tiny")).unwrap();
     assert!(
         rows.iter()
@@ -90,7 +94,7 @@ fn a_killed_submit_is_finished_by_resume_with_each_job_done_once() {
     // Interrupted jobs were run again; the others once.
     assert!(rows.iter().any(|r| r.attempts == 2));
     assert!(rows.iter().all(|r| r.attempts <= 2));
-    // The report sees all 8 runs.
+    // The report sees all 24 runs.
     let out = run(&[
         "report",
         "--db",
@@ -111,7 +115,7 @@ fn a_killed_submit_is_finished_by_resume_with_each_job_done_once() {
                 .sum::<u64>()
         })
         .sum();
-    assert_eq!(counted, 8);
+    assert_eq!(counted, 24);
     assert!(
         groups
             .iter()
@@ -120,9 +124,9 @@ fn a_killed_submit_is_finished_by_resume_with_each_job_done_once() {
     // Submitting the same file again adds nothing and runs nothing.
     let again = run(&["submit", file.to_str().unwrap(), "--db", db_arg]);
     assert!(
-        stderr(&again).contains("0 new, 8 already registered"),
+        stderr(&again).contains("0 new, 24 already registered"),
         "{}",
         stderr(&again)
     );
-    assert_eq!(store.consistency().unwrap(), (8, 8, 0));
+    assert_eq!(store.consistency().unwrap(), (24, 24, 0));
 }

@@ -69,6 +69,12 @@ fn contact_draws_depend_only_on_seed_and_identity() {
     let mut generation = model.clone();
     generation.friction_override_deg = Some(10.0);
     assert!((generation.draw(5, 1234, false, 1e-3).mu - 10f64.to_radians().tan()).abs() < 1e-12);
+    // Walls follow the same override unless they have their own (phi_gen_wall).
+    let tan = |deg: f64| deg.to_radians().tan();
+    assert!((generation.draw(5, 1234, true, 1e-3).mu - tan(10.0)).abs() < 1e-12);
+    generation.wall_friction_override_deg = Some(20.0);
+    assert!((generation.draw(5, 1234, true, 1e-3).mu - tan(20.0)).abs() < 1e-12);
+    assert!((generation.draw(5, 1234, false, 1e-3).mu - tan(10.0)).abs() < 1e-12);
 }
 
 #[test]

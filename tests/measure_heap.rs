@@ -188,6 +188,27 @@ fn state_file_and_cli_arguments() {
     );
     assert_eq!(cli.measure.kind, StateKind::Initial);
     run(&cli.measure).unwrap();
+
+    // The cross-check: only with --kind initial, and its options only with the flag.
+    let path_str = path.to_str().unwrap();
+    let checked = Cli::try_parse_from([
+        "measure",
+        path_str,
+        "--kind",
+        "initial",
+        "--cross-check",
+        "--cube-widths",
+        "0.01,0.02",
+        "--cube-points",
+        "1000",
+    ])
+    .unwrap();
+    assert_eq!(checked.measure.cube_widths, vec![0.01, 0.02]);
+    run(&checked.measure).unwrap();
+    let on_final = Cli::try_parse_from(["measure", path_str, "--cross-check"]).unwrap();
+    let err = run(&on_final.measure).unwrap_err().to_string();
+    assert!(err.contains("--kind initial"), "{err}");
+    assert!(Cli::try_parse_from(["measure", path_str, "--cube-widths", "0.01"]).is_err());
     std::fs::remove_file(&path).unwrap();
 
     let missing = read_state(std::path::Path::new("/nonexistent/state.json")).unwrap_err();

@@ -1,6 +1,6 @@
 //! The job: its key names, defaults, validation messages; the devices' lengths and losses.
 
-use aor_campaign::run::{Job, WallSpeedFactor};
+use aor_campaign::run::{Job, WallSpeedFactor, generation_key};
 use aor_campaign::scene::loss::is_lost;
 use aor_campaign::scene::{DeviceGeometry, DeviceKind, Geometry};
 use nalgebra::Vector3;
@@ -290,8 +290,43 @@ fn default_valued_switches_leave_the_job_and_its_key_unchanged() {
         "side_wall_extension",
         "ridge_thickness",
         "generation_damping_in_flight",
+        "phi_gen_wall",
+        "stability",
     ] {
         assert!(!text.contains(key), "{key} in {text}");
+    }
+    // A set phi_gen_wall is part of the sample's key; a bad one names the field.
+    let (dt, _) = job.time_step();
+    let (walled, _) = Job::from_json(r#"{"device": "plane-strain", "phi_gen_wall": 27.2}"#)
+        .unwrap()
+        .filled()
+        .unwrap();
+    assert_ne!(generation_key(&job, dt), generation_key(&walled, dt));
+    assert!(generation_key(&walled, dt).contains("\"phi_gen_wall\":27.2"));
+    let err = Job::from_json(r#"{"device": "plane-strain", "phi_gen_wall": 95}"#)
+        .unwrap()
+        .filled()
+        .unwrap_err();
+    assert!(err.contains("phi_gen_wall"), "{err}");
+    // So is a stability check set apart from its default.
+    let (relaxed, _) = Job::from_json(
+        r#"{"device": "plane-strain", "stability": {"energy_growth_tolerance": null}}"#,
+    )
+    .unwrap()
+    .filled()
+    .unwrap();
+    assert!(relaxed.stability.energy_growth_tolerance.is_none());
+    assert_ne!(generation_key(&job, dt), generation_key(&relaxed, dt));
+    for (bad, field) in [
+        (r#"{"max_overlap_fraction": 0}"#, "max_overlap_fraction"),
+        (
+            r#"{"energy_growth_tolerance": -1}"#,
+            "energy_growth_tolerance",
+        ),
+    ] {
+        let text = format!(r#"{{"device": "plane-strain", "stability": {bad}}}"#);
+        let err = Job::from_json(&text).unwrap().filled().unwrap_err();
+        assert!(err.contains(field), "{err}");
     }
     let (off, _) = Job::from_json(
         r#"{"device": "plane-strain", "stop": {"generation_damping_in_flight": false}}"#,

@@ -43,6 +43,17 @@ fn assert_heap(r: &RunResult) {
     assert!(r.measurements.void_ratio_initial.unwrap() > 0.3);
     assert!(r.steps_generation > 0 && r.steps_collapse > 0);
     assert!(r.cundall_number > 0.0);
+    // The stability record: overlaps well inside the 0.3 limit at the default step, and an
+    // energy balance inside the 10 % the check allows.
+    let d = &r.diagnostics;
+    for o in [d.peak_overlap_generation, d.peak_overlap_collapse] {
+        let o = o.expect("recorded");
+        assert!(o > 0.0 && o < 0.3, "peak overlap {o}");
+    }
+    for e in [d.energy_error_generation, d.energy_error_end] {
+        let e = e.expect("recorded");
+        assert!(e.is_finite() && e < 0.1, "energy error {e}");
+    }
 }
 
 #[test]
@@ -143,6 +154,46 @@ fn a_too_large_time_step_ends_unstable_and_unmeasured() {
     assert!(r.diagnostics.unstable_reason.is_some());
     assert!(r.measurements.aor_deg.is_none());
     assert!(r.warnings.iter().any(|w| w.contains("dt_fraction")));
+    // What it saw up to the stop is kept: the overlap that stopped it, or the energy.
+    let d = &r.diagnostics;
+    let reason = d.unstable_reason.as_deref().unwrap();
+    let overlap = d.peak_overlap_generation.expect("recorded at the stop");
+    assert!(
+        (reason.contains("overlap") && overlap > 0.3)
+            || (reason.contains("energy") && d.energy_error_generation.unwrap() > 0.1),
+        "{reason}: overlap {overlap}, energy {:?}",
+        d.energy_error_generation
+    );
+}
+
+#[test]
+fn the_energy_check_can_be_left_to_the_overlap_limit() {
+    // At 0.8 t_ref the energy check stops this run; with it off, the same run goes on
+    // until the overlap limit stops it, or ends.
+    let mut job = small_job(DeviceKind::PlaneStrain, 1e4);
+    job.dt_fraction = Some(0.8);
+    let checked = run(&job);
+    job.stability.energy_growth_tolerance = None;
+    let relaxed = run(&job);
+    let reason = |r: &RunResult| r.diagnostics.unstable_reason.clone().unwrap_or_default();
+    assert!(
+        !reason(&relaxed).contains("energy"),
+        "the energy check is off: {}",
+        reason(&relaxed)
+    );
+    if reason(&checked).contains("energy") {
+        // How far a run got: its phase, then the step it stopped at (none: it ended).
+        let reached = |r: &RunResult| {
+            let d = &r.diagnostics;
+            (d.phase == "collapse", d.unstable_step.unwrap_or(u64::MAX))
+        };
+        assert!(
+            reached(&relaxed) > reached(&checked),
+            "{:?} against {:?}",
+            relaxed.diagnostics,
+            checked.diagnostics
+        );
+    }
 }
 
 #[test]
@@ -161,9 +212,10 @@ fn a_heap_still_moving_at_the_time_limit_is_not_settled() {
 }
 
 #[test]
-fn the_saved_end_state_re_measures_to_the_same_angle_and_vtk_frames_exist() {
+fn the_saved_sample_and_end_state_re_measure_to_the_runs_values_and_vtk_frames_exist() {
     let dir = temp_dir("state");
     let state = dir.join("end.json");
+    let sample = dir.join("sample.json");
     let vtk = dir.join("vtk");
     std::fs::create_dir_all(&dir).unwrap();
     let job = small_job(DeviceKind::PlaneStrain, 1e4);
@@ -171,6 +223,7 @@ fn the_saved_end_state_re_measures_to_the_same_angle_and_vtk_frames_exist() {
         &job,
         &RunOptions {
             save_state: Some(state.clone()),
+            save_sample: Some(sample.clone()),
             vtk: Some((vtk.clone(), 0.2)),
             ..RunOptions::default()
         },
@@ -180,6 +233,10 @@ fn the_saved_end_state_re_measures_to_the_same_angle_and_vtk_frames_exist() {
     assert_eq!(snap.bodies.len(), r.remaining_particles);
     let m = measure_heap(&snap, &MeasureSettings::default(), StateKind::Final);
     assert_eq!(m.aor_deg, r.measurements.aor_deg);
+    let settled = read_state(&sample).unwrap();
+    let m0 = measure_heap(&settled, &r.job.measure, StateKind::Initial);
+    assert_eq!(m0.void_ratio_initial, r.measurements.void_ratio_initial);
+    assert_eq!(settled.bodies.len(), r.initial_particles);
     let mut names: Vec<String> = std::fs::read_dir(&vtk)
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())

@@ -262,12 +262,21 @@ fn expectation(path: &str) -> Option<&'static str> {
         "device" => EXPECTED_DEVICE,
         "dt" => "a positive time step in s",
         "dt_fraction" => "a positive fraction of t_ref",
-        "phi_gen" => "an angle in [0, 90) degrees",
+        "phi_gen" | "phi_gen_wall" => "an angle in [0, 90) degrees",
         "model" => "\"clump\"",
         "contact.kn" => "a positive stiffness in N/m",
         "contact.ks_over_kn" => "a ratio >= 0",
         _ => return None,
     })
+}
+
+/// The `stop` fields that decide the sample: the check interval and the `generation_*` ones.
+fn generation_rules(stop: &crate::scene::StopRules) -> Value {
+    let mut v = serde_json::to_value(stop).expect("plain data");
+    if let Some(o) = v.as_object_mut() {
+        o.retain(|k, _| k == "check_interval_steps" || k.starts_with("generation_"));
+    }
+    v
 }
 
 /// What determines the generated sample, conservatively (a superset of the sample
@@ -282,6 +291,9 @@ fn sample_key(job: &Job) -> String {
         "dt": job.dt,
         "dt_fraction": job.dt_fraction,
         "phi_gen": job.phi_gen,
+        "phi_gen_wall": job.phi_gen_wall,
+        "generation_rules": generation_rules(&job.stop),
+        "stability": job.stability,
         "contact": job.contact,
         "geometry": job.geometry,
     });

@@ -1,7 +1,9 @@
 //! `aor-campaign measure STATE`: re-measure a saved state with chosen method parameters and
 //! print the measurements as JSON, without re-simulating.
 
-use crate::measure::{MeasureSettings, StateKind, measure_heap, read_state};
+use crate::measure::{
+    CrossCheck, MeasureSettings, Measurements, StateKind, cross_check, measure_heap, read_state,
+};
 use anyhow::Context;
 use std::path::PathBuf;
 
@@ -33,6 +35,26 @@ pub struct MeasureArgs {
     /// Base seed of the Monte Carlo estimates.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Also check an initial sample's void ratio by a direct count in central cubes and by
+    /// its mean surface height (docs/physics.md#void-ratio); adds `cross_check` to the output.
+    #[arg(long)]
+    pub cross_check: bool,
+    /// Widths of the central cubes, m (default 0.4, 0.6 and 0.8 of the sample's smallest
+    /// extent).
+    #[arg(long, value_delimiter = ',', requires = "cross_check")]
+    pub cube_widths: Vec<f64>,
+    /// Points counted in each cube.
+    #[arg(long, default_value_t = 400_000, requires = "cross_check")]
+    pub cube_points: usize,
+}
+
+/// What `measure` prints: the measurements, and the cross-check when asked for.
+#[derive(serde::Serialize)]
+struct Output {
+    #[serde(flatten)]
+    measurements: Measurements,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cross_check: Option<CrossCheck>,
 }
 
 impl MeasureArgs {
@@ -73,7 +95,20 @@ impl MeasureArgs {
 pub fn run(args: &MeasureArgs) -> anyhow::Result<()> {
     let settings = args.settings()?;
     let snapshot = read_state(&args.state)?;
-    let measurements = measure_heap(&snapshot, &settings, args.kind);
-    println!("{}", serde_json::to_string_pretty(&measurements)?);
+    if args.cross_check && args.kind != StateKind::Initial {
+        anyhow::bail!("--cross-check is for initial samples: pass --kind initial");
+    }
+    let output = Output {
+        measurements: measure_heap(&snapshot, &settings, args.kind),
+        cross_check: args.cross_check.then(|| {
+            cross_check(
+                &snapshot,
+                &args.cube_widths,
+                args.cube_points,
+                settings.seed,
+            )
+        }),
+    };
+    println!("{}", serde_json::to_string_pretty(&output)?);
     Ok(())
 }

@@ -8,6 +8,7 @@ mod db_args;
 mod executor_args;
 mod export;
 pub mod measure;
+mod plan;
 mod report;
 mod resume;
 mod shape;
@@ -39,6 +40,8 @@ enum Command {
     Shape(shape::ShapeArgs),
     /// Re-measure a saved state (JSON snapshot) with chosen method settings; prints JSON.
     Measure(measure::MeasureArgs),
+    /// What a campaign will cost: steps, core-hours and wall time per group, before it runs.
+    Plan(plan::PlanArgs),
     /// Run one complete simulation (generation, collapse, repose, measurements).
     Simulate(simulate::SimulateArgs),
     /// Register a campaign file (idempotent) and run its jobs (here, or as a Slurm job array).
@@ -77,6 +80,7 @@ pub fn main() -> ExitCode {
         Command::Shape(a) => shape::run(a),
         Command::Bench(c) => bench::run(c),
         Command::Measure(a) => measure::run(a).map(|()| ExitCode::SUCCESS),
+        Command::Plan(a) => plan::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Submit(a) => submit::run(a),
         Command::Resume(a) => resume::run(a),

@@ -58,6 +58,10 @@ pub struct SimulateArgs {
     /// Write the end state as a JSON snapshot (`aor-campaign measure` reads it).
     #[arg(long)]
     pub save_state: Option<PathBuf>,
+    /// Write the settled sample, as the initial measurements see it, in the same format
+    /// (`aor-campaign measure --kind initial` reads it).
+    #[arg(long)]
+    pub save_sample: Option<PathBuf>,
 }
 
 impl SimulateArgs {
@@ -115,6 +119,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
         progress: std::io::stderr().is_terminal(),
         vtk: args.vtk.clone().map(|d| (d, args.vtk_interval)),
         save_state: args.save_state.clone(),
+        save_sample: args.save_sample.clone(),
     };
     // On a pool of our own, so that the kernel's parallel loops start on a worker thread
     // instead of handing each one over from the main thread (RAYON_NUM_THREADS sets its size).

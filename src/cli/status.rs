@@ -30,6 +30,20 @@ struct CampaignStatus {
     /// Only for a campaign submitted with `--executor slurm`.
     #[serde(skip_serializing_if = "Option::is_none")]
     slurm: Option<SlurmStatus>,
+    /// The plan's estimate of the jobs left (from the stored runs, or this machine's
+    /// calibration when `plan` measured one), as `aor-campaign plan` gives it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    plan: Option<PlanSummary>,
+}
+
+#[derive(Serialize)]
+struct PlanSummary {
+    core_hours_left: f64,
+    /// On as many workers as this machine has cores, s.
+    wall_s: f64,
+    workers: usize,
+    #[serde(skip)]
+    line: String,
 }
 
 /// The jobs without an outcome of a campaign handed to Slurm, by what `squeue` says of
@@ -74,7 +88,11 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
             (Some(a), Some(b)) if b > a && finished > 0 => Some(finished as f64 * 3600.0 / (b - a)),
             _ => None,
         };
+        let plan = (left > 0)
+            .then(|| plan_summary(&store, &args.db.db, &c.name))
+            .flatten();
         list.push(CampaignStatus {
+            plan,
             campaign: c.name,
             total: finished + left,
             time_left_s: jobs_per_hour.map(|r| left as f64 * 3600.0 / r),
@@ -108,6 +126,9 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
                 None => "time left unknown".into(),
             }
         );
+        if let Some(p) = &s.plan {
+            println!("  {}", p.line);
+        }
         if let Some(q) = &s.slurm {
             println!(
                 "  slurm array(s) {}: {}",
@@ -123,6 +144,23 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The plan of the jobs left, priced without running a calibration (`None` when neither
+/// stored runs nor a cached calibration can price them).
+fn plan_summary(store: &Store, db: &std::path::Path, campaign: &str) -> Option<PlanSummary> {
+    let cache_dir = crate::campaign::pool::cache_dir_for(db);
+    let rows = store.job_rows(Some(campaign)).ok()?;
+    let (jobs, stored) = crate::plan::from_rows(&rows, &cache_dir);
+    let book = crate::plan::RateBook::new(&jobs, &stored, &cache_dir, false);
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let p = crate::plan::plan(&jobs, &stored, &mut |d, m| book.rates(d, m), workers, None).ok()?;
+    Some(PlanSummary {
+        core_hours_left: p.core_hours_left,
+        wall_s: p.wall_s,
+        workers,
+        line: super::plan::summary_line(campaign, &p),
+    })
 }
 
 /// `None` for a campaign never handed to Slurm; asks `squeue` once, on the first one that was.
@@ -161,7 +199,8 @@ fn slurm_status(
     Ok(Some(out))
 }
 
-fn human(s: f64) -> String {
+/// Seconds, minutes or hours, whichever reads best.
+pub(super) fn human(s: f64) -> String {
     if s < 120.0 {
         format!("{s:.0} s")
     } else if s < 7200.0 {

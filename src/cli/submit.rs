@@ -44,6 +44,18 @@ pub fn run(args: &SubmitArgs) -> anyhow::Result<ExitCode> {
         }
     );
     drop(store);
+    // A Slurm array runs each task's jobs one after the other, the tasks side by side.
+    let (workers, tasks) = match &executor {
+        campaign::Executor::Local { workers } => (*workers, None),
+        campaign::Executor::Slurm(o) => (
+            1,
+            Some(campaign.jobs.len().div_ceil(o.jobs_per_task.max(1))),
+        ),
+    };
+    match super::plan::estimate(&campaign, &args.db.db, workers, tasks) {
+        Ok(p) => eprintln!("{}", super::plan::summary_line(&campaign.name, &p)),
+        Err(e) => eprintln!("plan {}: no estimate ({e})", campaign.name),
+    }
     if args.no_run {
         return Ok(ExitCode::SUCCESS);
     }

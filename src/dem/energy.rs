@@ -99,6 +99,8 @@ pub(crate) struct Ledger {
     pub slept: f64,
     pub baseline: Option<f64>,
     pub peak_mechanical: f64,
+    /// The largest overlap seen, as a fraction of the smaller radius (a stability record).
+    pub peak_overlap: f64,
 }
 
 impl Ledger {

@@ -8,4 +8,8 @@ use serde::Serialize;
 pub struct Unstable {
     pub step: u64,
     pub reason: String,
+    /// The largest overlap seen up to the stop, as a fraction of the smaller radius.
+    pub peak_overlap: f64,
+    /// The energy-balance error at the stop, as a fraction of its scale.
+    pub energy_error: f64,
 }

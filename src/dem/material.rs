@@ -27,6 +27,9 @@ pub struct ContactModel {
     pub particle_wall: SurfacePair,
     /// When set (sample generation, `phi_gen`), every contact takes this friction angle (degrees).
     pub friction_override_deg: Option<f64>,
+    /// When set (sample generation, `phi_gen_wall`), wall contacts take this friction angle
+    /// instead of `friction_override_deg` (degrees).
+    pub wall_friction_override_deg: Option<f64>,
 }
 
 impl ContactModel {
@@ -46,6 +49,7 @@ impl ContactModel {
                 restitution: Distribution::normal(0.8, 0.05, 2.0),
             },
             friction_override_deg: None,
+            wall_friction_override_deg: None,
         }
     }
 
@@ -64,6 +68,7 @@ impl ContactModel {
                 restitution: Distribution::Fixed(e_n),
             },
             friction_override_deg: None,
+            wall_friction_override_deg: None,
         }
     }
 
@@ -122,7 +127,13 @@ impl ContactModel {
         };
         let phi = pair.friction_deg.sample(&mut rng);
         let e = pair.restitution.sample(&mut rng).clamp(1e-9, 1.0);
-        let phi = self.friction_override_deg.unwrap_or(phi);
+        let over = if wall {
+            self.wall_friction_override_deg
+                .or(self.friction_override_deg)
+        } else {
+            self.friction_override_deg
+        };
+        let phi = over.unwrap_or(phi);
         let b = damping_for_restitution(e, self.damping);
         ContactProps {
             cn: 2.0 * b * (self.kn * m_eff).sqrt(),

@@ -477,6 +477,7 @@ impl World {
             let skin = self.params.skin_fraction * pp.grains()[0].shape.r;
             let worst = pp.forces(&self.bodies, &self.walls, &self.params, skin);
             lap(&mut self.stage_times.pair_law);
+            self.ledger.peak_overlap = self.ledger.peak_overlap.max(worst.0);
             if worst.0 > self.params.max_overlap_fraction {
                 let at = pp.describe(worst.1, &self.bodies, &self.walls);
                 return Err(self.unstable(format!(
@@ -485,6 +486,7 @@ impl World {
                 )));
             }
         }
+        self.ledger.peak_overlap = self.ledger.peak_overlap.max(worst.0);
         if worst.0 > self.params.max_overlap_fraction {
             return Err(self.unstable(format!(
                 "overlap {:.3} of the smaller radius at {} (limit {})",
@@ -534,6 +536,8 @@ impl World {
         Unstable {
             step: self.step,
             reason,
+            peak_overlap: self.ledger.peak_overlap,
+            energy_error: self.energy_error_fraction(),
         }
     }
 
@@ -1023,15 +1027,38 @@ impl World {
             )
     }
 
-    fn check_energy(&mut self) -> Result<(), Unstable> {
+    /// The energy gained beyond the balance, the energy scale it is judged against (peak
+    /// mechanical energy, dissipated energy and the walls' work) and the mechanical energy
+    /// now, J.
+    fn energy_error_and_scale(&self) -> (f64, f64, f64) {
         let e = self.energy();
         let mechanical = e.kinetic() + e.elastic;
+        let peak = self.ledger.peak_mechanical.max(mechanical);
+        (
+            e.error,
+            peak + e.dissipated() + e.wall_work.abs(),
+            mechanical,
+        )
+    }
+
+    /// The energy-balance error now as a fraction of its scale (what the stability check
+    /// compares with `energy_growth_tolerance`; negative when energy went missing).
+    pub fn energy_error_fraction(&self) -> f64 {
+        let (error, scale, _) = self.energy_error_and_scale();
+        if scale > 0.0 { error / scale } else { 0.0 }
+    }
+
+    /// The largest overlap seen so far, as a fraction of the smaller radius.
+    pub fn peak_overlap_fraction(&self) -> f64 {
+        self.ledger.peak_overlap
+    }
+
+    fn check_energy(&mut self) -> Result<(), Unstable> {
+        let (error, scale, mechanical) = self.energy_error_and_scale();
         self.ledger.peak_mechanical = self.ledger.peak_mechanical.max(mechanical);
-        let scale = self.ledger.peak_mechanical + e.dissipated() + e.wall_work.abs();
-        if e.error > self.params.energy_growth_tolerance * scale && e.error > 0.0 {
+        if error > self.params.energy_growth_tolerance * scale && error > 0.0 {
             return Err(self.unstable(format!(
-                "energy grew {:.3e} J beyond the balance (energy scale {:.3e} J)",
-                e.error, scale
+                "energy grew {error:.3e} J beyond the balance (energy scale {scale:.3e} J)"
             )));
         }
         Ok(())

@@ -3,6 +3,7 @@
 pub mod aor;
 pub mod coordination;
 pub mod delaunay;
+pub mod direct_count;
 pub mod error;
 pub mod jgs;
 pub mod measurements;
@@ -19,6 +20,7 @@ pub mod void_ratio;
 pub use aor::{LinearFit, QuadraticFit, ScanEntry, Window, linear_fit, quadratic_fit, scan_x_max};
 pub use coordination::{Coordination, coordination, rattlers};
 pub use delaunay::{delaunay_tetrahedra, delaunay_volume, tetrahedron_volume};
+pub use direct_count::{CrossCheck, CubeCount, central_cube_count, cross_check, surface_height};
 pub use error::MeasureError;
 pub use jgs::{highest_point, jgs_angle_deg};
 pub use measurements::{Measurements, measure_heap};

@@ -6,12 +6,12 @@ use thiserror::Error;
 
 #[derive(Debug, Error)]
 pub enum ReadStateError {
-    #[error("cannot read the state file {path}: {source}")]
+    #[error("cannot read the state file {path}")]
     Io {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{path} is not a JSON snapshot: {source}")]
+    #[error("{path} is not a JSON snapshot")]
     Parse {
         path: PathBuf,
         source: serde_json::Error,

@@ -5,7 +5,7 @@
 use crate::dem::{ContactModel, DampingRecipe, Distribution, SurfacePair};
 use crate::measure::MeasureSettings;
 use crate::scene::walls::Release;
-use crate::scene::{DeviceGeometry, DeviceKind, Geometry, SleepSpec, StopRules};
+use crate::scene::{DeviceGeometry, DeviceKind, Geometry, SleepSpec, StabilityChecks, StopRules};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// The shape model of the grains.
@@ -136,6 +136,7 @@ impl ContactSpec {
                 restitution: self.e_n_pw.clone(),
             },
             friction_override_deg: None,
+            wall_friction_override_deg: None,
         }
     }
 
@@ -221,6 +222,10 @@ pub struct Job {
     /// Generation friction angle, degrees; default: the mean of `contact.phi_pp`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub phi_gen: Option<f64>,
+    /// Generation friction angle of the grain–wall contacts, degrees; default: `phi_gen`
+    /// (left out of the job, and so of its key, while unset).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi_gen_wall: Option<f64>,
     #[serde(default)]
     pub contact: ContactSpec,
     #[serde(default)]
@@ -233,6 +238,10 @@ pub struct Job {
     /// JSON, and so of its key, while it is the default).
     #[serde(default, skip_serializing_if = "SleepSpec::is_default")]
     pub sleep: SleepSpec,
+    /// The kernel's stability limits (left out of the job's JSON, and so of its key, while
+    /// they hold their defaults).
+    #[serde(default, skip_serializing_if = "StabilityChecks::is_default")]
+    pub stability: StabilityChecks,
 }
 
 /// A stored job's JSON with the blocks that are left out while they hold their defaults
@@ -243,6 +252,9 @@ pub fn with_defaults_shown(mut job: serde_json::Value) -> serde_json::Value {
     if let Some(o) = job.as_object_mut() {
         o.entry("sleep")
             .or_insert_with(|| serde_json::to_value(SleepSpec::default()).expect("plain data"));
+        o.entry("stability").or_insert_with(|| {
+            serde_json::to_value(StabilityChecks::default()).expect("plain data")
+        });
         if let Some(m) = o.get_mut("measure").and_then(|m| m.as_object_mut()) {
             m.entry("tetrahedra")
                 .or_insert(serde_json::Value::Bool(true));
@@ -296,11 +308,13 @@ impl Job {
             dt: None,
             dt_fraction: None,
             phi_gen: None,
+            phi_gen_wall: None,
             contact: ContactSpec::default(),
             geometry: Geometry::default(),
             stop: StopRules::default(),
             measure: MeasureSettings::default(),
             sleep: SleepSpec::default(),
+            stability: StabilityChecks::default(),
         }
     }
 
@@ -377,6 +391,11 @@ impl Job {
             ));
         }
         job.phi_gen = Some(phi_gen);
+        if let Some(p) = job.phi_gen_wall
+            && !(p.is_finite() && (0.0..90.0).contains(&p))
+        {
+            return Err(format!("phi_gen_wall must lie in [0, 90) degrees, got {p}"));
+        }
         reject_other_device_lengths(job.device, &job.geometry)?;
         let geometry = DeviceGeometry::resolve(job.device, n_part, &job.geometry);
         validate_geometry(&geometry)?;
@@ -389,6 +408,7 @@ impl Job {
             );
         }
         validate_measure(&job.measure)?;
+        job.stability.validate()?;
         job.check_step_count()?;
         Ok((job, warnings))
     }

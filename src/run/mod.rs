@@ -16,8 +16,8 @@ use crate::measure::{Measurements, StateKind, measure_heap};
 use crate::scene::generation::GenerationError;
 use crate::scene::walls::Release;
 use crate::scene::{
-    DeviceGeometry, DeviceKind, GenerationSpec, RunStatus, Sample, cache, collapse, generate,
-    generation_height, run_world,
+    DeviceGeometry, DeviceKind, GenerationSpec, RunStatus, Sample, StabilityChecks, cache,
+    collapse, generate, generation_height, run_world,
 };
 use progress::RunObserver;
 use serde::Serialize;
@@ -35,6 +35,9 @@ pub struct RunOptions {
     pub vtk: Option<(PathBuf, f64)>,
     /// Where to write the end state as a JSON snapshot (`aor-campaign measure` reads it).
     pub save_state: Option<PathBuf>,
+    /// Where to write the settled sample, as the initial measurements see it, in the same
+    /// format (`aor-campaign measure --kind initial`).
+    pub save_sample: Option<PathBuf>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -62,6 +65,8 @@ struct GenerationKey<'a> {
     dt: f64,
     contact: &'a ContactSpec,
     phi_gen: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    phi_gen_wall: Option<f64>,
     seed: u64,
     check_interval_steps: u64,
     damping: f64,
@@ -72,6 +77,8 @@ struct GenerationKey<'a> {
     unbalanced: f64,
     ke_ratio_unbalanced: f64,
     max_time_s: f64,
+    #[serde(skip_serializing_if = "StabilityChecks::is_default")]
+    stability: &'a StabilityChecks,
 }
 
 /// The cache key of a filled job's sample, as canonical JSON.
@@ -87,6 +94,7 @@ pub fn generation_key(job: &Job, dt: f64) -> String {
         dt,
         contact: &job.contact,
         phi_gen: job.phi_gen.expect("filled job"),
+        phi_gen_wall: job.phi_gen_wall,
         seed: job.seed,
         check_interval_steps: s.check_interval_steps,
         damping: s.generation_damping,
@@ -96,6 +104,7 @@ pub fn generation_key(job: &Job, dt: f64) -> String {
         unbalanced: s.generation_unbalanced,
         ke_ratio_unbalanced: s.generation_ke_ratio_unbalanced,
         max_time_s: s.generation_max_time_s,
+        stability: &job.stability,
     };
     serde_json::to_string(&key).expect("plain data")
 }
@@ -169,8 +178,10 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
                 dt,
                 contact: job.contact.model(),
                 phi_gen: job.phi_gen.expect("filled"),
+                phi_gen_wall: job.phi_gen_wall,
                 seed: job.seed,
                 stop: job.stop.clone(),
+                stability: job.stability.clone(),
                 model,
             };
             match generate(&spec, &mut observer) {
@@ -193,6 +204,8 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
                 Err(GenerationError::Unstable(u)) => {
                     r.status = RunStatus::Unstable;
                     r.diagnostics.unstable_step = Some(u.step);
+                    r.diagnostics.peak_overlap_generation = Some(u.peak_overlap);
+                    r.diagnostics.energy_error_generation = Some(u.energy_error);
                     r.diagnostics.unstable_reason = Some(u.reason);
                     r.wall_s_generation = started.elapsed().as_secs_f64();
                     return Ok(r);
@@ -216,12 +229,14 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
     r.sim_time_generation_s = sample.settle.sim_time_s;
     r.diagnostics.generation_ke_ratio = Some(sample.settle.ke_ratio);
     r.diagnostics.generation_unbalanced = Some(sample.settle.unbalanced);
+    r.diagnostics.peak_overlap_generation = Some(sample.settle.peak_overlap);
+    r.diagnostics.energy_error_generation = Some(sample.settle.energy_error);
     r.initial_particles = sample.bodies.len();
 
     // Collapse and repose.
     let started = Instant::now();
     r.diagnostics.phase = "collapse".into();
-    let params = Params {
+    let mut params = Params {
         dt,
         seed: job.seed,
         contact: job.contact.model(),
@@ -231,6 +246,7 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
             .rule(r_clump, Params::default().gravity.norm(), dt),
         ..Params::default()
     };
+    job.stability.apply(&mut params);
     let height = generation_height(&geom, n_part, r_clump);
     let mut world = run_world(&sample, job.rho, params, &geom, height, model);
     // One step with the walls at rest: the sample's contacts exist for the initial measurement.
@@ -240,6 +256,9 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         return Ok(r);
     }
     let initial = snapshot_of(&mut world, geom.measure_device());
+    if let Some(path) = &opts.save_sample {
+        write_snapshot(path, &initial, "the settled sample")?;
+    }
     let outcome = collapse(&mut world, &geom, job.release(), &job.stop, &mut observer);
     if let Some(e) = observer.finish(&mut world) {
         r.warnings.push(format!("VTK output: {e}"));
@@ -266,6 +285,8 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         .map(|(n, s)| (n.to_string(), *s))
         .collect();
     r.rebuilds_collapse = world.rebuild_count();
+    r.diagnostics.peak_overlap_collapse = Some(world.peak_overlap_fraction());
+    r.diagnostics.energy_error_end = Some(world.energy_error_fraction());
     if let Some(rule) = world.params.sleep {
         let s = world.sleep_stats();
         r.sleep = Some(SleepReport {
@@ -325,13 +346,21 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
     }
     r.wall_s_measure = started.elapsed().as_secs_f64();
     if let Some(path) = &opts.save_state {
-        let text = serde_json::to_string(&end).expect("plain data");
-        std::fs::write(path, text).map_err(|source| RunError::Io {
-            what: format!("writing the end state {}", path.display()),
-            source,
-        })?;
+        write_snapshot(path, &end, "the end state")?;
     }
     Ok(r)
+}
+
+fn write_snapshot(
+    path: &std::path::Path,
+    snapshot: &crate::measure::Snapshot,
+    what: &str,
+) -> Result<(), RunError> {
+    let text = serde_json::to_string(snapshot).expect("plain data");
+    std::fs::write(path, text).map_err(|source| RunError::Io {
+        what: format!("writing {what} {}", path.display()),
+        source,
+    })
 }
 
 /// Clears what only a heap has (its slope, its heap-shaped sub-volume), saying why.

@@ -108,6 +108,19 @@ pub struct Diagnostics {
     pub unbalanced: Option<f64>,
     pub unstable_step: Option<u64>,
     pub unstable_reason: Option<String>,
+    /// The largest overlap of the generation and of the collapse, as a fraction of the
+    /// smaller radius (the kernel stops a run beyond `stability.max_overlap_fraction`).
+    #[serde(default)]
+    pub peak_overlap_generation: Option<f64>,
+    #[serde(default)]
+    pub peak_overlap_collapse: Option<f64>,
+    /// The energy-balance error at the end of the generation and of the collapse, as a
+    /// fraction of its scale (peak mechanical energy, dissipated energy and the walls' work;
+    /// the kernel stops a run beyond `stability.energy_growth_tolerance`).
+    #[serde(default)]
+    pub energy_error_generation: Option<f64>,
+    #[serde(default)]
+    pub energy_error_end: Option<f64>,
 }
 
 /// What the sleep switch did in the collapse and repose.

@@ -11,8 +11,9 @@ use std::path::{Path, PathBuf};
 
 /// Bump when the layout below or anything that changes a generated sample changes.
 /// 2: large worlds (8,192 bodies and more) renumber their bodies in slabs, not in Morton
-/// order, which changes the bits of their generation.
-pub const FORMAT_VERSION: u32 = 2;
+/// order, which changes the bits of their generation. 3: the generation's largest overlap
+/// and energy-balance error are kept.
+pub const FORMAT_VERSION: u32 = 3;
 const MAGIC: &[u8; 8] = b"AORSMPL\0";
 
 /// Hex SHA-256 of the key (with the format version mixed in).
@@ -56,7 +57,13 @@ fn encode(key_json: &str, s: &Sample) -> Vec<u8> {
     w.blob(key_json.as_bytes());
     let r = &s.settle;
     w.u64(r.steps);
-    for v in [r.sim_time_s, r.ke_ratio, r.unbalanced] {
+    for v in [
+        r.sim_time_s,
+        r.ke_ratio,
+        r.unbalanced,
+        r.peak_overlap,
+        r.energy_error,
+    ] {
         w.f64(v);
     }
     w.u64(r.generated as u64);
@@ -79,6 +86,7 @@ fn decode(bytes: &[u8], key_json: &str) -> Result<Sample, String> {
     }
     let steps = r.u64()?;
     let (sim_time_s, ke_ratio, unbalanced) = (r.f64()?, r.f64()?, r.f64()?);
+    let (peak_overlap, energy_error) = (r.f64()?, r.f64()?);
     let generated = r.u64()? as usize;
     let n = r.count(4 + 8 * 13)?;
     let mut bodies = Vec::with_capacity(n);
@@ -100,6 +108,8 @@ fn decode(bytes: &[u8], key_json: &str) -> Result<Sample, String> {
             ke_ratio,
             unbalanced,
             generated,
+            peak_overlap,
+            energy_error,
         },
     })
 }
@@ -125,6 +135,8 @@ mod tests {
                 ke_ratio: 9.9e-7,
                 unbalanced: 0.004,
                 generated: 3,
+                peak_overlap: 0.021,
+                energy_error: -3e-4,
             },
         };
         let bytes = encode("{\"k\":1}", &sample);

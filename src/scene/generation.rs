@@ -30,8 +30,11 @@ pub struct GenerationSpec {
     /// The run's contact model; generation replaces every friction angle by `phi_gen`.
     pub contact: ContactModel,
     pub phi_gen: f64,
+    /// The grain–wall contacts' generation friction, degrees (`None`: `phi_gen`).
+    pub phi_gen_wall: Option<f64>,
     pub seed: u64,
     pub stop: StopRules,
+    pub stability: super::StabilityChecks,
     pub model: GrainModel,
 }
 
@@ -73,7 +76,8 @@ pub fn generate(
     let height = generation_height(&spec.geometry, spec.n_part, r_clump);
     let mut contact = spec.contact.clone();
     contact.friction_override_deg = Some(spec.phi_gen);
-    let params = Params {
+    contact.wall_friction_override_deg = spec.phi_gen_wall;
+    let mut params = Params {
         dt: spec.dt,
         seed: spec.seed,
         contact,
@@ -81,6 +85,7 @@ pub fn generate(
         damp_in_flight: spec.stop.generation_damping_in_flight,
         ..Params::default()
     };
+    spec.stability.apply(&mut params);
     let mut world = spec.model.world(params);
     for wall in device_walls(&spec.geometry, height, Stage::Generation) {
         world.add_wall(wall);
@@ -159,6 +164,8 @@ fn settle(
                     ke_ratio: ratio,
                     unbalanced,
                     generated: spec.n_part,
+                    peak_overlap: world.peak_overlap_fraction(),
+                    energy_error: world.energy_error_fraction(),
                 });
             }
             if t >= stop.generation_max_time_s {

@@ -11,6 +11,7 @@ pub mod loss;
 pub mod observer;
 pub mod sample;
 pub mod sleep;
+pub mod stability;
 pub mod stop;
 pub mod walls;
 
@@ -21,6 +22,7 @@ pub use grain_model::GrainModel;
 pub use observer::{Observer, Phase, Progress, Silent};
 pub use sample::{Sample, SampleBody, SettleReport};
 pub use sleep::SleepSpec;
+pub use stability::StabilityChecks;
 pub use stop::StopRules;
 pub use walls::{Release, Stage, WallDrive, device_walls};
 

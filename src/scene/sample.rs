@@ -27,6 +27,10 @@ pub struct SettleReport {
     pub unbalanced: f64,
     /// Grains placed in the cloud; the sample keeps those inside the real container.
     pub generated: usize,
+    /// The largest overlap of the generation, as a fraction of the smaller radius.
+    pub peak_overlap: f64,
+    /// The energy-balance error at the stop, as a fraction of its scale.
+    pub energy_error: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]

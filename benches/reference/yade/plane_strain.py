@@ -54,6 +54,8 @@ LOST_MARGIN = env("LOST_MARGIN", 0.01)  # clumps with centre x > L + LOST_MARGIN
 BENCH_STEPS = env("BENCH_STEPS", 2000, int)  # timed steps on the static deposited sample (gate closed)
 OUT = os.environ.get("OUT", "")
 DUMP = os.environ.get("DUMP", "")         # optional: file for final sphere positions (x y z clumpId)
+SAMPLE = os.environ.get("SAMPLE", "")     # optional: the settled sample as an aor-campaign state file (`aor-campaign measure --kind initial`)
+SAMPLE_ONLY = env("SAMPLE_ONLY", 0, int)  # 1: stop once the sample is written
 
 R_CIRC = 5e-3                              # clump circumscribed radius
 R_S = 3.101e-3                             # member sphere radius
@@ -246,6 +248,26 @@ gen_stop = state["stop"]
 # sample state after deposition
 zs_after_gen = [O.bodies[cid].state.pos[2] for cid in alive]
 fill_height = max(zs_after_gen) + R_CIRC
+
+
+def write_sample(path):
+    """The settled sample in aor-campaign's state-file format: grains with their member spheres, no contacts."""
+    bodies = []
+    for k, cid in enumerate(sorted(alive)):
+        c = O.bodies[cid]
+        spheres = [dict(center=list(O.bodies[m].state.pos), radius=R_S) for m in sorted(c.shape.members.keys())]
+        bodies.append(dict(id=k, center=list(c.state.pos), mass=m_clump, volume=V_CLUMP, spheres=spheres))
+    snapshot = dict(device=dict(kind="plane-strain", l_par=L, w_par=DEPTH, h_par=H, ridge_height=RIDGE),
+                    gravity=[0.0, 0.0, -GRAV], grain_diameter=D_CLUMP, bodies=bodies, contacts=[])
+    with open(path, "w") as f:
+        json.dump(snapshot, f)
+    print("sample written to %s (%d clumps)" % (path, len(bodies)), flush=True)
+
+
+if SAMPLE:
+    write_sample(SAMPLE)
+    if SAMPLE_ONLY:
+        sys.exit(0)
 
 # ----------------------------------------------------------------------------- speed benchmark on the static sample
 checker.dead = True

@@ -18,8 +18,8 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 
 const MAGIC: &[u8; 8] = b"AORWRLD\0";
-/// Bump when the layout below changes.
-pub const STATE_VERSION: u32 = 1;
+/// Bump when the layout below changes. 2: the largest overlap seen is kept.
+pub const STATE_VERSION: u32 = 2;
 
 fn put_out(w: &mut Writer, o: &ContactOut) {
     w.vec3(&o.force);
@@ -46,7 +46,7 @@ fn read_state(r: &mut Reader) -> Result<ContactState, String> {
 }
 
 /// The energy books' values, in the file's order (the baseline apart: it may be unset).
-fn books(l: &mut Ledger) -> [&mut f64; 8] {
+fn books(l: &mut Ledger) -> [&mut f64; 9] {
     let c = &mut l.contacts;
     [
         &mut c.dissipated.normal,
@@ -57,6 +57,7 @@ fn books(l: &mut Ledger) -> [&mut f64; 8] {
         &mut l.removed,
         &mut l.slept,
         &mut l.peak_mechanical,
+        &mut l.peak_overlap,
     ]
 }
 

@@ -1,0 +1,149 @@
+//! The plan's inputs: a campaign's jobs (from its file or from the store), which of them
+//! have finished, what their stored runs cost, and the rates to price the rest.
+
+use super::PlanJob;
+use super::rates::{Rates, StoredCost, calibrated};
+use crate::campaign::Campaign;
+use crate::run::{Job, Model, generation_key};
+use crate::scene::{DeviceKind, cache};
+use crate::store::JobRow;
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A group's label: its varied parameters, `path=value` in the campaign's order.
+pub fn group_label<'a>(params: impl IntoIterator<Item = (&'a String, &'a Value)>) -> String {
+    let parts: Vec<String> = params
+        .into_iter()
+        .map(|(k, v)| match v {
+            Value::String(s) => format!("{k}={s}"),
+            other => format!("{k}={other}"),
+        })
+        .collect();
+    if parts.is_empty() {
+        "(all jobs)".into()
+    } else {
+        parts.join(" ")
+    }
+}
+
+/// A job's entry in the plan; its sample is looked up in `cache_dir`.
+fn plan_job(group: String, job: Job, finished: bool, cache_dir: &Path) -> PlanJob {
+    let (dt, _) = job.time_step();
+    let sample_key = generation_key(&job, dt);
+    PlanJob {
+        sample_cached: cache::path_for(cache_dir, &sample_key).exists(),
+        group,
+        job,
+        sample_key,
+        finished,
+    }
+}
+
+/// The jobs and stored costs of a campaign: its file's jobs, each matched by key to the
+/// store's row when `store` has one.
+pub fn from_campaign(
+    campaign: &Campaign,
+    rows: &[JobRow],
+    cache_dir: &Path,
+) -> (Vec<PlanJob>, BTreeMap<String, Vec<StoredCost>>) {
+    let by_key: BTreeMap<&str, &JobRow> = rows.iter().map(|r| (r.key.as_str(), r)).collect();
+    let mut jobs = Vec::new();
+    let mut stored: BTreeMap<String, Vec<StoredCost>> = BTreeMap::new();
+    for e in &campaign.jobs {
+        let group = group_label(&e.params);
+        let row = by_key.get(e.key.as_str());
+        if let Some(cost) = row.and_then(|r| stored_cost(&e.job, r)) {
+            stored.entry(group.clone()).or_default().push(cost);
+        }
+        let finished = row.is_some_and(|r| r.state == "done" || r.state == "failed");
+        jobs.push(plan_job(group, e.job.clone(), finished, cache_dir));
+    }
+    (jobs, stored)
+}
+
+/// The same from the store alone (what `status` has): the campaign's current jobs.
+pub fn from_rows(
+    rows: &[JobRow],
+    cache_dir: &Path,
+) -> (Vec<PlanJob>, BTreeMap<String, Vec<StoredCost>>) {
+    let mut jobs = Vec::new();
+    let mut stored: BTreeMap<String, Vec<StoredCost>> = BTreeMap::new();
+    for r in rows {
+        let Some(job) = serde_json::to_string(&r.job)
+            .ok()
+            .and_then(|t| Job::from_json(&t).ok())
+            .and_then(|j| j.filled().ok())
+            .map(|(j, _)| j)
+        else {
+            continue;
+        };
+        let group = group_label(&r.params);
+        if let Some(cost) = stored_cost(&job, r) {
+            stored.entry(group.clone()).or_default().push(cost);
+        }
+        let finished = r.state == "done" || r.state == "failed";
+        jobs.push(plan_job(group, job, finished, cache_dir));
+    }
+    (jobs, stored)
+}
+
+fn stored_cost(job: &Job, row: &JobRow) -> Option<StoredCost> {
+    if row.state != "done" || row.result.is_empty() {
+        return None;
+    }
+    StoredCost::from_columns(job.model, job.n_part(), &row.result)
+}
+
+/// Where each device and model's rates come from: the campaign's own runs of that device
+/// and model, else the calibration (run now if `calibrate` and not cached; else an error).
+pub struct RateBook<'a> {
+    pub stored: Vec<(DeviceKind, Model, StoredCost)>,
+    pub cache_dir: &'a Path,
+    pub calibrate: bool,
+}
+
+impl RateBook<'_> {
+    pub fn new<'a>(
+        jobs: &[PlanJob],
+        stored: &BTreeMap<String, Vec<StoredCost>>,
+        cache_dir: &'a Path,
+        calibrate: bool,
+    ) -> RateBook<'a> {
+        let kind: BTreeMap<&str, (DeviceKind, Model)> = jobs
+            .iter()
+            .map(|j| (j.group.as_str(), (j.job.device, j.job.model)))
+            .collect();
+        let stored = stored
+            .iter()
+            .flat_map(|(g, costs)| {
+                let (d, m) = kind[g.as_str()];
+                costs.iter().map(move |c| (d, m, c.clone()))
+            })
+            .collect();
+        RateBook {
+            stored,
+            cache_dir,
+            calibrate,
+        }
+    }
+
+    pub fn rates(&self, device: DeviceKind, model: Model) -> Result<Rates, String> {
+        let own: Vec<StoredCost> = self
+            .stored
+            .iter()
+            .filter(|(d, m, _)| *d == device && *m == model)
+            .map(|(_, _, c)| c.clone())
+            .collect();
+        if let Some(r) = Rates::from_runs(&own) {
+            return Ok(r);
+        }
+        if self.calibrate {
+            calibrated(device, model, self.cache_dir)
+        } else {
+            super::rates::cached(device, model, self.cache_dir).ok_or_else(|| {
+                "no stored runs and no calibration on this machine yet: run `aor-campaign plan FILE` once".into()
+            })
+        }
+    }
+}
