@@ -28,6 +28,15 @@ fn repose_s(geom: &crate::scene::DeviceGeometry) -> f64 {
 /// sets how far the plane-strain plate rises before it clears every grain.
 const SAMPLE_VOID_RATIO_TO_TOP: f64 = 0.75;
 
+/// The plane-strain plate clears the grains this far up the sample's top (plus a grain),
+/// since they flow out under it while it rises: 0.090 m of 0.135 m at V/V_ref 1, rho 1111.
+const PLATE_TRAVEL_FRACTION: f64 = 0.67;
+
+/// A heap that flowed while the plate rose slowly rests sooner after it: the repose shrinks
+/// by this fraction of the rise's share of it (1.81 s after a 2.08 s rise at V/V_ref 1,
+/// against 2.55 s after an instant one).
+const REPOSE_SHORTENING: f64 = 0.35;
+
 /// Simulated seconds of each phase of one job.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct PhaseTimes {
@@ -56,7 +65,9 @@ impl PhaseTimes {
         let sample_top =
             n as f64 * template.volume * (1.0 + SAMPLE_VOID_RATIO_TO_TOP) / geom.base_area();
         let travel = match job.device {
-            DeviceKind::PlaneStrain => sample_top.min(geom.container_height()) + 2.0 * r,
+            DeviceKind::PlaneStrain => {
+                PLATE_TRAVEL_FRACTION * (sample_top.min(geom.container_height()) + 2.0 * r)
+            }
             DeviceKind::Axisymmetric => geom.max_wall_travel(),
         }
         .min(geom.max_wall_travel());
@@ -64,7 +75,11 @@ impl PhaseTimes {
             Release::Speed(v) => travel / v,
             Release::Instant => 0.0,
         };
-        let repose_s = repose_s(&geom).clamp(s.repose_min_time_s, s.repose_max_time_s);
+        let mut repose = repose_s(&geom);
+        if job.device == DeviceKind::PlaneStrain {
+            repose *= 1.0 - REPOSE_SHORTENING * (wall_travel_s / repose).min(1.0);
+        }
+        let repose_s = repose.clamp(s.repose_min_time_s, s.repose_max_time_s);
         Self {
             generation_s,
             wall_travel_s,
