@@ -92,7 +92,7 @@ fn stored_cost(job: &Job, row: &JobRow) -> Option<StoredCost> {
     if row.state != "done" || row.result.is_empty() {
         return None;
     }
-    StoredCost::from_columns(job.model, job.n_part(), &row.result)
+    StoredCost::from_columns(job.n_part(), &row.result)
 }
 
 /// Where each device and model's rates come from: the campaign's own runs of that device

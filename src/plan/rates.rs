@@ -91,7 +91,6 @@ impl Rates {
 /// The cost figures of one stored run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StoredCost {
-    pub model: Model,
     pub sample_from_cache: bool,
     pub generation_grain_steps: f64,
     pub collapse_grain_steps: f64,
@@ -106,14 +105,12 @@ pub struct StoredCost {
 impl StoredCost {
     /// From a stored result's columns (the store's `results` row, as `job_rows` gives it).
     pub fn from_columns(
-        model: Model,
         n_part: usize,
         c: &serde_json::Map<String, serde_json::Value>,
     ) -> Option<Self> {
         let f = |k: &str| c.get(k).and_then(|v| v.as_f64());
         let grains = f("initial_particles")?;
         Some(Self {
-            model,
             sample_from_cache: c
                 .get("sample_from_cache")
                 .and_then(|v| v.as_bool().or_else(|| v.as_i64().map(|i| i != 0)))
@@ -218,7 +215,6 @@ mod tests {
 
     fn cost(cached: bool, generation: f64, col: f64) -> StoredCost {
         StoredCost {
-            model: Model::Clump,
             sample_from_cache: cached,
             generation_grain_steps: generation,
             collapse_grain_steps: col,
