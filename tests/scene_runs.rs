@@ -212,6 +212,23 @@ fn a_heap_still_moving_at_the_time_limit_is_not_settled() {
 }
 
 #[test]
+fn a_sample_still_falling_at_the_generation_limit_is_not_settled_with_its_record() {
+    let mut job = small_job(DeviceKind::PlaneStrain, 1e4);
+    job.stop.generation_min_time_s = 0.0;
+    job.stop.generation_max_time_s = 0.05;
+    let r = run(&job);
+    assert_eq!(r.status, RunStatus::NotSettled);
+    assert_eq!(r.steps_collapse, 0, "no collapse after an unsettled sample");
+    // What the generation saw up to its limit is kept, as for a settled one.
+    let d = &r.diagnostics;
+    assert!(
+        d.peak_overlap_generation
+            .is_some_and(|o| (0.0..0.3).contains(&o))
+    );
+    assert!(d.energy_error_generation.is_some_and(f64::is_finite));
+}
+
+#[test]
 fn the_saved_sample_and_end_state_re_measure_to_the_runs_values_and_vtk_frames_exist() {
     let dir = temp_dir("state");
     let state = dir.join("end.json");

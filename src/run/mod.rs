@@ -190,12 +190,16 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
                     ke_ratio,
                     unbalanced,
                     steps,
+                    peak_overlap,
+                    energy_error,
                     ..
                 }) => {
                     r.status = RunStatus::NotSettled;
                     r.steps_generation = steps;
                     r.diagnostics.generation_ke_ratio = Some(ke_ratio);
                     r.diagnostics.generation_unbalanced = Some(unbalanced);
+                    r.diagnostics.peak_overlap_generation = Some(peak_overlap);
+                    r.diagnostics.energy_error_generation = Some(energy_error);
                     r.notes
                         .push("the sample did not settle: no collapse was run".into());
                     r.wall_s_generation = started.elapsed().as_secs_f64();

@@ -53,6 +53,10 @@ pub enum GenerationError {
         ke_ratio: f64,
         unbalanced: f64,
         steps: u64,
+        /// The largest overlap and the energy-balance error at the limit, as in a
+        /// [`SettleReport`].
+        peak_overlap: f64,
+        energy_error: f64,
     },
     #[error("generation: {0}")]
     Unstable(Unstable),
@@ -174,6 +178,8 @@ fn settle(
                     ke_ratio: ratio,
                     unbalanced,
                     steps: world.step_count(),
+                    peak_overlap: world.peak_overlap_fraction(),
+                    energy_error: world.energy_error_fraction(),
                 });
             }
         }
