@@ -270,32 +270,9 @@ fn expectation(path: &str) -> Option<&'static str> {
     })
 }
 
-/// The `stop` fields that decide the sample: the check interval and the `generation_*` ones.
-fn generation_rules(stop: &crate::scene::StopRules) -> Value {
-    let mut v = serde_json::to_value(stop).expect("plain data");
-    if let Some(o) = v.as_object_mut() {
-        o.retain(|k, _| k == "check_interval_steps" || k.starts_with("generation_"));
-    }
-    v
-}
-
-/// What determines the generated sample, conservatively (a superset of the sample
-/// cache's key, so jobs with equal sample keys may share a sample, others never do).
+/// The sample cache's own key of the filled job (`run::generation_key`), shortened: jobs
+/// with equal sample keys generate the very same sample.
 fn sample_key(job: &Job) -> String {
-    let v = serde_json::json!({
-        "device": job.device,
-        "model": job.model,
-        "n_part": job.n_part,
-        "seed": job.seed,
-        "rho": job.rho,
-        "dt": job.dt,
-        "dt_fraction": job.dt_fraction,
-        "phi_gen": job.phi_gen,
-        "phi_gen_wall": job.phi_gen_wall,
-        "generation_rules": generation_rules(&job.stop),
-        "stability": job.stability,
-        "contact": job.contact,
-        "geometry": job.geometry,
-    });
-    sha256_hex(&canonical_json(&v))[..16].to_string()
+    let (dt, _) = job.time_step();
+    sha256_hex(&crate::run::generation_key(job, dt))[..16].to_string()
 }

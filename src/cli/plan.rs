@@ -56,24 +56,10 @@ pub fn estimate(
         Vec::new()
     };
     let (jobs, stored) = plan::from_campaign(campaign, &rows, &cache_dir);
-    let without_calibration = RateBook::new(&jobs, &stored, &cache_dir, false);
-    if jobs.iter().any(|j| {
-        without_calibration
-            .rates(j.job.device, j.job.model)
-            .is_err()
-    }) {
+    if RateBook::new(&jobs, &stored, &cache_dir, false).needs_calibration(&jobs) {
         eprintln!("plan: measuring this machine's rates (seconds, once per machine and version)");
     }
-    let book = RateBook::new(&jobs, &stored, &cache_dir, true);
-    let p = plan::plan(
-        &jobs,
-        &stored,
-        &mut |d, m| book.rates(d, m),
-        workers,
-        slurm_tasks,
-    )
-    .map_err(anyhow::Error::msg)?;
-    Ok(p)
+    plan::priced(&jobs, &stored, &cache_dir, true, workers, slurm_tasks).map_err(anyhow::Error::msg)
 }
 
 /// The one-line summary `submit` and `status` print.

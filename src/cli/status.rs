@@ -152,9 +152,8 @@ fn plan_summary(store: &Store, db: &std::path::Path, campaign: &str) -> Option<P
     let cache_dir = crate::campaign::pool::cache_dir_for(db);
     let rows = store.job_rows(Some(campaign)).ok()?;
     let (jobs, stored) = crate::plan::from_rows(&rows, &cache_dir);
-    let book = crate::plan::RateBook::new(&jobs, &stored, &cache_dir, false);
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let p = crate::plan::plan(&jobs, &stored, &mut |d, m| book.rates(d, m), workers, None).ok()?;
+    let p = crate::plan::priced(&jobs, &stored, &cache_dir, false, workers, None).ok()?;
     Some(PlanSummary {
         core_hours_left: p.core_hours_left,
         wall_s: p.wall_s,

@@ -97,6 +97,7 @@ fn stored_cost(job: &Job, row: &JobRow) -> Option<StoredCost> {
 
 /// Where each device and model's rates come from: the campaign's own runs of that device
 /// and model, else the calibration (run now if `calibrate` and not cached; else an error).
+#[derive(Clone)]
 pub struct RateBook<'a> {
     pub stored: Vec<(DeviceKind, Model, StoredCost)>,
     pub cache_dir: &'a Path,
@@ -128,6 +129,16 @@ impl RateBook<'_> {
         }
     }
 
+    /// Whether pricing `jobs` needs a calibration run that is not cached yet.
+    pub fn needs_calibration(&self, jobs: &[PlanJob]) -> bool {
+        let cached_only = RateBook {
+            calibrate: false,
+            ..self.clone()
+        };
+        jobs.iter()
+            .any(|j| cached_only.rates(j.job.device, j.job.model).is_err())
+    }
+
     pub fn rates(&self, device: DeviceKind, model: Model) -> Result<Rates, String> {
         let own: Vec<StoredCost> = self
             .stored
@@ -146,4 +157,23 @@ impl RateBook<'_> {
             })
         }
     }
+}
+
+/// Prices `jobs` with the rates of `RateBook` (calibrating where `calibrate` allows).
+pub fn priced(
+    jobs: &[PlanJob],
+    stored: &BTreeMap<String, Vec<StoredCost>>,
+    cache_dir: &Path,
+    calibrate: bool,
+    workers: usize,
+    slurm_tasks: Option<usize>,
+) -> Result<super::CampaignPlan, String> {
+    let book = RateBook::new(jobs, stored, cache_dir, calibrate);
+    super::plan(
+        jobs,
+        stored,
+        &mut |d, m| book.rates(d, m),
+        workers,
+        slurm_tasks,
+    )
 }

@@ -7,7 +7,7 @@ pub mod inputs;
 pub mod phases;
 pub mod rates;
 
-pub use inputs::{RateBook, from_campaign, from_rows, group_label};
+pub use inputs::{RateBook, from_campaign, from_rows, group_label, priced};
 pub use phases::PhaseTimes;
 pub use rates::{RateSource, Rates, StoredCost, calibrated};
 

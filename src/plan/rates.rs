@@ -55,20 +55,6 @@ pub fn calibration_job(device: DeviceKind, model: Model) -> Job {
 }
 
 impl Rates {
-    /// The rates of one run, if it went through both phases.
-    fn of_run(r: &RunResult) -> Option<Self> {
-        let grains = r.initial_particles.max(1) as f64;
-        let generation = r.steps_generation as f64 * r.job.n_part() as f64;
-        let collapse = r.steps_collapse as f64 * grains;
-        (generation > 0.0 && collapse > 0.0 && !r.sample_from_cache).then(|| Self {
-            generation_s_per_grain_step: r.wall_s_generation / generation,
-            collapse_s_per_grain_step: r.wall_s_collapse / collapse,
-            measure_s_per_grain: r.wall_s_measure / grains,
-            source: RateSource::Calibration,
-            runs: 1,
-        })
-    }
-
     /// The pooled rates of stored runs (total time over total grain-steps, phase by phase):
     /// `None` without a run that generated its own sample.
     pub fn from_runs(runs: &[StoredCost]) -> Option<Self> {
@@ -103,6 +89,22 @@ pub struct StoredCost {
 }
 
 impl StoredCost {
+    /// From a run's result, as the store would hold it.
+    pub fn from_result(r: &RunResult) -> Self {
+        let grains = r.initial_particles as f64;
+        Self {
+            sample_from_cache: r.sample_from_cache,
+            generation_grain_steps: r.steps_generation as f64 * r.job.n_part() as f64,
+            collapse_grain_steps: r.steps_collapse as f64 * grains,
+            grains,
+            wall_s_generation: r.wall_s_generation,
+            wall_s_collapse: r.wall_s_collapse,
+            wall_s_measure: r.wall_s_measure,
+            sim_time_generation_s: r.sim_time_generation_s,
+            sim_time_collapse_s: r.sim_time_s,
+        }
+    }
+
     /// From a stored result's columns (the store's `results` row, as `job_rows` gives it).
     pub fn from_columns(
         n_part: usize,
@@ -204,9 +206,14 @@ pub fn calibrate(job: &Job) -> Result<Rates, String> {
     let pool = single_thread_pool()?;
     let json = serde_json::to_string(job).expect("plain data");
     let result = run_one(&pool, &json, &RunOptions::default())?;
-    Rates::of_run(&result).ok_or_else(|| {
-        "the calibration run did not go through both phases: its rates are undefined".into()
-    })
+    Rates::from_runs(&[StoredCost::from_result(&result)])
+        .map(|r| Rates {
+            source: RateSource::Calibration,
+            ..r
+        })
+        .ok_or_else(|| {
+            "the calibration run did not go through both phases: its rates are undefined".into()
+        })
 }
 
 #[cfg(test)]
