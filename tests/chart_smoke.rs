@@ -129,6 +129,24 @@ fn every_kind_renders_to_png_and_svg() {
         "tradeoff-dev",
         one,
     );
+    // One column per series (device and wall speed): four.
+    let stability = run(
+        s(&with("stability", &["--x", "n_part"])),
+        "stability",
+        (4000, 2020),
+    );
+    assert!(
+        stability.contains("not counted in the means: 1 not settled, 0 unstable, 1 failed"),
+        "stability footer"
+    );
+    assert!(
+        stability.contains("ended: not settled"),
+        "the failure's reason"
+    );
+    assert!(
+        stability.contains("wall time per settled run"),
+        "the cost axis"
+    );
     let states = run(s(&with("states", &["--csl", "0.9,0.1,0.5"])), "states", two);
     assert!(states.contains("CSL e = 0.9"), "the critical-state line");
     let state_args = |kind: &str| {

@@ -38,6 +38,8 @@ cases! {
     elastic_energy => "elastic-energy",
     rest_overlap => "rest-overlap",
     incline_stick_slip => "incline-stick-slip",
+    clump_collision_rotation => "clump-collision-rotation",
+    dense_packing_drift => "dense-packing-drift",
     free_rotation => "free-rotation",
     energy_balance => "energy-balance",
     determinism => "determinism",

@@ -26,6 +26,10 @@ pub enum ChartCommand {
     /// The sub-volume void ratio of a saved state against C for several N_mc, and the
     /// tetrahedra value.
     Subvolume(SubvolumeArgs),
+    /// Where a speed-up fails: per device, the runs that ended unstable (with their reasons)
+    /// and the cost per run, then the AOR (both methods), lost grains, Z and e_final against
+    /// the parameter, with the smallest value as the reference band.
+    Stability(StabilityArgs),
     /// Final heaps in the (e, p) plane (with a critical-state line), and alpha against phi_mob.
     States(StatesArgs),
 }
@@ -95,6 +99,19 @@ pub struct TradeoffArgs {
     /// only the first run on each sample pays).
     #[arg(long, default_value = "wall_s_total")]
     pub time: String,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct StabilityArgs {
+    #[command(flatten)]
+    pub c: CampaignArgs,
+    /// The parameter on the x axis.
+    #[arg(long, default_value = "dt_fraction")]
+    pub x: String,
+    /// A campaign of the same series with a stability check relaxed (e.g. dt-map-relaxed):
+    /// its runs' endings are drawn dashed beside the campaign's.
+    #[arg(long)]
+    pub relaxed: Option<String>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -219,6 +236,18 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
                 &a.time,
             );
             write(fig, &a.c.out)
+        }
+        ChartCommand::Stability(a) => {
+            let store = open(&a.c.db)?;
+            let (c, rows) = chart::load(&store, &a.c.campaign)?;
+            let relaxed = match &a.relaxed {
+                Some(name) => Some(chart::load(&store, name)?.1),
+                None => None,
+            };
+            write(
+                chart::stability::figure(&c, &rows, &a.x, relaxed.as_deref()),
+                &a.c.out,
+            )
         }
         ChartCommand::Window(a) => {
             let s = read_state(&a.state)?;

@@ -2,6 +2,7 @@
 
 use super::db_args::DbArgs;
 use crate::report::compare::{Selector, compare};
+use crate::report::equivalence::{EquivalenceSpec, equivalence};
 use crate::report::size_effect::size_series;
 use crate::report::{Format, analysis_format, build, check_metrics, render};
 use crate::store::Store;
@@ -33,6 +34,11 @@ pub struct ReportArgs {
     /// and the Welch t-test p-value.
     #[arg(long, value_delimiter = ',')]
     pub compare: Option<Vec<Selector>>,
+    /// Equivalence of each value of a parameter to a reference value (two one-sided Welch
+    /// tests per device and metric against the margins in FILE, e.g.
+    /// campaigns/equivalence/dt-confirm.json).
+    #[arg(long, value_name = "FILE")]
+    pub equivalence: Option<std::path::PathBuf>,
 }
 
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
@@ -44,6 +50,17 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     }
     super::collect::collect_first(&args.db.db, args.campaign.as_deref())?;
     let store = Store::open(&args.db.db)?;
+    if let Some(file) = &args.equivalence {
+        let spec = EquivalenceSpec::load(file).map_err(anyhow::Error::msg)?;
+        let (_, rows) = crate::report::chart::load(&store, &spec.campaign)?;
+        let list =
+            equivalence(&rows, &spec).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+        print!(
+            "{}",
+            analysis_format::equivalence(&spec, &list, args.format)
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
     if let Some(sel) = &args.compare {
         if sel.len() != 2 {
             anyhow::bail!("--compare takes two selectors A,B, got {}", sel.len());

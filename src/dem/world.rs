@@ -378,6 +378,12 @@ impl World {
         self.wake_all();
     }
 
+    /// Cundall's local damping from now on (a settled packing left to itself, a phase's own
+    /// value); the energy books keep what it dissipated so far.
+    pub fn set_local_damping(&mut self, lambda: f64) {
+        self.params.local_damping = lambda;
+    }
+
     /// Replaces the contact model; every existing contact draws its properties again
     /// (the collapse takes the run's values after a generation with `phi_gen`).
     pub fn set_contact_model(&mut self, model: ContactModel) {

@@ -1,7 +1,8 @@
-//! Rendering `report --fits` and `report --compare`: aligned tables (or Markdown) with the
-//! runs counted and left out, or JSON.
+//! Rendering `report --fits`, `report --compare` and `report --equivalence`: aligned tables
+//! (or Markdown) with the runs counted and left out, or JSON.
 
 use super::compare::{Comparison, Selector};
+use super::equivalence::{DeviceEquivalence, EquivalenceSpec};
 use super::format::{Format, grid, short};
 use super::size_effect::SizeSeries;
 use serde_json::json;
@@ -134,5 +135,87 @@ pub fn compare(a: &Selector, b: &Selector, list: &[Comparison], format: Format) 
     format!(
         "A = {a}, B = {b}: diff = mean_A - mean_B, se = sqrt(s_A^2/n_A + s_B^2/n_B), Welch t-test (two-sided p); left out = not settled, unstable, failed, unfinished\n\n{}",
         grid(&header, &rows, format == Format::Markdown)
+    )
+}
+
+pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: Format) -> String {
+    if format == Format::Json || format == Format::Csv {
+        return serde_json::to_string_pretty(&json!({ "spec": spec, "devices": list }))
+            .expect("plain data")
+            + "\n";
+    }
+    let header: Vec<String> = [
+        "device", &spec.x, "metric", "n", "n_ref", "mean", "mean_ref", "diff", "ci_lo", "ci_hi",
+        "margin", "p", "verdict",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let cell = |v: Option<f64>| v.map_or("-".to_string(), short);
+    let mut rows = Vec::new();
+    let mut notes = Vec::new();
+    for d in list {
+        if d.reference_left_out.total() > 0 {
+            notes.push(format!(
+                "{} reference {} = {}: {}",
+                d.device,
+                spec.x,
+                short(d.reference),
+                d.reference_left_out.describe()
+            ));
+        }
+        for s in &d.steps {
+            for t in &s.tests {
+                let verdict = match t.tost {
+                    Some(x) if x.equivalent => "equivalent",
+                    Some(_) => "not shown",
+                    None => "too few runs",
+                };
+                rows.push(vec![
+                    d.device.clone(),
+                    short(s.x),
+                    t.metric.clone(),
+                    t.step.map_or(0, |v| v.n).to_string(),
+                    t.reference.map_or(0, |v| v.n).to_string(),
+                    cell(t.step.map(|v| v.mean)),
+                    cell(t.reference.map(|v| v.mean)),
+                    cell(t.tost.map(|x| x.diff)),
+                    cell(t.tost.map(|x| x.lo)),
+                    cell(t.tost.map(|x| x.hi)),
+                    t.tost.map_or("-".into(), |x| short(x.margin)),
+                    cell(t.tost.map(|x| x.p)),
+                    verdict.to_string(),
+                ]);
+            }
+            if s.left_out.total() > 0 {
+                notes.push(format!(
+                    "{} {} = {}: {} (a step with runs left out is not free)",
+                    d.device,
+                    spec.x,
+                    short(s.x),
+                    s.left_out.describe()
+                ));
+            }
+        }
+        notes.push(format!(
+            "{}: largest free {}: {}",
+            d.device,
+            spec.x,
+            d.largest_free.map_or("none".to_string(), |x| format!(
+                "{} (every metric equivalent at it and at every smaller step)",
+                short(x)
+            ))
+        ));
+    }
+    let level = 100.0 * (1.0 - 2.0 * spec.alpha);
+    format!(
+        "campaign {}: each {} against {} = {}; diff = mean - mean_ref with its {level:.0} % interval (Welch); equivalent when the interval lies inside +-margin (two one-sided tests at {})\n\n{}{}",
+        spec.campaign,
+        spec.x,
+        spec.x,
+        short(spec.reference),
+        spec.alpha,
+        grid(&header, &rows, format == Format::Markdown),
+        notes.iter().map(|n| format!("{n}\n")).collect::<String>()
     )
 }

@@ -4,6 +4,7 @@
 pub mod analysis_format;
 pub mod chart;
 pub mod compare;
+pub mod equivalence;
 pub mod fit;
 pub mod format;
 pub mod group;

@@ -9,6 +9,7 @@ mod potential_cases;
 pub mod pp_poses;
 mod shape_cases;
 mod static_cases;
+mod step_cases;
 
 use serde::Serialize;
 
@@ -65,6 +66,11 @@ pub const CASES: &[(&str, CaseFn)] = &[
     ("energy-balance", invariants::energy_balance),
     ("determinism", invariants::determinism),
     ("unstable-step", invariants::unstable_step),
+    (
+        "clump-collision-rotation",
+        step_cases::clump_collision_rotation,
+    ),
+    ("dense-packing-drift", step_cases::dense_packing_drift),
     ("pp-sphere-collision", potential_cases::pp_sphere_collision),
     (
         "pp-minimax-brute-force",

@@ -6,6 +6,8 @@
 pub struct Axis {
     pub label: String,
     pub log: bool,
+    /// The data range to show whatever the layers hold (panels that share an axis).
+    pub range: Option<(f64, f64)>,
 }
 
 impl Axis {
@@ -13,6 +15,7 @@ impl Axis {
         Self {
             label: label.into(),
             log: false,
+            range: None,
         }
     }
 
@@ -20,6 +23,7 @@ impl Axis {
         Self {
             label: label.into(),
             log: true,
+            range: None,
         }
     }
 
@@ -28,7 +32,14 @@ impl Axis {
         Self {
             label: label.into(),
             log: spans_decades(values),
+            range: None,
         }
+    }
+
+    /// The same axis showing at least `lo..hi`.
+    pub fn spanning(mut self, lo: f64, hi: f64) -> Self {
+        self.range = Some((lo, hi));
+        self
     }
 }
 
@@ -101,6 +112,14 @@ pub struct Panel {
     pub layers: Vec<Layer>,
     /// The legend in the lower right instead of the upper right.
     pub legend_low: bool,
+    /// A second y axis on the right with its own layers (e.g. the cost per run).
+    pub secondary: Option<Secondary>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Secondary {
+    pub y: Axis,
+    pub layers: Vec<Layer>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -109,6 +128,8 @@ pub struct Figure {
     pub panels: Vec<Panel>,
     /// Lines under the panels: runs per point, runs left out, notes.
     pub footer: Vec<String>,
+    /// Panels per row, filled row by row.
+    pub columns: usize,
     /// Pixels (PNG) or SVG user units.
     pub size: (u32, u32),
 }
@@ -122,6 +143,29 @@ impl Layer {
             | Layer::Band { name, .. }
             | Layer::Bars { name, .. } => name.as_deref(),
         }
+    }
+
+    /// The same layer with every y value (marks with their error bars) passed through `f`.
+    pub fn map_y(&self, f: impl Fn(f64) -> f64) -> Layer {
+        let mut out = self.clone();
+        match &mut out {
+            Layer::Marks { marks, .. } => {
+                for m in marks {
+                    let (lo, hi) = (m.err.map(|e| f(m.y - e)), m.err.map(|e| f(m.y + e)));
+                    m.y = f(m.y);
+                    // Symmetric bars on the new scale: the larger half keeps the spread visible.
+                    m.err = lo.zip(hi).map(|(lo, hi)| (m.y - lo).max(hi - m.y));
+                }
+            }
+            Layer::Scatter { points, .. } | Layer::Curve { points, .. } => {
+                points.iter_mut().for_each(|p| p.1 = f(p.1));
+            }
+            Layer::Band { lo, hi, .. } => {
+                (*lo, *hi) = (f(*lo), f(*hi));
+            }
+            Layer::Bars { bars, .. } => bars.iter_mut().for_each(|b| b.2 = f(b.2)),
+        }
+        out
     }
 
     /// The data's extent `(x, y)` pairs, in data units (bars include 0; bands only y).

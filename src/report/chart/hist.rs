@@ -80,12 +80,14 @@ pub fn figure(
             y: Axis::linear("runs per bin (–)"),
             layers,
             legend_low: false,
+            secondary: None,
         }],
         footer: vec![format!(
             "campaign {campaign}: {total} settled runs in {} groups, {k} bins of {w:.3}; legend: n, mean ± std; {}",
             groups.len(),
             left.describe()
         )],
+        columns: 1,
         size: SIZE,
     }
 }

@@ -7,12 +7,13 @@ pub mod labels;
 pub mod param;
 pub mod render;
 pub mod size;
+pub mod stability;
 pub mod states;
 pub mod subvolume;
 pub mod tradeoff;
 pub mod window;
 
-pub use figure::{Axis, Figure, Layer, Mark, Panel};
+pub use figure::{Axis, Figure, Layer, Mark, Panel, Secondary};
 pub use render::save;
 
 use crate::store::{CampaignRow, JobRow, Store};

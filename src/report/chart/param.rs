@@ -100,6 +100,7 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], x: &str, y: &str) -> Figu
                 y: Axis::linear(label(y)),
                 layers: top,
                 legend_low: false,
+                secondary: None,
             },
             Panel {
                 caption: None,
@@ -110,9 +111,11 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], x: &str, y: &str) -> Figu
                 ),
                 layers: bottom,
                 legend_low: false,
+                secondary: None,
             },
         ],
         footer,
+        columns: 1,
         size: SIZE_TWO,
     }
 }

@@ -1,7 +1,7 @@
 //! Drawing a [`Figure`] with plotters, as PNG or SVG by the file's extension. The font is
 //! DejaVu Sans, built into the program: no system font is needed.
 
-use super::figure::{Axis, Figure, Layer, Panel};
+use super::figure::{Axis, Figure, Layer, Panel, Secondary};
 use anyhow::{Context, bail};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -69,7 +69,8 @@ where
 {
     root.fill(&WHITE)?;
     let (w, h) = fig.size;
-    let scale = f64::from(w) / 1000.0;
+    // Fonts and strokes scale with one column's width.
+    let scale = f64::from(w) / (1000.0 * fig.columns.max(1) as f64);
     let px = |v: f64| (v * scale).round() as i32;
     let root = root.titled(&fig.title, (FONT, px(30.0)))?;
     // DejaVu Sans averages about 0.5 em per character at the footer's size.
@@ -85,7 +86,8 @@ where
             (px(12.0), px(2.0) + i as i32 * px(26.0)),
         )?;
     }
-    let areas = body.split_evenly((fig.panels.len().max(1), 1));
+    let columns = fig.columns.max(1);
+    let areas = body.split_evenly((fig.panels.len().div_ceil(columns).max(1), columns));
     for (panel, area) in fig.panels.iter().zip(&areas) {
         draw_panel(panel, area, scale)?;
     }
@@ -162,6 +164,33 @@ fn tick(v: f64, log: bool) -> String {
     }
 }
 
+/// The secondary axis' range (in its plot coordinates) and its layers moved onto the
+/// primary axis, where they are drawn: the right-hand ticks read them back.
+fn secondary_layers(
+    sec: &Secondary,
+    primary: &Axis,
+    (y0, y1): (f64, f64),
+    (top, bottom): (f64, f64),
+) -> (f64, f64, Vec<Layer>) {
+    let (s0, s1) = range(
+        sec.layers
+            .iter()
+            .flat_map(|l| l.extent())
+            .filter_map(|(_, y)| t(&sec.y, y)),
+        top,
+        bottom,
+    );
+    let to_primary = |v: f64| {
+        let Some(ts) = t(&sec.y, v) else {
+            return f64::NAN;
+        };
+        let yp = y0 + (ts - s0) / (s1 - s0) * (y1 - y0);
+        if primary.log { 10f64.powf(yp) } else { yp }
+    };
+    let mapped = sec.layers.iter().map(|l| l.map_y(to_primary)).collect();
+    (s0, s1, mapped)
+}
+
 fn draw_panel<DB: DrawingBackend>(
     panel: &Panel,
     area: &DrawingArea<DB, Shift>,
@@ -172,14 +201,28 @@ where
 {
     let px = |v: f64| (v * scale).round() as i32;
     let extents: Vec<(Option<f64>, f64)> = panel.layers.iter().flat_map(|l| l.extent()).collect();
+    let second: &[Layer] = panel.secondary.as_ref().map_or(&[], |s| &s.layers);
+    let second_x: Vec<f64> = second
+        .iter()
+        .flat_map(|l| l.extent())
+        .filter_map(|e| e.0)
+        .collect();
     let (x0, x1) = range(
         extents
             .iter()
-            .filter_map(|(x, _)| x.and_then(|x| t(&panel.x, x))),
+            .filter_map(|e| e.0)
+            .chain(second_x)
+            .chain(panel.x.range.into_iter().flat_map(|(a, b)| [a, b]))
+            .filter_map(|x| t(&panel.x, x)),
         0.0,
         0.0,
     );
-    let entries = panel.layers.iter().filter(|l| l.name().is_some()).count() as f64;
+    let entries = panel
+        .layers
+        .iter()
+        .chain(second)
+        .filter(|l| l.name().is_some())
+        .count() as f64;
     let room = (0.075 * entries).min(0.9);
     let (top, bottom) = if panel.legend_low {
         (0.0, room)
@@ -196,10 +239,19 @@ where
         .margin(px(14.0))
         .x_label_area_size(px(70.0))
         .y_label_area_size(px(95.0));
+    if panel.secondary.is_some() {
+        builder.right_y_label_area_size(px(95.0));
+    }
     if let Some(c) = &panel.caption {
         builder.caption(c, (FONT, px(24.0)));
     }
-    let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1)?;
+    let (s0, s1, mapped) = match &panel.secondary {
+        Some(sec) => secondary_layers(sec, &panel.y, (y0, y1), (top, bottom)),
+        None => (y0, y1, Vec::new()),
+    };
+    let mut chart = builder
+        .build_cartesian_2d(x0..x1, y0..y1)?
+        .set_secondary_coord(x0..x1, s0..s1);
     let (xlog, ylog) = (panel.x.log, panel.y.log);
     let fx = move |v: &f64| tick(*v, xlog);
     let fy = move |v: &f64| tick(*v, ylog);
@@ -225,10 +277,26 @@ where
         .light_line_style(RGBColor(238, 238, 238))
         .bold_line_style(RGBColor(215, 215, 215))
         .draw()?;
+    if let Some(sec) = &panel.secondary {
+        let slog = sec.y.log;
+        let fs = move |v: &f64| tick(*v, slog);
+        chart
+            .configure_secondary_axes()
+            .y_desc(&sec.y.label)
+            .axis_desc_style((FONT, px(24.0)))
+            .label_style((FONT, px(20.0)))
+            .y_labels(if slog {
+                ((s1 - s0).ceil() as usize + 1).max(4)
+            } else {
+                7
+            })
+            .y_label_formatter(&fs)
+            .draw()?;
+    }
     let stroke = px(3.0).max(1) as u32;
     let font = (FONT, px(18.0)).into_font();
     let mut named = false;
-    for layer in &panel.layers {
+    for layer in panel.layers.iter().chain(&mapped) {
         match layer {
             Layer::Band {
                 name,

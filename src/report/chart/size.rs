@@ -132,6 +132,7 @@ pub fn figure(campaign: &str, all: &[SizeSeries]) -> Figure {
                 y: Axis::linear(label("aor_deg")),
                 layers: top,
                 legend_low: false,
+                secondary: None,
             },
             Panel {
                 caption: None,
@@ -141,9 +142,11 @@ pub fn figure(campaign: &str, all: &[SizeSeries]) -> Figure {
                 y: Axis::linear(label("aor_deg")),
                 layers: bottom,
                 legend_low: false,
+                secondary: None,
             },
         ],
         footer,
+        columns: 1,
         size: SIZE_TWO,
     }
 }

@@ -110,6 +110,7 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], by: &[String], csl: Optio
                 y: Axis::linear(label("void_ratio_final")),
                 layers: ep,
                 legend_low: false,
+                secondary: None,
             },
             Panel {
                 caption: None,
@@ -117,9 +118,11 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], by: &[String], csl: Optio
                 y: Axis::linear(label("aor_deg")),
                 layers: aphi,
                 legend_low: true,
+                secondary: None,
             },
         ],
         footer,
+        columns: 1,
         size: SIZE_TWO,
     }
 }

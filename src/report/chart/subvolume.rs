@@ -78,8 +78,10 @@ pub fn figure(
             y: Axis::linear("void ratio e (–)"),
             layers,
             legend_low: false,
+            secondary: None,
         }],
         footer,
+        columns: 1,
         size: SIZE,
     }
 }

@@ -90,6 +90,7 @@ pub fn figure(
             y: Axis::linear(y),
             layers: bands,
             legend_low: false,
+            secondary: None,
         }],
         footer: vec![
             format!(
@@ -100,6 +101,7 @@ pub fn figure(
             ),
             faithful_line(x, &refs, faithful.is_some()),
         ],
+        columns: 1,
         size: SIZE,
     }
 }

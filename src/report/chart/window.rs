@@ -65,8 +65,10 @@ pub fn figure(
                 join: true,
             }],
             legend_low: true,
+            secondary: None,
         }],
         footer,
+        columns: 1,
         size: SIZE,
     }
 }

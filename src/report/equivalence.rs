@@ -1,0 +1,396 @@
+//! `report --equivalence FILE`: is a cheaper setting *equivalent* to the reference, not
+//! merely "not significantly different"? Per device, step and metric, two one-sided Welch
+//! tests (TOST) of the difference of means against a margin written in a file before the
+//! runs. A step is free when every metric is equivalent, none of its runs was left out,
+//! and the same holds for every smaller step tested.
+
+use super::series::{LeftOut, left_out, metric, param, settled};
+use super::stats::{Summary, summarize};
+use super::welch::welch;
+use crate::campaign::json_path;
+use crate::report::format::plain;
+use crate::store::JobRow;
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, StudentsT};
+use std::collections::BTreeMap;
+
+/// The file: which campaign, which parameter, the reference value and the margins per
+/// device and metric (in the metric's units).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct EquivalenceSpec {
+    pub campaign: String,
+    /// Where the margins come from, for the reader.
+    #[serde(default)]
+    pub description: String,
+    /// The job parameter that varies (a JSON path, e.g. `dt_fraction`).
+    pub x: String,
+    pub reference: f64,
+    /// Each one-sided test's level.
+    #[serde(default = "default_alpha")]
+    pub alpha: f64,
+    pub margins: BTreeMap<String, BTreeMap<String, f64>>,
+}
+
+fn default_alpha() -> f64 {
+    0.05
+}
+
+impl EquivalenceSpec {
+    /// Reads and checks the file; errors name the file and the bad field.
+    pub fn load(path: &std::path::Path) -> Result<Self, String> {
+        let file = path.display();
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: {e}"))?;
+        let spec: Self = serde_json::from_str(&text).map_err(|e| format!("{file}: {e}"))?;
+        spec.check().map_err(|e| format!("{file}: {e}"))?;
+        Ok(spec)
+    }
+
+    pub fn check(&self) -> Result<(), String> {
+        if !(self.alpha > 0.0 && self.alpha < 0.5) {
+            return Err(format!("alpha: must lie in (0, 0.5), got {}", self.alpha));
+        }
+        if !self.reference.is_finite() {
+            return Err("reference: must be a number".into());
+        }
+        if self.margins.is_empty() {
+            return Err("margins: give at least one device".into());
+        }
+        for (device, metrics) in &self.margins {
+            if metrics.is_empty() {
+                return Err(format!("margins.{device}: give at least one metric"));
+            }
+            for (m, v) in metrics {
+                super::check_metrics(std::slice::from_ref(m))
+                    .map_err(|e| format!("margins.{device}.{m}: {e}"))?;
+                if !(v.is_finite() && *v > 0.0) {
+                    return Err(format!(
+                        "margins.{device}.{m}: a margin must be a positive number, got {v}"
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Two one-sided tests of `H0: |mean_a - mean_ref| >= margin`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Tost {
+    /// `mean_a - mean_ref`.
+    pub diff: f64,
+    pub se: f64,
+    /// Welch–Satterthwaite.
+    pub dof: f64,
+    /// The `1 - 2 alpha` confidence interval of `diff`.
+    pub lo: f64,
+    pub hi: f64,
+    pub margin: f64,
+    /// The larger of the two one-sided p-values.
+    pub p: f64,
+    pub equivalent: bool,
+}
+
+/// `None` with fewer than two runs on a side or no spread at all.
+pub fn tost(a: &Summary, reference: &Summary, margin: f64, alpha: f64) -> Option<Tost> {
+    let w = welch(a, reference)?;
+    let t = StudentsT::new(0.0, 1.0, w.dof).ok()?;
+    let p_low = 1.0 - t.cdf((w.diff + margin) / w.se);
+    let p_high = t.cdf((w.diff - margin) / w.se);
+    let p = p_low.max(p_high);
+    let half = t.inverse_cdf(1.0 - alpha) * w.se;
+    Some(Tost {
+        diff: w.diff,
+        se: w.se,
+        dof: w.dof,
+        lo: w.diff - half,
+        hi: w.diff + half,
+        margin,
+        p,
+        equivalent: p < alpha,
+    })
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct MetricTest {
+    pub metric: String,
+    pub step: Option<Summary>,
+    pub reference: Option<Summary>,
+    pub tost: Option<Tost>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct StepTest {
+    pub x: f64,
+    pub runs: usize,
+    pub left_out: LeftOut,
+    pub tests: Vec<MetricTest>,
+    /// Every metric equivalent and no run left out.
+    pub equivalent: bool,
+    /// Equivalent, and so is every smaller step tested.
+    pub free: bool,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct DeviceEquivalence {
+    pub device: String,
+    pub reference: f64,
+    pub reference_runs: usize,
+    pub reference_left_out: LeftOut,
+    /// Ascending `x`, the reference left out.
+    pub steps: Vec<StepTest>,
+    pub largest_free: Option<f64>,
+}
+
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-300)
+}
+
+/// The campaign's runs (`rows`), tested per device named in the spec's margins.
+pub fn equivalence(
+    rows: &[JobRow],
+    spec: &EquivalenceSpec,
+) -> Result<Vec<DeviceEquivalence>, String> {
+    let device = |r: &JobRow| json_path::get(&r.job, "device").map(plain);
+    let mut out = Vec::new();
+    for (dev, margins) in &spec.margins {
+        let runs: Vec<&JobRow> = rows
+            .iter()
+            .filter(|r| device(r).as_deref() == Some(dev.as_str()))
+            .collect();
+        if runs.is_empty() {
+            return Err(format!(
+                "margins.{dev}: campaign \"{}\" has no runs of that device",
+                spec.campaign
+            ));
+        }
+        let at = |x: f64| -> Vec<&JobRow> {
+            runs.iter()
+                .copied()
+                .filter(|r| param(r, &spec.x).is_some_and(|v| same(v, x)))
+                .collect()
+        };
+        let values = |set: &[&JobRow], m: &str| -> Option<Summary> {
+            let v: Vec<f64> = set
+                .iter()
+                .filter(|r| settled(r))
+                .filter_map(|r| metric(r, m))
+                .collect();
+            summarize(&v)
+        };
+        let refs = at(spec.reference);
+        if refs.is_empty() {
+            return Err(format!(
+                "reference: no {dev} run of campaign \"{}\" has {} = {}",
+                spec.campaign, spec.x, spec.reference
+            ));
+        }
+        let mut xs: Vec<f64> = runs
+            .iter()
+            .filter_map(|r| param(r, &spec.x))
+            .filter(|v| !same(*v, spec.reference))
+            .collect();
+        xs.sort_by(f64::total_cmp);
+        xs.dedup_by(|a, b| same(*a, *b));
+        let mut steps = Vec::new();
+        let mut all_so_far = true;
+        for x in xs {
+            let set = at(x);
+            let tests: Vec<MetricTest> = margins
+                .iter()
+                .map(|(m, &margin)| {
+                    let (s, r) = (values(&set, m), values(&refs, m));
+                    let tost = match (&s, &r) {
+                        (Some(s), Some(r)) => tost(s, r, margin, spec.alpha),
+                        _ => None,
+                    };
+                    MetricTest {
+                        metric: m.clone(),
+                        step: s,
+                        reference: r,
+                        tost,
+                    }
+                })
+                .collect();
+            let lo = left_out(&set);
+            let equivalent =
+                lo.total() == 0 && tests.iter().all(|t| t.tost.is_some_and(|t| t.equivalent));
+            all_so_far &= equivalent;
+            steps.push(StepTest {
+                x,
+                runs: set.len(),
+                left_out: lo,
+                tests,
+                equivalent,
+                free: all_so_far,
+            });
+        }
+        out.push(DeviceEquivalence {
+            device: dev.clone(),
+            reference: spec.reference,
+            reference_runs: refs.len(),
+            reference_left_out: left_out(&refs),
+            largest_free: steps.iter().rev().find(|s| s.free).map(|s| s.x),
+            steps,
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tost_matches_a_hand_computation() {
+        // a: mean 20, s^2 2.5, n 5; b: mean 22, s^2 1, n 3 (as in the Welch test): diff -2,
+        // se sqrt(5/6) = 0.912871, dof 100/17.
+        let a = summarize(&[18.0, 19.0, 20.0, 21.0, 22.0]).unwrap();
+        let b = summarize(&[21.0, 22.0, 23.0]).unwrap();
+        let t = StudentsT::new(0.0, 1.0, 100.0 / 17.0).unwrap();
+        let se = (5.0f64 / 6.0).sqrt();
+        // Margin 4: the binding side is diff > -4, t = 2 / se; p = 1 - T(2.19089).
+        let r = tost(&a, &b, 4.0, 0.05).unwrap();
+        assert!((r.p - (1.0 - t.cdf(2.0 / se))).abs() < 1e-12, "{r:?}");
+        assert!(r.p < 0.05 && r.equivalent);
+        // The 90 % interval lies inside (-4, 4) exactly when equivalent.
+        assert!(r.lo > -4.0 && r.hi < 4.0);
+        // Margin 2: the difference sits on the margin, p = 1/2.
+        let r = tost(&a, &b, 2.0, 0.05).unwrap();
+        assert!((r.p - 0.5).abs() < 1e-12 && !r.equivalent, "{r:?}");
+        assert!(r.lo < -2.0);
+    }
+
+    #[test]
+    fn more_runs_make_a_small_difference_equivalent() {
+        // Same means and spread, n 3 against n 30 per side: the interval narrows.
+        let few = |m: f64| summarize(&[m - 1.0, m, m + 1.0]).unwrap();
+        let many = |m: f64| {
+            let v: Vec<f64> = (0..30).map(|i| m + [-1.0, 0.0, 1.0][i % 3]).collect();
+            summarize(&v).unwrap()
+        };
+        assert!(!tost(&few(10.2), &few(10.0), 1.0, 0.05).unwrap().equivalent);
+        assert!(
+            tost(&many(10.2), &many(10.0), 1.0, 0.05)
+                .unwrap()
+                .equivalent
+        );
+    }
+
+    #[test]
+    fn a_bad_margin_is_named() {
+        let mut spec = EquivalenceSpec {
+            campaign: "c".into(),
+            description: String::new(),
+            x: "dt_fraction".into(),
+            reference: 0.1,
+            alpha: 0.05,
+            margins: BTreeMap::from([(
+                "plane-strain".to_string(),
+                BTreeMap::from([("aor_deg".to_string(), -1.0)]),
+            )]),
+        };
+        let e = spec.check().unwrap_err();
+        assert!(
+            e.contains("margins.plane-strain.aor_deg") && e.contains("-1"),
+            "{e}"
+        );
+        spec.margins.get_mut("plane-strain").unwrap().clear();
+        spec.margins
+            .get_mut("plane-strain")
+            .unwrap()
+            .insert("aor".into(), 1.0);
+        let e = spec.check().unwrap_err();
+        assert!(e.contains("margins.plane-strain.aor") && e.contains("unknown metric"));
+        spec.alpha = 0.7;
+        assert!(spec.check().unwrap_err().starts_with("alpha"));
+    }
+}
+
+#[cfg(test)]
+mod campaign_tests {
+    use super::*;
+    use serde_json::{Map, Value, json};
+
+    fn run(id: i64, dev: &str, dt: f64, status: &str, aor: f64) -> JobRow {
+        let result: Map<String, Value> = json!({ "status": status, "aor_deg": aor })
+            .as_object()
+            .cloned()
+            .unwrap();
+        JobRow {
+            id,
+            campaign: "c".into(),
+            key: id.to_string(),
+            state: "done".into(),
+            attempts: 1,
+            seed: id as u64,
+            replicate: 0,
+            params: Map::new(),
+            job: json!({ "device": dev, "dt_fraction": dt }),
+            error: None,
+            result,
+        }
+    }
+
+    #[test]
+    fn a_step_is_free_only_when_every_smaller_step_is_equivalent() {
+        let spread = [-1.0, -0.5, 0.0, 0.5, 1.0];
+        let mut rows = Vec::new();
+        let mut id = 0;
+        // 0.2 is off by 3 (outside the margin 1), 0.3 equal, 0.4 equal but one run unstable.
+        for (dt, shift) in [(0.1, 0.0), (0.2, 3.0), (0.3, 0.0), (0.4, 0.0)] {
+            for k in 0..40 {
+                id += 1;
+                let status = if dt == 0.4 && k == 0 {
+                    "unstable"
+                } else {
+                    "settled"
+                };
+                rows.push(run(
+                    id,
+                    "plane-strain",
+                    dt,
+                    status,
+                    36.0 + shift + spread[k % 5],
+                ));
+            }
+        }
+        let spec = EquivalenceSpec {
+            campaign: "c".into(),
+            description: String::new(),
+            x: "dt_fraction".into(),
+            reference: 0.1,
+            alpha: 0.05,
+            margins: BTreeMap::from([(
+                "plane-strain".to_string(),
+                BTreeMap::from([("aor_deg".to_string(), 1.0)]),
+            )]),
+        };
+        let d = &equivalence(&rows, &spec).unwrap()[0];
+        let verdicts: Vec<(f64, bool, bool)> = d
+            .steps
+            .iter()
+            .map(|s| (s.x, s.equivalent, s.free))
+            .collect();
+        assert_eq!(
+            verdicts,
+            [(0.2, false, false), (0.3, true, false), (0.4, false, false)]
+        );
+        assert_eq!(d.steps[2].left_out.unstable, 1);
+        assert_eq!(d.largest_free, None);
+        // Without the 0.2 runs, 0.3 is free; 0.4 still is not (a run was unstable).
+        rows.retain(|r| r.job["dt_fraction"] != json!(0.2));
+        let d = &equivalence(&rows, &spec).unwrap()[0];
+        assert_eq!(d.largest_free, Some(0.3));
+        let mut wrong = spec.clone();
+        wrong.margins.insert(
+            "axisymmetric".into(),
+            BTreeMap::from([("aor_deg".to_string(), 1.0)]),
+        );
+        assert!(
+            equivalence(&rows, &wrong)
+                .unwrap_err()
+                .contains("margins.axisymmetric")
+        );
+    }
+}
