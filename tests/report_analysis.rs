@@ -115,3 +115,67 @@ fn compare_and_fits_match_hand_computations() {
         "{text}"
     );
 }
+
+#[test]
+fn equivalence_reads_its_margins_from_a_file_and_names_a_bad_one() {
+    let f = fixture("equivalence");
+    let db = db_arg(&f);
+    // Plane strain against n_part 30: 40 is 0.6 deg lower (the synthetic size effect),
+    // 60 and 80 further off; a 1.5 deg margin on six runs a side.
+    let spec = f.dir.join("margins.json");
+    std::fs::write(
+        &spec,
+        r#"{ "campaign": "synth", "x": "n_part", "reference": 30,
+             "margins": { "plane-strain": { "aor_deg": 1.5 } } }"#,
+    )
+    .unwrap();
+    let spec_arg = spec.display().to_string();
+    let v = json(&[
+        "report",
+        "--db",
+        &db,
+        "--format",
+        "json",
+        "--equivalence",
+        &spec_arg,
+    ]);
+    let d = &v["devices"][0];
+    assert_eq!(d["device"], "plane-strain");
+    assert_eq!(d["reference_runs"], 6);
+    let steps = d["steps"].as_array().unwrap();
+    let xs: Vec<f64> = steps.iter().map(|s| s["x"].as_f64().unwrap()).collect();
+    assert_eq!(xs, [40.0, 60.0, 80.0]);
+    let at = |i: usize| &steps[i]["tests"][0]["tost"];
+    // The difference of means is the synthetic size effect (the scatter is shared).
+    let mean = |n: f64| -> f64 {
+        let idx: Vec<u64> = match n as u64 {
+            30 => (0..6).collect(),
+            40 => (6..12).collect(),
+            _ => unreachable!(),
+        };
+        idx.iter()
+            .map(|&i| synthetic_aor(false, n, (i % 6) >= 3, i))
+            .sum::<f64>()
+            / 6.0
+    };
+    let diff = at(0)["diff"].as_f64().unwrap();
+    assert!((diff - (mean(40.0) - mean(30.0))).abs() < 1e-9, "{diff}");
+    let (lo, hi) = (at(0)["lo"].as_f64().unwrap(), at(0)["hi"].as_f64().unwrap());
+    assert_eq!(at(0)["equivalent"], lo > -1.5 && hi < 1.5);
+    // n_part 80 is 1.8 deg off: not equivalent, and nothing after a failed step is free.
+    assert_eq!(at(2)["equivalent"], false);
+    assert_eq!(steps[2]["free"], false);
+    std::fs::write(
+        &spec,
+        r#"{ "campaign": "synth", "x": "n_part", "reference": 30,
+             "margins": { "plane-strain": { "aor_degrees": 1.5 } } }"#,
+    )
+    .unwrap();
+    let o = bin(&["report", "--db", &db, "--equivalence", &spec_arg]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("margins.plane-strain.aor_degrees") && err.contains("unknown metric"),
+        "{err}"
+    );
+}

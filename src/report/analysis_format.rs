@@ -160,7 +160,7 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
                 "{} reference {} = {}: {}",
                 d.device,
                 spec.x,
-                short(d.reference),
+                d.reference,
                 d.reference_left_out.describe()
             ));
         }
@@ -173,7 +173,7 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
                 };
                 rows.push(vec![
                     d.device.clone(),
-                    short(s.x),
+                    s.x.to_string(),
                     t.metric.clone(),
                     t.step.map_or(0, |v| v.n).to_string(),
                     t.reference.map_or(0, |v| v.n).to_string(),
@@ -192,7 +192,7 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
                     "{} {} = {}: {} (a step with runs left out is not free)",
                     d.device,
                     spec.x,
-                    short(s.x),
+                    s.x,
                     s.left_out.describe()
                 ));
             }
@@ -202,8 +202,7 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
             d.device,
             spec.x,
             d.largest_free.map_or("none".to_string(), |x| format!(
-                "{} (every metric equivalent at it and at every smaller step)",
-                short(x)
+                "{x} (every metric equivalent at it and at every smaller step)"
             ))
         ));
     }
@@ -213,7 +212,7 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
         spec.campaign,
         spec.x,
         spec.x,
-        short(spec.reference),
+        spec.reference,
         spec.alpha,
         grid(&header, &rows, format == Format::Markdown),
         notes.iter().map(|n| format!("{n}\n")).collect::<String>()
