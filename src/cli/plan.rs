@@ -2,7 +2,6 @@
 //! (docs/performance.md#what-a-campaign-costs).
 
 use super::db_args::{DbArgs, WorkerArgs};
-use super::status::human;
 use crate::campaign::{self, pool::cache_dir_for};
 use crate::plan::{self, CampaignPlan, RateBook, RateSource, TimesSource};
 use crate::store::Store;
@@ -173,5 +172,16 @@ fn truncate(s: &str, n: usize) -> String {
         let mut t: String = s.chars().take(n - 1).collect();
         t.push('…');
         t
+    }
+}
+
+/// Seconds, minutes or hours, whichever reads best.
+pub(super) fn human(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.0} min", s / 60.0)
+    } else {
+        format!("{:.1} h", s / 3600.0)
     }
 }

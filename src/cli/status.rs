@@ -122,7 +122,7 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
                 .map_or("no job finished yet".into(), |r| format!("{r:.1} jobs/h")),
             match s.time_left_s {
                 _ if c.pending + c.running == 0 => "complete".to_string(),
-                Some(t) => format!("about {} left", human(t)),
+                Some(t) => format!("about {} left", super::plan::human(t)),
                 None => "time left unknown".into(),
             }
         );
@@ -196,15 +196,4 @@ fn slurm_status(
         }
     }
     Ok(Some(out))
-}
-
-/// Seconds, minutes or hours, whichever reads best.
-pub(super) fn human(s: f64) -> String {
-    if s < 120.0 {
-        format!("{s:.0} s")
-    } else if s < 7200.0 {
-        format!("{:.0} min", s / 60.0)
-    } else {
-        format!("{:.1} h", s / 3600.0)
-    }
 }
