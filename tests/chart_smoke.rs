@@ -144,7 +144,7 @@ fn every_kind_renders_to_png_and_svg() {
         "the failure's reason"
     );
     assert!(
-        stability.contains("wall time per settled run"),
+        stability.contains("wall time per run, mean of the settled runs"),
         "the cost axis"
     );
     let states = run(s(&with("states", &["--csl", "0.9,0.1,0.5"])), "states", two);

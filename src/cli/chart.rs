@@ -112,6 +112,10 @@ pub struct StabilityArgs {
     /// its runs' endings are drawn dashed beside the campaign's.
     #[arg(long)]
     pub relaxed: Option<String>,
+    /// The cost on the right-hand axis: a result column (steps_collapse where the runs
+    /// shared the machine with other work and their wall times mean little).
+    #[arg(long, default_value = "wall_s_total")]
+    pub cost: String,
 }
 
 #[derive(Debug, clap::Args)]
@@ -238,6 +242,7 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
             write(fig, &a.c.out)
         }
         ChartCommand::Stability(a) => {
+            check_metrics(std::slice::from_ref(&a.cost)).map_err(anyhow::Error::msg)?;
             let store = open(&a.c.db)?;
             let (c, rows) = chart::load(&store, &a.c.campaign)?;
             let relaxed = match &a.relaxed {
@@ -245,7 +250,7 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
                 None => None,
             };
             write(
-                chart::stability::figure(&c, &rows, &a.x, relaxed.as_deref()),
+                chart::stability::figure(&c, &rows, &a.x, relaxed.as_deref(), &a.cost),
                 &a.c.out,
             )
         }

@@ -16,6 +16,8 @@ pub fn label(name: &str) -> String {
         "phi_mob_deg" => "mobilised friction angle φ_mob (°)",
         "wall_s_total" => "wall time per run (s)",
         "wall_s_collapse" => "collapse wall time per run (s)",
+        "steps_collapse" => "collapse steps per run (–)",
+        "steps_generation" => "generation steps per run (–)",
         "lost_particles" => "lost particles (–)",
         "cundall_number" => "Cundall number N_C (1/s)",
         "steps_per_s" => "steps per second (1/s)",

@@ -230,7 +230,11 @@ where
         (room, 0.0)
     };
     let (y0, y1) = range(
-        extents.iter().filter_map(|(_, y)| t(&panel.y, *y)),
+        extents
+            .iter()
+            .map(|e| e.1)
+            .chain(panel.y.range.into_iter().flat_map(|(a, b)| [a, b]))
+            .filter_map(|y| t(&panel.y, y)),
         top,
         bottom,
     );

@@ -5,7 +5,7 @@
 //! smallest value's spread as the reference band.
 
 use super::figure::{Axis, Figure, Layer, Mark, Panel, Secondary};
-use super::labels::label;
+use super::labels::{label, name};
 use crate::report::series::{
     LeftOut, describe_n, metric, param, series_params, settled, split_rows,
 };
@@ -107,9 +107,28 @@ fn failure_layers(steps: &[Step], relaxed: Option<&[Step]>) -> Vec<Layer> {
     };
     let present = |steps: &[Step], i: usize| shares(steps, i).iter().any(|p| p.1 > 0.0);
     let mut layers = Vec::new();
+    let none =
+        (0..REASONS.len()).all(|i| !present(steps, i) && !relaxed.is_some_and(|r| present(r, i)));
+    if none {
+        let marks = shares(steps, 0)
+            .into_iter()
+            .map(|(x, y)| Mark {
+                x,
+                y,
+                err: None,
+                label: None,
+            })
+            .collect();
+        layers.push(Layer::Marks {
+            name: Some("every run settled".into()),
+            color: 2,
+            marks,
+            join: true,
+        });
+    }
     for (i, reason) in REASONS.iter().enumerate() {
         let color = [1, 3, 6, 4][i];
-        if present(steps, i) || (i == 0 && relaxed.is_none()) {
+        if present(steps, i) {
             let marks = shares(steps, i)
                 .into_iter()
                 .map(|(x, y)| Mark {
@@ -143,13 +162,14 @@ fn stability_panel(
     steps: &[Step],
     relaxed: Option<&[Step]>,
     x_axis: &Axis,
+    cost_column: &str,
 ) -> Panel {
     let cost: Vec<Mark> = steps
         .iter()
         .filter_map(|s| {
             Some(Mark {
                 x: s.x,
-                y: stats(&s.runs, "wall_s_total")?.mean,
+                y: stats(&s.runs, cost_column)?.mean,
                 err: None,
                 label: None,
             })
@@ -159,13 +179,13 @@ fn stability_panel(
     Panel {
         caption: Some(caption.to_string()),
         x: x_axis.clone(),
-        y: Axis::linear("share of runs not settled (–)"),
+        y: Axis::linear("share of runs not settled (–)").spanning(0.0, 1.0),
         layers: failure_layers(steps, relaxed),
         legend_low: false,
         secondary: Some(Secondary {
-            y: Axis::auto(label("wall_s_total"), costs),
+            y: Axis::auto(label(cost_column), costs),
             layers: vec![Layer::Marks {
-                name: Some("wall time per settled run".into()),
+                name: Some(format!("{}, mean of the settled runs", name(cost_column))),
                 color: 7,
                 marks: cost,
                 join: true,
@@ -238,6 +258,7 @@ pub fn figure(
     rows: &[JobRow],
     x: &str,
     relaxed: Option<&[JobRow]>,
+    cost: &str,
 ) -> Figure {
     let by = series_params(campaign, &[x]);
     let groups = split_rows(rows, &by);
@@ -262,6 +283,7 @@ pub fn figure(
             &steps,
             relaxed_steps.as_deref(),
             &x_axis,
+            cost,
         )];
         for m in METRICS {
             column.push(metric_panel(m, &steps, &x_axis, &mut ns));
@@ -341,7 +363,7 @@ mod tests {
             file_path: String::new(),
             varying: vec!["dt_fraction".into()],
         };
-        let fig = figure(&c, &rows, "dt_fraction", None);
+        let fig = figure(&c, &rows, "dt_fraction", None, "wall_s_total");
         assert_eq!((fig.columns, fig.panels.len()), (1, 5));
         let share = |name: &str| -> Vec<(f64, f64)> {
             fig.panels[0]
