@@ -638,7 +638,6 @@ impl World {
 
     /// Broad phase and wall candidates; contact state is carried over by key.
     fn rebuild_lists(&mut self) {
-        let skin = self.skin();
         // Potential particles meet through their own set; their tracking spheres never touch.
         if let Some(pp) = &mut self.potential {
             pp.rebuild(
@@ -651,6 +650,14 @@ impl World {
         if self.reorder_due() {
             self.reorder_bodies();
         }
+        self.build_lists();
+    }
+
+    /// The candidate lists from the spheres' and walls' positions as they are now (the
+    /// rebuild's work after any renumbering; a restore calls it with the saved world's
+    /// positions at its last rebuild).
+    fn build_lists(&mut self) {
+        let skin = self.skin();
         let spheres_interact = self.potential.is_none();
         let s = &self.spheres;
         let pairs = if spheres_interact {

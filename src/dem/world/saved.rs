@@ -5,11 +5,13 @@
 //!
 //! Saved: the step and time, every per-body column, the walls' positions and velocities,
 //! the energy books, the touching sphere pairs (by their spheres' keys) with their states
-//! and outputs, and the wall contacts (by wall and key) that touch or keep books of their
-//! own. Not saved: the candidate lists, rebuilt at the restore (a pair found apart reads a zero output, and the gather
-//! adds those without changing a bit, so which apart pairs are candidates does not show);
-//! contacts parted since the last rebuild (their properties are drawn again from the seed
-//! if they touch again); the stage times and the sleep counters, which start again.
+//! and outputs, the wall contacts (by wall and key) that touch or keep books of their own,
+//! and the list state: the rebuild count (which also places a large world in its
+//! renumbering cycle), whether the lists are due, and the spheres' and walls' positions
+//! at the last rebuild, from which the restore builds the same candidate lists again, so
+//! the next rebuild comes at the same step. Not saved: contacts parted since the last
+//! rebuild (their properties are drawn again from the seed if they touch again); the
+//! stage times and the sleep statistics, which start again.
 
 use super::{ContactOut, Ledger, World};
 use crate::codec::{Reader, Writer};
@@ -18,8 +20,9 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 
 const MAGIC: &[u8; 8] = b"AORWRLD\0";
-/// Bump when the layout below changes. 2: the largest overlap seen is kept.
-pub const STATE_VERSION: u32 = 2;
+/// Bump when the layout below changes. 2: the largest overlap seen is kept; 3: the list
+/// state.
+pub const STATE_VERSION: u32 = 3;
 
 fn put_out(w: &mut Writer, o: &ContactOut) {
     w.vec3(&o.force);
@@ -143,6 +146,13 @@ impl World {
             w.f64(s.work);
             put_out(&mut w, &self.wall_out[k]);
         }
+
+        w.u64(self.rebuilds);
+        w.u32(self.lists_stale as u32);
+        w.u64(self.built_sphere_pos.len() as u64);
+        self.built_sphere_pos.iter().for_each(|p| w.vec3(p));
+        w.u64(self.built_wall_pos.len() as u64);
+        self.built_wall_pos.iter().for_each(|p| w.vec3(p));
         Ok(w.bytes)
     }
 
@@ -218,7 +228,15 @@ impl World {
             let work = r.f64()?;
             slots.insert(id, (state, dissipated, work, read_out(&mut r)?));
         }
-        r.finish("the last wall contact")?;
+        let (rebuilds, stale) = (r.u64()?, r.u32()? == 1);
+        let n_built = r.count(8 * 3)?;
+        let built_spheres: Vec<Vector3<f64>> =
+            (0..n_built).map(|_| r.vec3()).collect::<Result<_, _>>()?;
+        let n_built_walls = r.count(8 * 3)?;
+        let built_walls: Vec<Vector3<f64>> = (0..n_built_walls)
+            .map(|_| r.vec3())
+            .collect::<Result<_, _>>()?;
+        r.finish("the positions at the last rebuild")?;
 
         for (wall, (position, velocity, active)) in self.walls.iter_mut().zip(walls) {
             (wall.position, wall.velocity, wall.active) = (position, velocity, active);
@@ -228,7 +246,27 @@ impl World {
         self.ledger = ledger;
         self.layout_dirty = true;
         self.refresh_layout();
-        self.rebuild_lists();
+        if built_spheres.len() != self.spheres.len() || built_walls.len() != self.walls.len() {
+            return Err(format!(
+                "the saved lists were built for {} spheres and {} walls; the world has {} and {}",
+                built_spheres.len(),
+                built_walls.len(),
+                self.spheres.len(),
+                self.walls.len()
+            ));
+        }
+        // The lists as the saved world built them: from its positions at that rebuild.
+        let now: Vec<Vector3<f64>> = self.walls.iter().map(|w| w.position).collect();
+        for (wall, p) in self.walls.iter_mut().zip(&built_walls) {
+            wall.position = *p;
+        }
+        self.spheres.position = built_spheres;
+        self.build_lists();
+        for (wall, p) in self.walls.iter_mut().zip(now) {
+            wall.position = p;
+        }
+        self.update_spheres();
+        (self.rebuilds, self.lists_stale) = (rebuilds, stale);
 
         let key = &self.spheres.key;
         self.pairs
@@ -296,8 +334,7 @@ mod tests {
 
     /// The restored world goes on bit for bit as the saved one: every body's pose and
     /// velocities after 1,500 more steps (through rebuilds, contacts opening and parting, at
-    /// the walls too). The energy books are summed in another order after the restore (all
-    /// its contacts in candidate order), so the balance agrees to rounding only.
+    /// the walls too), with its lists rebuilt at the same steps.
     #[test]
     fn a_restored_world_goes_on_bit_for_bit() {
         let mut a = thrown();
@@ -321,6 +358,7 @@ mod tests {
             a.rebuild_count() > rebuilds,
             "no rebuild in the steps compared"
         );
+        assert_eq!(a.rebuild_count(), b.rebuild_count());
         let (ba, bb) = (a.bodies(), b.bodies());
         assert_eq!(ba.uid, bb.uid);
         assert_eq!(ba.position, bb.position);
@@ -329,12 +367,14 @@ mod tests {
         assert_eq!(ba.angular_momentum, bb.angular_momentum);
         assert_eq!(a.contacts().count(), b.contacts().count());
         let (ea, eb) = (a.energy(), b.energy());
-        assert!(
-            (ea.total - eb.total).abs() <= 1e-9 * ea.total.abs(),
+        assert_eq!(
+            ea.total.to_bits(),
+            eb.total.to_bits(),
             "{} {}",
             ea.total,
             eb.total
         );
+        assert_eq!(ea.error.to_bits(), eb.error.to_bits());
     }
 
     #[test]
