@@ -377,6 +377,45 @@ mod tests {
         assert_eq!(ea.error.to_bits(), eb.error.to_bits());
     }
 
+    /// A world large enough to be renumbered every 50 rebuilds, saved between two
+    /// renumberings, renumbers at the same rebuild after its restore and goes on bit for
+    /// bit (8,200 grains thrown into a box, a few hundred steps).
+    #[test]
+    fn a_restored_large_world_renumbers_on_schedule() {
+        use super::super::order::{REORDER_INTERVAL, REORDER_MIN_BODIES};
+        let n = REORDER_MIN_BODIES + 8;
+        let lattice = Lattice {
+            per_side: (crate::bench::box_side(n) / 0.0115) as usize,
+            spacing: 0.0115,
+            z0: 0.001,
+            jitter: 1e-3,
+            speed: 0.3,
+        };
+        let mut a = crate::bench::packing_box(n, 3);
+        lattice.fill(&mut a, n, crate::bench::RHO, 4);
+        while a.rebuild_count() < REORDER_INTERVAL
+            || a.rebuild_count() % REORDER_INTERVAL != REORDER_INTERVAL / 2
+        {
+            a.step().unwrap();
+        }
+        let mut b = crate::bench::packing_box(n, 3);
+        b.restore_state(&a.save_state().unwrap()).unwrap();
+        let order = a.bodies().uid.clone();
+        let next = (a.rebuild_count() / REORDER_INTERVAL + 1) * REORDER_INTERVAL + 3;
+        while a.rebuild_count() < next {
+            a.step().unwrap();
+            b.step().unwrap();
+        }
+        assert_ne!(a.bodies().uid, order, "a renumbering in the steps compared");
+        assert_eq!(a.rebuild_count(), b.rebuild_count());
+        let (ba, bb) = (a.bodies(), b.bodies());
+        assert_eq!(ba.uid, bb.uid);
+        assert_eq!(ba.position, bb.position);
+        assert_eq!(ba.velocity, bb.velocity);
+        assert_eq!(ba.angular_momentum, bb.angular_momentum);
+        assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits());
+    }
+
     #[test]
     fn a_state_goes_only_into_an_empty_world_built_the_same_way() {
         let mut a = thrown();
