@@ -30,6 +30,8 @@ use crate::dem::world::{ContactView, Params, Partner};
 use nalgebra::{UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
+mod saved;
+
 /// Counters of the contact detection since the world was built.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct DetectionStats {
@@ -249,6 +251,16 @@ impl PotentialSet {
             |s| closed.close(&s.state, k, s.dissipated, s.work),
         );
 
+        self.build_adjacency(n);
+        self.built = (0..n)
+            .map(|k| (bodies.position[k], bodies.orientation[k]))
+            .collect();
+        self.built_walls = walls.iter().map(|w| w.position).collect();
+        self.stale = false;
+    }
+
+    /// Each body's pair and wall slots, in slot order (the gather order).
+    fn build_adjacency(&mut self, n: usize) {
         self.body_pairs = crate::dem::rows::csr(
             n,
             self.pairs
@@ -263,11 +275,6 @@ impl PotentialSet {
                 .enumerate()
                 .map(|(s, w)| (w.body, s as u32)),
         );
-        self.built = (0..n)
-            .map(|k| (bodies.position[k], bodies.orientation[k]))
-            .collect();
-        self.built_walls = walls.iter().map(|w| w.position).collect();
-        self.stale = false;
     }
 
     /// Detection and contact law over every candidate; returns the largest overlap over the

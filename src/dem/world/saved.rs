@@ -1,7 +1,8 @@
-//! A clump world's state saved as bytes and restored into a world built the same way (the
-//! same params, templates and walls: the caller's to build), which then goes on bit for bit
-//! as the saved one would have. What a benchmark needs to time a settled packing again
-//! without settling it again (12–19 minutes for 50,000 grains).
+//! A world's state (clumps or potential particles) saved as bytes and restored into a world
+//! built the same way (the same params, templates or grains, and walls: the caller's to
+//! build), which then goes on bit for bit as the saved one would have: what a benchmark
+//! needs to time a settled packing again without settling it again (12–19 minutes for
+//! 50,000 grains), and a run to go on from a checkpoint.
 //!
 //! Saved: the step and time, every per-body column, the walls' positions and velocities,
 //! the energy books, the touching sphere pairs (by their spheres' keys) with their states
@@ -9,7 +10,8 @@
 //! and the list state: the rebuild count (which also places a large world in its
 //! renumbering cycle), whether the lists are due, and the spheres' and walls' positions
 //! at the last rebuild, from which the restore builds the same candidate lists again, so
-//! the next rebuild comes at the same step. Not saved: contacts parted since the last
+//! the next rebuild comes at the same step; for potential particles, their contact set as
+//! it stands (`potential::set::saved`). Not saved: contacts parted since the last
 //! rebuild (their properties are drawn again from the seed if they touch again); the
 //! stage times and the sleep statistics, which start again.
 
@@ -68,9 +70,6 @@ impl World {
     /// The world's state as bytes (see the module note). A world of potential particles, or
     /// one changed since its last step (bodies added or removed), is refused.
     pub fn save_state(&self) -> Result<Vec<u8>, String> {
-        if self.potential.is_some() {
-            return Err("a world of potential particles cannot be saved".into());
-        }
         if self.layout_dirty {
             return Err("the world has changed since its last step: step it first".into());
         }
@@ -153,14 +152,18 @@ impl World {
         self.built_sphere_pos.iter().for_each(|p| w.vec3(p));
         w.u64(self.built_wall_pos.len() as u64);
         self.built_wall_pos.iter().for_each(|p| w.vec3(p));
+        w.u32(self.potential.is_some() as u32);
+        if let Some(pp) = &self.potential {
+            pp.save(&mut w, k_springs);
+        }
         Ok(w.bytes)
     }
 
     /// Restores a state [`Self::save_state`] gave into this world, which must be built the
     /// same way (params, templates, walls) and hold no bodies yet.
     pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
-        if !self.bodies.is_empty() || self.potential.is_some() {
-            return Err("a state is restored into an empty clump world only".into());
+        if !self.bodies.is_empty() {
+            return Err("a state is restored into an empty world only".into());
         }
         let mut r = Reader::new(bytes);
         r.header(MAGIC, STATE_VERSION, "a saved world")?;
@@ -236,7 +239,23 @@ impl World {
         let built_walls: Vec<Vector3<f64>> = (0..n_built_walls)
             .map(|_| r.vec3())
             .collect::<Result<_, _>>()?;
-        r.finish("the positions at the last rebuild")?;
+        let saved_potential = r.u32()? == 1;
+        let mut potential = self.potential.clone();
+        match (&mut potential, saved_potential) {
+            (Some(pp), true) => pp.restore(&mut r, n, n_walls)?,
+            (None, false) => {}
+            (Some(_), false) => {
+                return Err(
+                    "the state is of a clump world; this one holds potential particles".into(),
+                );
+            }
+            (None, true) => {
+                return Err(
+                    "the state is of a potential-particle world; this one holds clumps".into(),
+                );
+            }
+        }
+        r.finish("the potential particles' contacts")?;
 
         for (wall, (position, velocity, active)) in self.walls.iter_mut().zip(walls) {
             (wall.position, wall.velocity, wall.active) = (position, velocity, active);
@@ -267,6 +286,7 @@ impl World {
         }
         self.update_spheres();
         (self.rebuilds, self.lists_stale) = (rebuilds, stale);
+        self.potential = potential;
 
         let key = &self.spheres.key;
         self.pairs
@@ -414,6 +434,66 @@ mod tests {
         assert_eq!(ba.velocity, bb.velocity);
         assert_eq!(ba.angular_momentum, bb.angular_momentum);
         assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits());
+    }
+
+    /// 27 potential particles dropped into a 3 cm box (the verification scene).
+    fn potential_box() -> World {
+        use crate::dem::potential::PotentialGrain;
+        let grain = PotentialGrain::jgs_tetra_pp();
+        let t_ref = (crate::bench::RHO * grain.mass.volume / 58_250.0).sqrt();
+        let params = crate::dem::Params {
+            dt: 0.3 * t_ref,
+            seed: 5,
+            ..crate::dem::Params::default()
+        };
+        let mut w = World::potential(params, vec![grain]);
+        for wall in open_box(0.03) {
+            w.add_wall(wall);
+        }
+        w
+    }
+
+    #[test]
+    fn a_restored_potential_world_goes_on_bit_for_bit() {
+        let mut a = potential_box();
+        for k in 0..27 {
+            let (i, j, l) = (k % 3, (k / 3) % 3, k / 9);
+            let x = nalgebra::Vector3::new(
+                0.006 + 0.009 * i as f64,
+                0.006 + 0.009 * j as f64,
+                0.006 + 0.0105 * l as f64,
+            );
+            let q = UnitQuaternion::from_scaled_axis(nalgebra::Vector3::new(
+                0.3 * k as f64,
+                1.1,
+                -0.7 * k as f64,
+            ));
+            let v = nalgebra::Vector3::new(0.1, -0.05, 0.0);
+            a.add_body(0, crate::bench::RHO, x, q, v, nalgebra::Vector3::zeros());
+        }
+        a.run(1500).unwrap();
+        assert!(a.contacts().count() > 20, "contacts when saved");
+        let bytes = a.save_state().unwrap();
+        let mut b = potential_box();
+        b.restore_state(&bytes).unwrap();
+        let rebuilds = a.rebuild_count();
+        a.run(1500).unwrap();
+        b.run(1500).unwrap();
+        assert!(
+            a.rebuild_count() > rebuilds,
+            "no rebuild in the steps compared"
+        );
+        assert_eq!(a.rebuild_count(), b.rebuild_count());
+        assert_eq!(a.potential_stats(), b.potential_stats());
+        let (ba, bb) = (a.bodies(), b.bodies());
+        assert_eq!(ba.position, bb.position);
+        assert_eq!(ba.orientation, bb.orientation);
+        assert_eq!(ba.velocity, bb.velocity);
+        assert_eq!(ba.angular_momentum, bb.angular_momentum);
+        assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits());
+        // A potential state goes into a potential world only.
+        let why = shaken_box().restore_state(&bytes).unwrap_err();
+        assert!(why.contains("potential-particle world"), "{why}");
     }
 
     #[test]
