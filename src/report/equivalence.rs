@@ -277,9 +277,9 @@ mod tests {
         );
     }
 
-    #[test]
-    fn a_bad_margin_is_named() {
-        let mut spec = EquivalenceSpec {
+    /// Campaign `c`, `dt_fraction` against 0.1, one plane-strain margin.
+    pub(super) fn plane_strain_spec(metric: &str, margin: f64) -> EquivalenceSpec {
+        EquivalenceSpec {
             campaign: "c".into(),
             description: String::new(),
             x: "dt_fraction".into(),
@@ -287,9 +287,14 @@ mod tests {
             alpha: 0.05,
             margins: BTreeMap::from([(
                 "plane-strain".to_string(),
-                BTreeMap::from([("aor_deg".to_string(), -1.0)]),
+                BTreeMap::from([(metric.to_string(), margin)]),
             )]),
-        };
+        }
+    }
+
+    #[test]
+    fn a_bad_margin_is_named() {
+        let mut spec = plane_strain_spec("aor_deg", -1.0);
         let e = spec.check().unwrap_err();
         assert!(
             e.contains("margins.plane-strain.aor_deg") && e.contains("-1"),
@@ -310,26 +315,14 @@ mod tests {
 #[cfg(test)]
 mod campaign_tests {
     use super::*;
-    use serde_json::{Map, Value, json};
+    use serde_json::json;
 
     fn run(id: i64, dev: &str, dt: f64, status: &str, aor: f64) -> JobRow {
-        let result: Map<String, Value> = json!({ "status": status, "aor_deg": aor })
-            .as_object()
-            .cloned()
-            .unwrap();
-        JobRow {
+        crate::report::series::test_row(
             id,
-            campaign: "c".into(),
-            key: id.to_string(),
-            state: "done".into(),
-            attempts: 1,
-            seed: id as u64,
-            replicate: 0,
-            params: Map::new(),
-            job: json!({ "device": dev, "dt_fraction": dt }),
-            error: None,
-            result,
-        }
+            json!({ "device": dev, "dt_fraction": dt }),
+            json!({ "status": status, "aor_deg": aor }),
+        )
     }
 
     #[test]
@@ -355,17 +348,7 @@ mod campaign_tests {
                 ));
             }
         }
-        let spec = EquivalenceSpec {
-            campaign: "c".into(),
-            description: String::new(),
-            x: "dt_fraction".into(),
-            reference: 0.1,
-            alpha: 0.05,
-            margins: BTreeMap::from([(
-                "plane-strain".to_string(),
-                BTreeMap::from([("aor_deg".to_string(), 1.0)]),
-            )]),
-        };
+        let spec = super::tests::plane_strain_spec("aor_deg", 1.0);
         let d = &equivalence(&rows, &spec).unwrap()[0];
         let verdicts: Vec<(f64, bool, bool)> = d
             .steps

@@ -175,3 +175,21 @@ pub fn describe_n(ns: impl IntoIterator<Item = usize>) -> String {
         _ => "no settled run".into(),
     }
 }
+
+/// A finished run of campaign `c` with this job and result, for the report's unit tests.
+#[cfg(test)]
+pub(crate) fn test_row(id: i64, job: Value, result: Value) -> JobRow {
+    JobRow {
+        id,
+        campaign: "c".into(),
+        key: id.to_string(),
+        state: "done".into(),
+        attempts: 1,
+        seed: id as u64,
+        replicate: 0,
+        params: serde_json::Map::new(),
+        job,
+        error: None,
+        result: result.as_object().cloned().unwrap_or_default(),
+    }
+}

@@ -352,6 +352,27 @@ mod tests {
         w
     }
 
+    /// The same bodies in the same order with the same bits, the same rebuild count and
+    /// the same energy balance.
+    fn same_bits(a: &World, b: &World) {
+        assert_eq!(a.rebuild_count(), b.rebuild_count());
+        let (ba, bb) = (a.bodies(), b.bodies());
+        assert_eq!(ba.uid, bb.uid);
+        assert_eq!(ba.position, bb.position);
+        assert_eq!(ba.orientation, bb.orientation);
+        assert_eq!(ba.velocity, bb.velocity);
+        assert_eq!(ba.angular_momentum, bb.angular_momentum);
+        let (ea, eb) = (a.energy(), b.energy());
+        assert_eq!(
+            ea.total.to_bits(),
+            eb.total.to_bits(),
+            "{} {}",
+            ea.total,
+            eb.total
+        );
+        assert_eq!(ea.error.to_bits(), eb.error.to_bits());
+    }
+
     /// The restored world goes on bit for bit as the saved one: every body's pose and
     /// velocities after 1,500 more steps (through rebuilds, contacts opening and parting, at
     /// the walls too), with its lists rebuilt at the same steps.
@@ -378,23 +399,8 @@ mod tests {
             a.rebuild_count() > rebuilds,
             "no rebuild in the steps compared"
         );
-        assert_eq!(a.rebuild_count(), b.rebuild_count());
-        let (ba, bb) = (a.bodies(), b.bodies());
-        assert_eq!(ba.uid, bb.uid);
-        assert_eq!(ba.position, bb.position);
-        assert_eq!(ba.orientation, bb.orientation);
-        assert_eq!(ba.velocity, bb.velocity);
-        assert_eq!(ba.angular_momentum, bb.angular_momentum);
+        same_bits(&a, &b);
         assert_eq!(a.contacts().count(), b.contacts().count());
-        let (ea, eb) = (a.energy(), b.energy());
-        assert_eq!(
-            ea.total.to_bits(),
-            eb.total.to_bits(),
-            "{} {}",
-            ea.total,
-            eb.total
-        );
-        assert_eq!(ea.error.to_bits(), eb.error.to_bits());
     }
 
     /// A world large enough to be renumbered every 50 rebuilds, saved between two
@@ -427,13 +433,7 @@ mod tests {
             b.step().unwrap();
         }
         assert_ne!(a.bodies().uid, order, "a renumbering in the steps compared");
-        assert_eq!(a.rebuild_count(), b.rebuild_count());
-        let (ba, bb) = (a.bodies(), b.bodies());
-        assert_eq!(ba.uid, bb.uid);
-        assert_eq!(ba.position, bb.position);
-        assert_eq!(ba.velocity, bb.velocity);
-        assert_eq!(ba.angular_momentum, bb.angular_momentum);
-        assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits());
+        same_bits(&a, &b);
     }
 
     /// 27 potential particles dropped into a 3 cm box (the verification scene).
@@ -483,14 +483,8 @@ mod tests {
             a.rebuild_count() > rebuilds,
             "no rebuild in the steps compared"
         );
-        assert_eq!(a.rebuild_count(), b.rebuild_count());
+        same_bits(&a, &b);
         assert_eq!(a.potential_stats(), b.potential_stats());
-        let (ba, bb) = (a.bodies(), b.bodies());
-        assert_eq!(ba.position, bb.position);
-        assert_eq!(ba.orientation, bb.orientation);
-        assert_eq!(ba.velocity, bb.velocity);
-        assert_eq!(ba.angular_momentum, bb.angular_momentum);
-        assert_eq!(a.energy().total.to_bits(), b.energy().total.to_bits());
         // A potential state goes into a potential world only.
         let why = shaken_box().restore_state(&bytes).unwrap_err();
         assert!(why.contains("potential-particle world"), "{why}");

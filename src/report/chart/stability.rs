@@ -106,11 +106,8 @@ fn failure_layers(steps: &[Step], relaxed: Option<&[Step]>) -> Vec<Layer> {
             .collect()
     };
     let present = |steps: &[Step], i: usize| shares(steps, i).iter().any(|p| p.1 > 0.0);
-    let mut layers = Vec::new();
-    let none =
-        (0..REASONS.len()).all(|i| !present(steps, i) && !relaxed.is_some_and(|r| present(r, i)));
-    if none {
-        let marks = shares(steps, 0)
+    let marks = |steps: &[Step], i: usize| -> Vec<Mark> {
+        shares(steps, i)
             .into_iter()
             .map(|(x, y)| Mark {
                 x,
@@ -118,30 +115,26 @@ fn failure_layers(steps: &[Step], relaxed: Option<&[Step]>) -> Vec<Layer> {
                 err: None,
                 label: None,
             })
-            .collect();
+            .collect()
+    };
+    let mut layers = Vec::new();
+    let none =
+        (0..REASONS.len()).all(|i| !present(steps, i) && !relaxed.is_some_and(|r| present(r, i)));
+    if none {
         layers.push(Layer::Marks {
             name: Some("every run settled".into()),
             color: 2,
-            marks,
+            marks: marks(steps, 0),
             join: true,
         });
     }
     for (i, reason) in REASONS.iter().enumerate() {
         let color = [1, 3, 6, 4][i];
         if present(steps, i) {
-            let marks = shares(steps, i)
-                .into_iter()
-                .map(|(x, y)| Mark {
-                    x,
-                    y,
-                    err: None,
-                    label: None,
-                })
-                .collect();
             layers.push(Layer::Marks {
                 name: Some(format!("ended: {reason}")),
                 color,
-                marks,
+                marks: marks(steps, i),
                 join: true,
             });
         }
@@ -321,28 +314,19 @@ pub fn figure(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use serde_json::{Map, json};
+    use serde_json::json;
 
     fn run(id: i64, dt: f64, status: &str, reason: Option<&str>) -> JobRow {
-        let result = json!({
-            "status": status,
-            "aor_deg": 36.0 + id as f64 % 3.0,
-            "wall_s_total": 1.0 / dt,
-            "diagnostics": { "unstable_reason": reason },
-        });
-        JobRow {
+        crate::report::series::test_row(
             id,
-            campaign: "c".into(),
-            key: id.to_string(),
-            state: "done".into(),
-            attempts: 1,
-            seed: id as u64,
-            replicate: 0,
-            params: Map::new(),
-            job: json!({ "device": "plane-strain", "dt_fraction": dt }),
-            error: None,
-            result: result.as_object().cloned().unwrap(),
-        }
+            json!({ "device": "plane-strain", "dt_fraction": dt }),
+            json!({
+                "status": status,
+                "aor_deg": 36.0 + id as f64 % 3.0,
+                "wall_s_total": 1.0 / dt,
+                "diagnostics": { "unstable_reason": reason },
+            }),
+        )
     }
 
     #[test]
