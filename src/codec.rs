@@ -2,7 +2,7 @@
 //! cache, saved worlds): floats as their bits, so that what is read back is the very state
 //! that was written; and the write that readers never see half done.
 
-use nalgebra::Vector3;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::io::{self, Write};
 use std::path::Path;
 
@@ -24,6 +24,10 @@ impl Writer {
     }
     pub fn vec3(&mut self, v: &Vector3<f64>) {
         v.iter().for_each(|&c| self.f64(c));
+    }
+    /// As nalgebra's coordinates, `(i, j, k, w)`.
+    pub fn quat(&mut self, q: &UnitQuaternion<f64>) {
+        q.coords.iter().for_each(|&c| self.f64(c));
     }
     /// A file's header: its magic bytes and its format version.
     pub fn header(&mut self, magic: &[u8; 8], version: u32) {
@@ -69,6 +73,11 @@ impl<'a> Reader<'a> {
     }
     pub fn vec3(&mut self) -> Result<Vector3<f64>, String> {
         Ok(Vector3::new(self.f64()?, self.f64()?, self.f64()?))
+    }
+    /// The quaternion [`Writer::quat`] wrote, bit for bit (not normalised again).
+    pub fn quat(&mut self) -> Result<UnitQuaternion<f64>, String> {
+        let (i, j, k, w) = (self.f64()?, self.f64()?, self.f64()?, self.f64()?);
+        Ok(UnitQuaternion::new_unchecked(Quaternion::new(w, i, j, k)))
     }
     /// Checks the header [`Writer::header`] wrote: `what` names the kind of file in the
     /// errors ("not a sample file").

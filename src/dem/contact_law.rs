@@ -3,6 +3,7 @@
 //! recipes that turn a restitution coefficient into the normal dashpot `c_n`
 //! (docs/physics.md#damping-recipes).
 
+use crate::codec::{Reader, Writer};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -111,6 +112,21 @@ pub struct Stiffness {
 pub struct Dissipation {
     pub normal: f64,
     pub friction: f64,
+}
+
+impl Dissipation {
+    /// For a saved world: both books, exact.
+    pub(crate) fn write(&self, w: &mut Writer) {
+        w.f64(self.normal);
+        w.f64(self.friction);
+    }
+
+    pub(crate) fn read(r: &mut Reader) -> Result<Self, String> {
+        Ok(Self {
+            normal: r.f64()?,
+            friction: r.f64()?,
+        })
+    }
 }
 
 impl std::ops::AddAssign for Dissipation {
@@ -310,10 +326,23 @@ impl ContactState {
         }
     }
 
-    /// The state as ten exact words, for a saved world (`world::saved`): the two flags
-    /// in one word, the values, and the normal force (`k`'s, for a reader that wants it;
-    /// derived again on reading).
-    pub(crate) fn to_words(self, k: Stiffness) -> [u64; 10] {
+    /// Writes the state for a saved world as ten exact words (see `to_words`).
+    pub(crate) fn write(self, w: &mut Writer, k: Stiffness) {
+        self.to_words(k).iter().for_each(|&v| w.u64(v));
+    }
+
+    /// The state [`Self::write`] wrote.
+    pub(crate) fn read(r: &mut Reader) -> Result<Self, String> {
+        let mut w = [0u64; 10];
+        for v in &mut w {
+            *v = r.u64()?;
+        }
+        Ok(Self::from_words(w))
+    }
+
+    /// The state as ten exact words: the two flags in one word, the values, and the normal
+    /// force (`k`'s, for a reader that wants it; derived again on reading).
+    fn to_words(self, k: Stiffness) -> [u64; 10] {
         let flags = self.has_props() as u64 | (self.touching() as u64) << 1;
         let f = [
             self.props.cn,
@@ -334,7 +363,7 @@ impl ContactState {
     }
 
     /// The state [`Self::to_words`] gave.
-    pub(crate) fn from_words(w: [u64; 10]) -> Self {
+    fn from_words(w: [u64; 10]) -> Self {
         let f = |i: usize| f64::from_bits(w[i]);
         let (has_props, touching) = (w[0] & 1 == 1, w[0] & 2 == 2);
         Self {

@@ -5,8 +5,8 @@
 //! `quick:wall_speed_factor=1000`.
 
 use super::format::plain;
-use super::series::{LeftOut, left_out, metric, settled};
-use super::stats::{Summary, summarize};
+use super::series::{LeftOut, device, left_out, settled_summary};
+use super::stats::Summary;
 use super::welch::{Welch, welch};
 use crate::campaign::json_path;
 use crate::store::JobRow;
@@ -79,11 +79,6 @@ pub struct Comparison {
 pub fn compare(rows: &[JobRow], a: &Selector, b: &Selector, metrics: &[String]) -> Vec<Comparison> {
     let pick = |s: &Selector| -> Vec<&JobRow> { rows.iter().filter(|r| s.matches(r)).collect() };
     let (ra, rb) = (pick(a), pick(b));
-    let device = |r: &JobRow| {
-        json_path::get(&r.job, "device")
-            .map(plain)
-            .unwrap_or_default()
-    };
     let mut devices: Vec<String> = Vec::new();
     for r in ra.iter().chain(&rb) {
         let d = device(r);
@@ -93,13 +88,8 @@ pub fn compare(rows: &[JobRow], a: &Selector, b: &Selector, metrics: &[String]) 
     }
     let side = |runs: &[&JobRow], d: &str, m: &str| {
         let runs: Vec<&JobRow> = runs.iter().copied().filter(|r| device(r) == d).collect();
-        let values: Vec<f64> = runs
-            .iter()
-            .filter(|r| settled(r))
-            .filter_map(|r| metric(r, m))
-            .collect();
         Side {
-            stats: summarize(&values),
+            stats: settled_summary(&runs, m),
             left_out: left_out(&runs),
         }
     };

@@ -4,11 +4,9 @@
 //! runs. A step is free when every metric is equivalent, none of its runs was left out,
 //! and the same holds for every smaller step tested.
 
-use super::series::{LeftOut, left_out, metric, param, settled};
-use super::stats::{Summary, summarize};
+use super::series::{LeftOut, by_value, device, left_out, settled_summary};
+use super::stats::Summary;
 use super::welch::welch;
-use crate::campaign::json_path;
-use crate::report::format::plain;
 use crate::store::JobRow;
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, StudentsT};
@@ -151,55 +149,31 @@ pub fn equivalence(
     rows: &[JobRow],
     spec: &EquivalenceSpec,
 ) -> Result<Vec<DeviceEquivalence>, String> {
-    let device = |r: &JobRow| json_path::get(&r.job, "device").map(plain);
     let mut out = Vec::new();
     for (dev, margins) in &spec.margins {
-        let runs: Vec<&JobRow> = rows
-            .iter()
-            .filter(|r| device(r).as_deref() == Some(dev.as_str()))
-            .collect();
+        let runs: Vec<&JobRow> = rows.iter().filter(|r| device(r) == *dev).collect();
         if runs.is_empty() {
             return Err(format!(
                 "margins.{dev}: campaign \"{}\" has no runs of that device",
                 spec.campaign
             ));
         }
-        let at = |x: f64| -> Vec<&JobRow> {
-            runs.iter()
-                .copied()
-                .filter(|r| param(r, &spec.x).is_some_and(|v| same(v, x)))
-                .collect()
-        };
-        let values = |set: &[&JobRow], m: &str| -> Option<Summary> {
-            let v: Vec<f64> = set
-                .iter()
-                .filter(|r| settled(r))
-                .filter_map(|r| metric(r, m))
-                .collect();
-            summarize(&v)
-        };
-        let refs = at(spec.reference);
-        if refs.is_empty() {
+        let (refs, others): (Vec<_>, Vec<_>) = by_value(&runs, &spec.x)
+            .into_iter()
+            .partition(|(x, _)| same(*x, spec.reference));
+        let Some((_, refs)) = refs.into_iter().next() else {
             return Err(format!(
                 "reference: no {dev} run of campaign \"{}\" has {} = {}",
                 spec.campaign, spec.x, spec.reference
             ));
-        }
-        let mut xs: Vec<f64> = runs
-            .iter()
-            .filter_map(|r| param(r, &spec.x))
-            .filter(|v| !same(*v, spec.reference))
-            .collect();
-        xs.sort_by(f64::total_cmp);
-        xs.dedup_by(|a, b| same(*a, *b));
+        };
         let mut steps = Vec::new();
         let mut all_so_far = true;
-        for x in xs {
-            let set = at(x);
+        for (x, set) in others {
             let tests: Vec<MetricTest> = margins
                 .iter()
                 .map(|(m, &margin)| {
-                    let (s, r) = (values(&set, m), values(&refs, m));
+                    let (s, r) = (settled_summary(&set, m), settled_summary(&refs, m));
                     let tost = match (&s, &r) {
                         (Some(s), Some(r)) => tost(s, r, margin, spec.alpha),
                         _ => None,
@@ -240,6 +214,7 @@ pub fn equivalence(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::stats::summarize;
 
     #[test]
     fn tost_matches_a_hand_computation() {

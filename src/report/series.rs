@@ -135,6 +135,37 @@ pub fn metric(row: &JobRow, name: &str) -> Option<f64> {
     row.result.get(name).and_then(Value::as_f64)
 }
 
+/// A metric's summary over the settled runs among `runs`.
+pub fn settled_summary(runs: &[&JobRow], name: &str) -> Option<super::Summary> {
+    let values: Vec<f64> = runs
+        .iter()
+        .filter(|r| settled(r))
+        .filter_map(|r| metric(r, name))
+        .collect();
+    super::summarize(&values)
+}
+
+/// A run's device, as its job names it.
+pub fn device(row: &JobRow) -> String {
+    json_path::get(&row.job, "device")
+        .map(plain)
+        .unwrap_or_default()
+}
+
+/// The runs by the value of the numeric parameter `x`, ascending (runs without it left out).
+pub fn by_value<'a>(runs: &[&'a JobRow], x: &str) -> Vec<(f64, Vec<&'a JobRow>)> {
+    let mut out: Vec<(f64, Vec<&JobRow>)> = Vec::new();
+    for r in runs {
+        let Some(v) = param(r, x) else { continue };
+        match out.iter_mut().find(|s| s.0 == v) {
+            Some(s) => s.1.push(r),
+            None => out.push((v, vec![r])),
+        }
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
 /// A job parameter (JSON path into the filled job) as a number.
 pub fn param(row: &JobRow, path: &str) -> Option<f64> {
     json_path::get(&row.job, path).and_then(Value::as_f64)

@@ -134,3 +134,25 @@ pub fn settle(w: &mut World, fraction: f64, max_steps: u64) -> Result<u64, Unsta
     }
     Ok(steps)
 }
+
+/// `sqrt(m / K_n)` of a study grain at [`RHO`] with the study's `K_n`.
+pub fn grain_t_ref() -> f64 {
+    (RHO * ClumpTemplate::jgs_tetra().volume / ContactModel::study_default().kn).sqrt()
+}
+
+/// The study's contact set at `dt_fraction t_ref`, with local damping 0.2 for settling.
+pub fn settling_params(dt_fraction: f64) -> Params {
+    Params {
+        dt: dt_fraction * grain_t_ref(),
+        seed: 7,
+        local_damping: 0.2,
+        ..Params::default()
+    }
+}
+
+/// 500 grains settled in a box at `dt_fraction t_ref` (see [`settle`]), and the steps it took.
+pub fn settled_500(dt_fraction: f64) -> (World, u64) {
+    let mut w = clumps_in_box(500, 3, settling_params(dt_fraction));
+    let steps = settle(&mut w, 1e-4, (4500.0 / dt_fraction) as u64).expect("settling is stable");
+    (w, steps)
+}

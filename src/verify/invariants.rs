@@ -2,8 +2,8 @@
 //! packing, bitwise determinism across thread counts, and detection of a too large step.
 
 use super::CaseResult;
-use super::fixtures::{RHO, clumps_in_box, settle};
-use crate::dem::{ClumpTemplate, ContactModel, Params, World};
+use super::fixtures::{RHO, clumps_in_box, settled_500, settling_params};
+use crate::dem::{ClumpTemplate, Params, World};
 use nalgebra::{UnitQuaternion, Vector3};
 
 pub fn free_rotation() -> CaseResult {
@@ -65,22 +65,9 @@ pub fn free_rotation() -> CaseResult {
     r
 }
 
-fn settling_params(dt_fraction: f64) -> Params {
-    let t = ClumpTemplate::jgs_tetra();
-    let kn = ContactModel::study_default().kn;
-    let t_ref = (RHO * t.volume / kn).sqrt();
-    Params {
-        dt: dt_fraction * t_ref,
-        seed: 7,
-        local_damping: 0.2,
-        ..Params::default()
-    }
-}
-
 /// Settles 500 clumps at `dt_fraction t_ref`; returns the report, steps and relative error.
 fn settle_500(dt_fraction: f64) -> (crate::dem::EnergyReport, u64, f64) {
-    let mut w = clumps_in_box(500, 3, settling_params(dt_fraction));
-    let steps = settle(&mut w, 1e-4, (4500.0 / dt_fraction) as u64).expect("settling is stable");
+    let (w, steps) = settled_500(dt_fraction);
     let e = w.energy();
     (e, steps, e.error.abs() / e.dissipated())
 }

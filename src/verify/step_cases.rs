@@ -4,18 +4,14 @@
 //! step, whose energy must neither drift nor heat the grains.
 
 use super::CaseResult;
-use super::fixtures::{RHO, clumps_in_box, settle};
-use crate::dem::{ClumpTemplate, ContactModel, Params, World};
+use super::fixtures::{RHO, grain_t_ref, settled_500};
+use crate::dem::{ClumpTemplate, Params, World};
 use crate::run::job::DEFAULT_DT_FRACTION;
 use nalgebra::{UnitQuaternion, Vector3};
 
 const FINE: f64 = 0.01;
 /// Contact-onset positions within a step, averaged over at the coarse step.
 const PHASES: [f64; 5] = [0.0, 0.2, 0.4, 0.6, 0.8];
-
-fn t_ref() -> f64 {
-    (RHO * ClumpTemplate::jgs_tetra().volume / ContactModel::study_default().kn).sqrt()
-}
 
 /// What the collision left: both bodies' velocities and spins, and the kinetic energy
 /// (translation and rotation) after over before.
@@ -29,7 +25,7 @@ struct Outcome {
 fn oblique(dt_fraction: f64, phase: f64) -> Outcome {
     let template = ClumpTemplate::jgs_tetra();
     let r = template.bounding_radius;
-    let t_ref = t_ref();
+    let t_ref = grain_t_ref();
     let dt = dt_fraction * t_ref;
     let params = Params {
         dt,
@@ -130,14 +126,7 @@ pub fn clump_collision_rotation() -> CaseResult {
 /// itself for `steps`: the change of the energy-balance error over the interval and the
 /// largest kinetic energy, both over the elastic energy the contacts hold; and that energy.
 pub fn rest_drift(dt_fraction: f64, steps: u64) -> (f64, f64, f64) {
-    let params = Params {
-        dt: dt_fraction * t_ref(),
-        seed: 7,
-        local_damping: 0.2,
-        ..Params::default()
-    };
-    let mut w = clumps_in_box(500, 3, params);
-    settle(&mut w, 1e-4, (4500.0 / dt_fraction) as u64).expect("settling is stable");
+    let (mut w, _) = settled_500(dt_fraction);
     w.set_local_damping(0.0);
     let at_rest = |w: &World| {
         let e = w.energy();

@@ -17,8 +17,8 @@
 
 use super::{ContactOut, Ledger, World};
 use crate::codec::{Reader, Writer};
-use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use crate::dem::contact_law::{ContactState, Dissipation};
+use nalgebra::Vector3;
 use std::collections::HashMap;
 
 const MAGIC: &[u8; 8] = b"AORWRLD\0";
@@ -31,23 +31,11 @@ fn put_out(w: &mut Writer, o: &ContactOut) {
     w.vec3(&o.point);
 }
 
-fn put_state(w: &mut Writer, s: &ContactState, k: Stiffness) {
-    s.to_words(k).iter().for_each(|&v| w.u64(v));
-}
-
 fn read_out(r: &mut Reader) -> Result<ContactOut, String> {
     Ok(ContactOut {
         force: r.vec3()?,
         point: r.vec3()?,
     })
-}
-
-fn read_state(r: &mut Reader) -> Result<ContactState, String> {
-    let mut w = [0u64; 10];
-    for v in &mut w {
-        *v = r.u64()?;
-    }
-    Ok(ContactState::from_words(w))
 }
 
 /// The energy books' values, in the file's order (the baseline apart: it may be unset).
@@ -67,8 +55,8 @@ fn books(l: &mut Ledger) -> [&mut f64; 9] {
 }
 
 impl World {
-    /// The world's state as bytes (see the module note). A world of potential particles, or
-    /// one changed since its last step (bodies added or removed), is refused.
+    /// The world's state as bytes (see the module note). A world changed since its last step
+    /// (bodies added or removed) is refused.
     pub fn save_state(&self) -> Result<Vec<u8>, String> {
         if self.layout_dirty {
             return Err("the world has changed since its last step: step it first".into());
@@ -89,7 +77,7 @@ impl World {
             w.u32(b.uid[k]);
             w.u32(b.template[k]);
             w.vec3(&b.position[k]);
-            b.orientation[k].coords.iter().for_each(|&c| w.f64(c));
+            w.quat(&b.orientation[k]);
             for v in [
                 &b.velocity[k],
                 &b.angular_momentum[k],
@@ -123,7 +111,7 @@ impl World {
             let (a, b) = p.ab[p.owner[c] as usize];
             w.u64(key[a as usize]);
             w.u64(key[b as usize]);
-            put_state(&mut w, &p.state[c], k_springs);
+            p.state[c].write(&mut w, k_springs);
             put_out(&mut w, &p.out[c]);
         }
 
@@ -139,9 +127,8 @@ impl World {
             let s = &self.wall_slots[k];
             w.u32(s.wall);
             w.u64(s.key);
-            put_state(&mut w, &s.state, k_springs);
-            w.f64(s.dissipated.normal);
-            w.f64(s.dissipated.friction);
+            s.state.write(&mut w, k_springs);
+            s.dissipated.write(&mut w);
             w.f64(s.work);
             put_out(&mut w, &self.wall_out[k]);
         }
@@ -160,7 +147,7 @@ impl World {
     }
 
     /// Restores a state [`Self::save_state`] gave into this world, which must be built the
-    /// same way (params, templates, walls) and hold no bodies yet.
+    /// same way (params, templates or potential grains, walls) and hold no bodies yet.
     pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
         if !self.bodies.is_empty() {
             return Err("a state is restored into an empty world only".into());
@@ -186,10 +173,7 @@ impl World {
             }
             b.template.push(t);
             b.position.push(r.vec3()?);
-            // Stored as nalgebra's coordinates, `(i, j, k, w)`.
-            let (i, j, k, w) = (r.f64()?, r.f64()?, r.f64()?, r.f64()?);
-            let q = Quaternion::new(w, i, j, k);
-            b.orientation.push(UnitQuaternion::new_unchecked(q));
+            b.orientation.push(r.quat()?);
             b.velocity.push(r.vec3()?);
             b.angular_momentum.push(r.vec3()?);
             b.angular_velocity.push(r.vec3()?);
@@ -217,17 +201,14 @@ impl World {
         let mut pairs = HashMap::with_capacity(n_pairs);
         for _ in 0..n_pairs {
             let keys = (r.u64()?, r.u64()?);
-            pairs.insert(keys, (read_state(&mut r)?, read_out(&mut r)?));
+            pairs.insert(keys, (ContactState::read(&mut r)?, read_out(&mut r)?));
         }
         let n_slots = r.count(4 + 8 + 8 * 10 + 8 * 3 + 8 * 6)?;
         let mut slots = HashMap::with_capacity(n_slots);
         for _ in 0..n_slots {
             let id = (r.u32()?, r.u64()?);
-            let state = read_state(&mut r)?;
-            let dissipated = Dissipation {
-                normal: r.f64()?,
-                friction: r.f64()?,
-            };
+            let state = ContactState::read(&mut r)?;
+            let dissipated = Dissipation::read(&mut r)?;
             let work = r.f64()?;
             slots.insert(id, (state, dissipated, work, read_out(&mut r)?));
         }
@@ -463,7 +444,7 @@ mod tests {
                 0.006 + 0.009 * j as f64,
                 0.006 + 0.0105 * l as f64,
             );
-            let q = UnitQuaternion::from_scaled_axis(nalgebra::Vector3::new(
+            let q = nalgebra::UnitQuaternion::from_scaled_axis(nalgebra::Vector3::new(
                 0.3 * k as f64,
                 1.1,
                 -0.7 * k as f64,

@@ -7,9 +7,9 @@
 use super::figure::{Axis, Figure, Layer, Mark, Panel, Secondary};
 use super::labels::{label, name};
 use crate::report::series::{
-    LeftOut, describe_n, metric, param, series_params, settled, split_rows,
+    LeftOut, by_value, describe_n, series_params, settled_summary, split_rows,
 };
-use crate::report::stats::{Summary, summarize};
+use crate::report::stats::Summary;
 use crate::store::{CampaignRow, JobRow};
 use serde_json::Value;
 
@@ -25,7 +25,7 @@ const METRICS: [&[&str]; 4] = [
 const ROW: u32 = 380;
 
 /// "energy" for the energy-balance check, "overlap" for the overlap limit, else "other".
-pub fn unstable_kind(row: &JobRow) -> &'static str {
+fn unstable_kind(row: &JobRow) -> &'static str {
     let reason = row
         .result
         .get("diagnostics")
@@ -42,35 +42,7 @@ pub fn unstable_kind(row: &JobRow) -> &'static str {
 }
 
 /// The runs at one parameter value.
-struct Step<'a> {
-    x: f64,
-    runs: Vec<&'a JobRow>,
-}
-
-fn steps<'a>(runs: &[&'a JobRow], x: &str) -> Vec<Step<'a>> {
-    let mut out: Vec<Step> = Vec::new();
-    for r in runs {
-        let Some(v) = param(r, x) else { continue };
-        match out.iter_mut().find(|s| s.x == v) {
-            Some(s) => s.runs.push(r),
-            None => out.push(Step {
-                x: v,
-                runs: vec![r],
-            }),
-        }
-    }
-    out.sort_by(|a, b| a.x.total_cmp(&b.x));
-    out
-}
-
-fn stats(runs: &[&JobRow], m: &str) -> Option<Summary> {
-    let v: Vec<f64> = runs
-        .iter()
-        .filter(|r| settled(r))
-        .filter_map(|r| metric(r, m))
-        .collect();
-    summarize(&v)
-}
+type Step<'a> = (f64, Vec<&'a JobRow>);
 
 /// Reasons a finished run did not settle, in the order drawn.
 const REASONS: [&str; 4] = ["energy", "overlap", "other", "not settled"];
@@ -100,8 +72,8 @@ fn failure_layers(steps: &[Step], relaxed: Option<&[Step]>) -> Vec<Layer> {
         steps
             .iter()
             .filter_map(|s| {
-                let (done, counts) = failures(&s.runs);
-                (done > 0).then(|| (s.x, counts[i] as f64 / done as f64))
+                let (done, counts) = failures(&s.1);
+                (done > 0).then(|| (s.0, counts[i] as f64 / done as f64))
             })
             .collect()
     };
@@ -161,8 +133,8 @@ fn stability_panel(
         .iter()
         .filter_map(|s| {
             Some(Mark {
-                x: s.x,
-                y: stats(&s.runs, cost_column)?.mean,
+                x: s.0,
+                y: settled_summary(&s.1, cost_column)?.mean,
                 err: None,
                 label: None,
             })
@@ -193,7 +165,7 @@ fn metric_panel(metrics: &[&str], steps: &[Step], x_axis: &Axis, ns: &mut Vec<us
     for (i, m) in metrics.iter().enumerate() {
         let points: Vec<(f64, Summary)> = steps
             .iter()
-            .filter_map(|s| Some((s.x, stats(&s.runs, m)?)))
+            .filter_map(|s| Some((s.0, settled_summary(&s.1, m)?)))
             .collect();
         if let Some((_, r)) = points.first() {
             let spread = r.std.unwrap_or(0.0);
@@ -261,16 +233,16 @@ pub fn figure(
     let mut ns = Vec::new();
     let mut left = LeftOut::default();
     for (name, runs) in &groups {
-        let steps = steps(runs, x);
+        let steps = by_value(runs, x);
         let x_axis = match (steps.first(), steps.last()) {
-            (Some(a), Some(b)) => x_axis.clone().spanning(a.x, b.x),
+            (Some(a), Some(b)) => x_axis.clone().spanning(a.0, b.0),
             _ => x_axis.clone(),
         };
         left.absorb(&crate::report::series::left_out(runs));
         let relaxed_steps = relaxed_groups
             .iter()
             .find(|(n, _)| n == name)
-            .map(|(_, r)| self::steps(r, x));
+            .map(|(_, r)| by_value(r, x));
         let mut column = vec![stability_panel(
             name,
             &steps,

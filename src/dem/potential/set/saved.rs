@@ -6,7 +6,6 @@
 use super::{PairSlot, PotentialSet, SlotOut, WallSlot, Warm};
 use crate::codec::{Reader, Writer};
 use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
-use nalgebra::{Quaternion, UnitQuaternion};
 
 fn put_slot_common(
     w: &mut Writer,
@@ -15,9 +14,8 @@ fn put_slot_common(
     warm: &Option<Warm>,
     k: Stiffness,
 ) {
-    state.to_words(k).iter().for_each(|&v| w.u64(v));
-    w.f64(dissipated.normal);
-    w.f64(dissipated.friction);
+    state.write(w, k);
+    dissipated.write(w);
     w.u32(warm.is_some() as u32);
     let warm = warm.unwrap_or(Warm {
         local: nalgebra::Vector3::zeros(),
@@ -30,24 +28,14 @@ fn put_slot_common(
 type Common = (ContactState, Dissipation, Option<Warm>);
 
 fn read_slot_common(r: &mut Reader) -> Result<Common, String> {
-    let mut words = [0u64; 10];
-    for v in &mut words {
-        *v = r.u64()?;
-    }
-    let dissipated = Dissipation {
-        normal: r.f64()?,
-        friction: r.f64()?,
-    };
+    let state = ContactState::read(r)?;
+    let dissipated = Dissipation::read(r)?;
     let has_warm = r.u32()? == 1;
     let warm = Warm {
         local: r.vec3()?,
         lambda_a: r.f64()?,
     };
-    Ok((
-        ContactState::from_words(words),
-        dissipated,
-        has_warm.then_some(warm),
-    ))
+    Ok((state, dissipated, has_warm.then_some(warm)))
 }
 
 fn put_out(w: &mut Writer, o: &SlotOut) {
@@ -89,7 +77,7 @@ impl PotentialSet {
         w.u64(self.built.len() as u64);
         for (p, q) in &self.built {
             w.vec3(p);
-            q.coords.iter().for_each(|&c| w.f64(c));
+            w.quat(q);
         }
         w.u64(self.built_walls.len() as u64);
         self.built_walls.iter().for_each(|p| w.vec3(p));
@@ -165,15 +153,9 @@ impl PotentialSet {
             wall_out.push(read_out(r)?);
         }
         let n = r.count(8 * 7)?;
-        let mut built = Vec::with_capacity(n);
-        for _ in 0..n {
-            let p = r.vec3()?;
-            let (i, j, k, w) = (r.f64()?, r.f64()?, r.f64()?, r.f64()?);
-            built.push((
-                p,
-                UnitQuaternion::new_unchecked(Quaternion::new(w, i, j, k)),
-            ));
-        }
+        let built = (0..n)
+            .map(|_| Ok((r.vec3()?, r.quat()?)))
+            .collect::<Result<_, String>>()?;
         let n = r.count(8 * 3)?;
         let built_walls = (0..n).map(|_| r.vec3()).collect::<Result<_, _>>()?;
         self.skin = r.f64()?;
