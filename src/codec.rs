@@ -4,7 +4,7 @@
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::io::{self, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Appends values to a byte buffer.
 #[derive(Default)]
@@ -121,6 +121,35 @@ impl<'a> Reader<'a> {
         } else {
             Err(format!("trailing bytes after {what}"))
         }
+    }
+}
+
+/// Moves `file` into `dir` (created if needed) under its own name, or with `.1`, `.2`, ...
+/// appended when that is taken; returns the new path.
+pub fn move_into(file: &Path, dir: &Path) -> std::io::Result<PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    let name = file.file_name().unwrap_or_default().to_string_lossy();
+    let mut target = dir.join(&*name);
+    let mut n = 0;
+    while target.exists() {
+        n += 1;
+        target = dir.join(format!("{name}.{n}"));
+    }
+    std::fs::rename(file, &target)?;
+    Ok(target)
+}
+
+/// A float kept in JSON as its bits (`#[serde(with = "crate::codec::f64_bits")]`): exact,
+/// and infinities and NaN survive, which JSON numbers cannot hold.
+pub mod f64_bits {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u64(v.to_bits())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        u64::deserialize(d).map(f64::from_bits)
     }
 }
 

@@ -76,8 +76,8 @@ fn a_dead_workers_lease_is_reclaimed_at_once_and_a_silent_ones_when_it_expires()
     assert_eq!((r.expired, r.dead_owner), (1, 0));
     assert_eq!(store.counts("tiny").unwrap().running, 1);
     // A heartbeat renews only the holder's lease.
-    assert_eq!(store.heartbeat(&me).unwrap(), 1);
-    assert_eq!(store.heartbeat(&dead).unwrap(), 0);
+    assert_eq!(store.heartbeat(&me, &[]).unwrap(), 1);
+    assert_eq!(store.heartbeat(&dead, &[]).unwrap(), 0);
     // The reclaimed job is claimed again, with a second attempt.
     let again = claimed(&mut store, &me);
     assert_eq!(again.id, a.id, "the first pending job in campaign order");
@@ -87,6 +87,90 @@ fn a_dead_workers_lease_is_reclaimed_at_once_and_a_silent_ones_when_it_expires()
         })
         .unwrap();
     assert_eq!(attempts, 2);
+}
+
+#[test]
+fn an_interrupted_job_keeps_its_progress_and_is_claimed_again() {
+    let dir = temp_dir("store-interrupt");
+    let db = dir.join("aor.sqlite");
+    let mut store = Store::open(&db).unwrap();
+    store
+        .register(&expand("tiny.json", TINY).unwrap(), "tiny.json")
+        .unwrap();
+    let me = Owner::this_process();
+    let job = claimed(&mut store, &me);
+    // The heartbeat writes the running job's record; only the holder interrupts it.
+    store
+        .heartbeat(&me, &[(job.id, r#"{"phase":"collapse"}"#.into())])
+        .unwrap();
+    let raw = rusqlite::Connection::open(&db).unwrap();
+    let progress = |raw: &rusqlite::Connection| -> Option<String> {
+        raw.query_row("SELECT progress FROM jobs WHERE id = ?1", [job.id], |r| {
+            r.get(0)
+        })
+        .unwrap()
+    };
+    assert_eq!(progress(&raw).as_deref(), Some(r#"{"phase":"collapse"}"#));
+    assert!(
+        !store
+            .interrupt(job.id, &dead_owner(), "stop", None)
+            .unwrap()
+    );
+    assert!(
+        store
+            .interrupt(job.id, &me, "stopped at step 9", None)
+            .unwrap()
+    );
+    let c = store.counts("tiny").unwrap();
+    assert_eq!((c.interrupted, c.running, c.pending), (1, 0, 7));
+    assert_eq!(progress(&raw).as_deref(), Some(r#"{"phase":"collapse"}"#));
+    let active = store.active_jobs("tiny").unwrap();
+    assert_eq!(active.len(), 1);
+    assert_eq!(active[0].state, "interrupted");
+    // It is claimed like a pending one, in campaign order: first.
+    let again = claimed(&mut store, &me);
+    assert_eq!(again.id, job.id);
+    assert_eq!(progress(&raw), None, "a new run starts a new record");
+}
+
+#[test]
+fn a_database_of_the_earlier_schema_migrates_with_its_rows() {
+    let dir = temp_dir("store-migrate");
+    let db = dir.join("aor.sqlite");
+    {
+        // The schema before checkpoints, with a campaign, a job and its result.
+        let mut conn = rusqlite::Connection::open(&db).unwrap();
+        let earlier = [
+            include_str!("../migrations/0001_init.sql"),
+            include_str!("../migrations/0002_slurm.sql"),
+            include_str!("../migrations/0003_kernel_counters.sql"),
+        ];
+        rusqlite_migration::Migrations::new(
+            earlier
+                .iter()
+                .map(|m| rusqlite_migration::M::up(m))
+                .collect(),
+        )
+        .to_latest(&mut conn)
+        .unwrap();
+        conn.execute_batch(
+            "INSERT INTO campaigns VALUES ('c', '', 'c.json', 'h', '{}', '[]', 0, 0);
+             INSERT INTO jobs (id, campaign, key, position, replicate, seed, sample_key, params,
+                               job, state, created_at)
+                 VALUES (7, 'c', 'k', 0, 0, 1, 's', '{}', '{}', 'done', 0);",
+        )
+        .unwrap();
+    }
+    let store = Store::open(&db).unwrap();
+    assert_eq!(store.counts("c").unwrap().done, 1);
+    let raw = rusqlite::Connection::open(&db).unwrap();
+    raw.execute("UPDATE jobs SET state = 'interrupted' WHERE id = 7", [])
+        .unwrap();
+    assert!(
+        raw.execute("UPDATE jobs SET state = 'lost' WHERE id = 7", [])
+            .is_err(),
+        "the state CHECK holds after the rebuild"
+    );
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Kernel benchmarks: dense settled packings of the study's grain, timed in sphere-steps per
 //! second. Used by `aor-campaign bench kernel` and `cargo bench`.
 
+pub mod checkpoint_cost;
 pub mod compare;
 pub mod lattice;
 pub mod packings;

@@ -41,6 +41,13 @@ fn write_canonical(value: &Value, out: &mut String) {
     }
 }
 
+/// The key of a filled job: the SHA-256 of its canonical JSON.
+pub fn job_key(filled: &crate::run::Job) -> String {
+    sha256_hex(&canonical_json(
+        &serde_json::to_value(filled).expect("plain data"),
+    ))
+}
+
 /// Hex SHA-256 of a text.
 pub fn sha256_hex(text: &str) -> String {
     Sha256::digest(text.as_bytes())

@@ -3,7 +3,7 @@
 //! outcome is already recorded, is reported and moved to `skipped/`; one that cannot be
 //! read whole is moved to `quarantine/` with the reason in a `.why` file beside it.
 
-use super::result_file::{self, ResultFile};
+use super::result_file::{self, FileStatus, ResultFile};
 use super::work_dir::{WorkDir, move_into};
 use crate::store::{FinishedJob, Ingested, Store};
 use std::path::{Path, PathBuf};
@@ -12,6 +12,8 @@ use std::path::{Path, PathBuf};
 pub struct Collected {
     pub done: usize,
     pub failed: usize,
+    /// Interrupted with a checkpoint (moved to `collected/interrupted/`).
+    pub interrupted: usize,
     /// (file as it is now, why it was skipped).
     pub skipped: Vec<(PathBuf, String)>,
     /// (file as it is now, what is wrong with it).
@@ -29,10 +31,17 @@ impl Collected {
         for (p, why) in &self.quarantined {
             out.push(format!("quarantined {}: {why}", p.display()));
         }
-        if self.done + self.failed + self.skipped.len() + self.quarantined.len() > 0 {
+        if self.done + self.failed + self.interrupted + self.skipped.len() + self.quarantined.len()
+            > 0
+        {
+            let interrupted = if self.interrupted > 0 {
+                format!(", {} interrupted", self.interrupted)
+            } else {
+                String::new()
+            };
             out.push(format!(
-                "collected {} result file(s): {} done, {} failed; {} skipped, {} quarantined",
-                self.done + self.failed,
+                "collected {} result file(s): {} done, {} failed{interrupted}; {} skipped, {} quarantined",
+                self.done + self.failed + self.interrupted,
                 self.done,
                 self.failed,
                 self.skipped.len(),
@@ -86,6 +95,11 @@ fn collect_campaign(
             }
         };
         match ingest(store, campaign, &file)? {
+            Ingested::Recorded if file.status == FileStatus::Interrupted => {
+                // Beside the collected ones: the job's final file will take its name.
+                move_into(&path, &work.collected().join("interrupted"))?;
+                out.interrupted += 1;
+            }
             Ingested::Recorded => {
                 move_into(&path, &work.collected())?;
                 match file.outcome() {
@@ -120,6 +134,7 @@ fn ingest(store: &mut Store, campaign: &str, file: &ResultFile) -> anyhow::Resul
         campaign,
         key: &file.key,
         outcome: file.outcome(),
+        interrupted: file.status == FileStatus::Interrupted,
         started_at: file.started_at,
         finished_at: file.finished_at,
     })?)

@@ -9,8 +9,12 @@ use std::path::Path;
 
 #[derive(Clone, Debug)]
 pub enum Executor {
-    /// N worker threads in this process, until nothing is pending.
-    Local { workers: usize },
+    /// N worker threads in this process, until nothing is pending; each running job writes
+    /// a checkpoint every `checkpoint_interval_s` of wall time.
+    Local {
+        workers: usize,
+        checkpoint_interval_s: f64,
+    },
     /// One job array per campaign with outstanding jobs; returns once submitted.
     Slurm(SlurmOptions),
 }
@@ -25,11 +29,15 @@ pub enum Outcome {
 /// campaign, of the database at `db`.
 pub fn execute(executor: &Executor, db: &Path, campaign: Option<&str>) -> anyhow::Result<Outcome> {
     match executor {
-        Executor::Local { workers } => Ok(Outcome::Local(run_pool(&PoolOptions {
+        Executor::Local {
+            workers,
+            checkpoint_interval_s,
+        } => Ok(Outcome::Local(run_pool(&PoolOptions {
             db: db.to_path_buf(),
             workers: *workers,
             campaign: campaign.map(str::to_string),
             cache_dir: Some(cache_dir_for(db)),
+            checkpoint_interval_s: *checkpoint_interval_s,
         })?)),
         Executor::Slurm(options) => {
             let mut store = Store::open(db)?;

@@ -10,6 +10,7 @@ pub mod expand;
 pub mod json_path;
 pub mod result_file;
 pub mod run_one;
+pub mod signals;
 pub mod slurm;
 pub mod spec;
 pub mod work_dir;

@@ -1,11 +1,16 @@
 //! The worker pool: N worker threads, each running one job at a time, and a tokio
-//! coordinator that owns the store connection (claims, results, heartbeats) and the
-//! signals. Ctrl-C stops claiming and lets running jobs finish; a second Ctrl-C abandons
-//! them (their leases go back to `pending`). Every store write is one transaction, so the
-//! database is consistent whenever the process stops.
+//! coordinator that owns the store connection (claims, results, heartbeats with the
+//! running jobs' progress records) and the signals. Ctrl-C stops claiming and lets running
+//! jobs finish; a second Ctrl-C has them write a checkpoint at their next check and stop
+//! (`interrupted`: `resume` goes on from there); a third abandons them (their leases go
+//! back to `pending`; their last checkpoints stay). Every store write is one transaction,
+//! so the database is consistent whenever the process stops.
 
 use super::progress::Progress;
-use super::worker::{Request, work};
+use super::run_one::JobOutcome;
+use super::work_dir::WorkDir;
+use super::worker::{Request, WorkerSetup, work};
+use crate::run::checkpoint::{self, StopFlag};
 use crate::store::{Claim, Owner, Store};
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -24,6 +29,8 @@ pub struct PoolOptions {
     pub campaign: Option<String>,
     /// The sample cache (by convention `.aor-cache/` beside the database).
     pub cache_dir: Option<PathBuf>,
+    /// Wall time between two checkpoints of a running job, s (0: none but on a stop).
+    pub checkpoint_interval_s: f64,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -32,7 +39,9 @@ pub struct PoolSummary {
     pub failed: usize,
     /// A first Ctrl-C (or SIGTERM) stopped the claiming.
     pub interrupted: bool,
-    /// A second one abandoned the running jobs.
+    /// Jobs stopped with a checkpoint (a second Ctrl-C).
+    pub checkpointed: usize,
+    /// A third one abandoned the running jobs.
     pub abandoned: bool,
 }
 
@@ -68,12 +77,19 @@ async fn coordinate(options: &PoolOptions) -> anyhow::Result<PoolSummary> {
         ));
     }
     let (requests, mut incoming) = mpsc::channel::<Request>(options.workers.max(1) * 2);
+    let setup = WorkerSetup {
+        db: options.db.clone(),
+        cache_dir: options.cache_dir.clone(),
+        checkpoint_interval_s: options.checkpoint_interval_s,
+        stop: StopFlag::default(),
+        records: Default::default(),
+    };
     for i in 0..options.workers.max(1) {
         let requests = requests.clone();
-        let cache = options.cache_dir.clone();
+        let setup = setup.clone();
         std::thread::Builder::new()
             .name(format!("worker-{i}"))
-            .spawn(move || work(requests, cache))?;
+            .spawn(move || work(requests, setup))?;
     }
     drop(requests);
     let mut interrupt = signal(SignalKind::interrupt())?;
@@ -103,12 +119,21 @@ async fn coordinate(options: &PoolOptions) -> anyhow::Result<PoolSummary> {
                 Some(Request::Finished(f)) => {
                     running.remove(&f.job.id);
                     let stored = match &f.outcome {
-                        Ok(result) => store.complete(f.job.id, &owner, result)?,
-                        Err(e) => store.fail(f.job.id, &owner, e)?,
+                        JobOutcome::Done(result) => store.complete(f.job.id, &owner, result)?,
+                        JobOutcome::Failed(e) => store.fail(f.job.id, &owner, e)?,
+                        JobOutcome::Interrupted(why) => {
+                            let record = f.record.as_ref().map(|r| serde_json::to_string(r).expect("plain data"));
+                            store.interrupt(f.job.id, &owner, why, record.as_deref())?
+                        }
                     };
                     match (&f.outcome, stored) {
-                        (Ok(_), true) => summary.done += 1,
-                        (Err(_), true) => summary.failed += 1,
+                        (JobOutcome::Done(_), true) => {
+                            let work = WorkDir::for_campaign(&options.db, &f.job.campaign);
+                            checkpoint::remove(&work.checkpoints(), &f.job.key);
+                            summary.done += 1;
+                        }
+                        (JobOutcome::Failed(_), true) => summary.failed += 1,
+                        (JobOutcome::Interrupted(_), true) => summary.checkpointed += 1,
                         _ => {}
                     }
                     progress.finished(&f, stored);
@@ -116,30 +141,50 @@ async fn coordinate(options: &PoolOptions) -> anyhow::Result<PoolSummary> {
                 }
             },
             _ = heartbeat.tick() => {
-                store.heartbeat(&owner)?;
+                store.heartbeat(&owner, &records_json(&setup))?;
                 false
             }
             _ = interrupt.recv() => true,
             _ = terminate.recv() => true,
         };
         if stop {
-            if summary.interrupted {
+            if setup.stop.is_raised() {
                 let released = store.release(&owner)?;
                 progress.say(&format!(
-                    "abandoned {released} running job(s): they are pending again"
+                    "abandoned {released} running job(s): they are pending again, and go on from their last checkpoints"
                 ));
                 summary.abandoned = true;
                 break;
             }
+            if summary.interrupted {
+                setup.stop.raise();
+                progress.say(&format!(
+                    "stopping {} running job(s) at their next check with a checkpoint (Ctrl-C again abandons them)",
+                    running.len()
+                ));
+                continue;
+            }
             summary.interrupted = true;
             progress.say(&format!(
-                "stopping: no new job is claimed; waiting for {} running job(s) (Ctrl-C again abandons them)",
+                "stopping: no new job is claimed; waiting for {} running job(s) (Ctrl-C again stops them with a checkpoint)",
                 running.len()
             ));
         }
     }
     progress.finish();
     Ok(summary)
+}
+
+/// The running jobs' progress records, as JSON, for the heartbeat.
+fn records_json(setup: &WorkerSetup) -> Vec<(i64, String)> {
+    let records = setup.records.lock().unwrap_or_else(|e| e.into_inner());
+    records
+        .iter()
+        .filter_map(|(id, slot)| {
+            let r = slot.lock().unwrap_or_else(|e| e.into_inner()).clone()?;
+            Some((*id, serde_json::to_string(&r).expect("plain data")))
+        })
+        .collect()
 }
 
 /// (jobs in scope, finished ones, failed ones).
@@ -151,7 +196,7 @@ fn scope_counts(store: &Store, campaign: Option<&str>) -> anyhow::Result<(usize,
     let mut out = (0, 0, 0);
     for name in names {
         let c = store.counts(&name)?;
-        out.0 += c.pending + c.running + c.done + c.failed;
+        out.0 += c.pending + c.running + c.interrupted + c.done + c.failed;
         out.1 += c.done + c.failed;
         out.2 += c.failed;
     }

@@ -1,6 +1,7 @@
 //! The campaign's progress on stderr: one bar (jobs done / total, failures, time left) and
 //! one line per finished job.
 
+use super::run_one::JobOutcome;
 use super::worker::Finished;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -33,7 +34,8 @@ impl Progress {
             .map(|m| m.iter().map(|(k, v)| format!("{k}={}", plain(v))).collect())
             .unwrap_or_default();
         let what = match &f.outcome {
-            Ok(r) => {
+            JobOutcome::Interrupted(why) => format!("{why}: `resume` goes on from there"),
+            JobOutcome::Done(r) => {
                 let aor = r
                     .measurements
                     .aor_deg
@@ -46,7 +48,7 @@ impl Progress {
                         .unwrap_or("?")
                 )
             }
-            Err(e) => {
+            JobOutcome::Failed(e) => {
                 self.failed += 1;
                 format!("FAILED: {e}")
             }
@@ -56,7 +58,9 @@ impl Progress {
         } else {
             " (lease lost: not recorded)"
         };
-        self.bar.inc(1);
+        if !matches!(f.outcome, JobOutcome::Interrupted(_)) {
+            self.bar.inc(1);
+        }
         self.update_message();
         let line = format!(
             "{} {} seed={}: {what} in {:.1} s{note}",

@@ -8,8 +8,8 @@
 //!   "slurm_array_id": "41", "slurm_task": 3 }
 //! ```
 //!
-//! `status` is `done` (with `result`) or `failed` (with `error`: no result could be
-//! produced). The file is written to a hidden temporary name in the same folder and then
+//! `status` is `done` (with `result`), `failed` (with `error`: no result could be
+//! produced) or `interrupted` (with `error`: stopped with a checkpoint to go on from). The file is written to a hidden temporary name in the same folder and then
 //! renamed to `<key>.json`, so a reader sees the whole file or none.
 
 use serde::{Deserialize, Serialize};
@@ -24,6 +24,9 @@ pub const FORMAT: &str = "aor-campaign-result/1";
 pub enum FileStatus {
     Done,
     Failed,
+    /// Stopped with a checkpoint (Slurm's warning before the time limit): `error` says
+    /// where; the job goes on from its checkpoint when it is submitted again.
+    Interrupted,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -69,8 +72,9 @@ impl ResultFile {
                 Ok(())
             }
             (FileStatus::Done, _, _) => Err("status done without a result object".into()),
-            (FileStatus::Failed, _, Some(_)) => Ok(()),
+            (FileStatus::Failed | FileStatus::Interrupted, _, Some(_)) => Ok(()),
             (FileStatus::Failed, _, None) => Err("status failed without an error".into()),
+            (FileStatus::Interrupted, _, None) => Err("status interrupted without a reason".into()),
         }
     }
 }

@@ -2,8 +2,18 @@
 //! is none) out, alone on a one-thread rayon pool so a result never depends on where or
 //! beside what it ran.
 
-use crate::run::{Job, RunOptions, RunResult, run_job};
+use crate::run::{Job, RunError, RunOptions, RunResult, run_job};
 use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// How a job's run ended.
+#[derive(Debug)]
+pub enum JobOutcome {
+    Done(Box<RunResult>),
+    /// No result could be produced (a panic, an I/O error, an invalid job).
+    Failed(String),
+    /// Stopped on purpose after writing its checkpoint: it goes on from there.
+    Interrupted(String),
+}
 
 /// A one-thread rayon pool for running jobs one at a time.
 pub fn single_thread_pool() -> Result<rayon::ThreadPool, String> {
@@ -14,17 +24,19 @@ pub fn single_thread_pool() -> Result<rayon::ThreadPool, String> {
 }
 
 /// Runs a job given as its canonical JSON on `pool`; a panic becomes an error message.
-pub fn run_one(
-    pool: &rayon::ThreadPool,
-    job_json: &str,
-    options: &RunOptions,
-) -> Result<RunResult, String> {
+pub fn run_one(pool: &rayon::ThreadPool, job_json: &str, options: &RunOptions) -> JobOutcome {
     pool.install(|| {
-        let parsed = Job::from_json(job_json)?;
+        let parsed = match Job::from_json(job_json) {
+            Ok(j) => j,
+            Err(e) => return JobOutcome::Failed(e),
+        };
         match catch_unwind(AssertUnwindSafe(|| run_job(&parsed, options))) {
-            Ok(Ok(result)) => Ok(result),
-            Ok(Err(e)) => Err(e.to_string()),
-            Err(panic) => Err(format!("the run panicked: {}", panic_message(&*panic))),
+            Ok(Ok(result)) => JobOutcome::Done(Box::new(result)),
+            Ok(Err(e @ RunError::Interrupted { .. })) => JobOutcome::Interrupted(e.to_string()),
+            Ok(Err(e)) => JobOutcome::Failed(e.to_string()),
+            Err(panic) => {
+                JobOutcome::Failed(format!("the run panicked: {}", panic_message(&*panic)))
+            }
         }
     })
 }

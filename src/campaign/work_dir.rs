@@ -5,11 +5,16 @@
 //! * `submit-<n>.sbatch`, `submit-<n>.tasks.json`: the n-th submission's script and its
 //!   task list (which job keys each array task runs);
 //! * `logs/`: the tasks' Slurm output;
+//! * `checkpoints/<key>.ckpt`: running jobs' checkpoints, local pool and Slurm alike
+//!   (`set-aside/` keeps unusable ones with a `.why` file); `progress/<key>.json`: the
+//!   progress records of cluster jobs;
 //! * `results/<key>.json`: result files, each written to a hidden temporary name and then
 //!   renamed; `collect` moves them on to `collected/`, `skipped/` (unknown or already
 //!   recorded job) or `quarantine/` (unreadable, with a `.why` file beside).
 
 use std::path::{Path, PathBuf};
+
+pub use crate::codec::move_into;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct WorkDir {
@@ -50,6 +55,14 @@ impl WorkDir {
     pub fn quarantine(&self) -> PathBuf {
         self.root.join("quarantine")
     }
+    /// Running jobs' checkpoints, `<key>.ckpt` (deleted once the result is stored).
+    pub fn checkpoints(&self) -> PathBuf {
+        self.root.join("checkpoints")
+    }
+    /// Cluster jobs' progress records, `<key>.json`.
+    pub fn progress(&self) -> PathBuf {
+        self.root.join("progress")
+    }
     pub fn script(&self, n: u32) -> PathBuf {
         self.root.join(format!("submit-{n}.sbatch"))
     }
@@ -59,7 +72,13 @@ impl WorkDir {
 
     /// Creates the folders.
     pub fn create(&self) -> std::io::Result<()> {
-        for d in [self.jobs(), self.logs(), self.results()] {
+        for d in [
+            self.jobs(),
+            self.logs(),
+            self.results(),
+            self.checkpoints(),
+            self.progress(),
+        ] {
             std::fs::create_dir_all(d)?;
         }
         Ok(())
@@ -71,19 +90,4 @@ impl WorkDir {
             .find(|&n| !self.script(n).exists())
             .expect("a free number")
     }
-}
-
-/// Moves `file` into `dir` (created if needed) under its own name, or with `.1`, `.2`, ...
-/// appended when that is taken; returns the new path.
-pub fn move_into(file: &Path, dir: &Path) -> std::io::Result<PathBuf> {
-    std::fs::create_dir_all(dir)?;
-    let name = file.file_name().unwrap_or_default().to_string_lossy();
-    let mut target = dir.join(&*name);
-    let mut n = 0;
-    while target.exists() {
-        n += 1;
-        target = dir.join(format!("{name}.{n}"));
-    }
-    std::fs::rename(file, &target)?;
-    Ok(target)
 }

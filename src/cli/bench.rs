@@ -11,6 +11,37 @@ pub enum BenchCommand {
     Kernel(KernelArgs),
     /// Ours against LAMMPS (dense packing) and YADE (plane-strain run), alternately, 1 thread.
     Compare(super::bench_compare::CompareArgs),
+    /// What a run's checkpoint costs: its size and write time on packings of the study's
+    /// grain, and the overhead at a checkpoint interval.
+    Checkpoint(CheckpointArgs),
+}
+
+#[derive(clap::Args)]
+pub struct CheckpointArgs {
+    /// Packing sizes (grains).
+    #[arg(long, value_delimiter = ',', default_value = "2000,20000,50000")]
+    sizes: Vec<usize>,
+    /// Checkpoints written (and timed) per packing.
+    #[arg(long, default_value_t = 5)]
+    rounds: usize,
+    /// Simulated time of damped settling from the lattice, s (a shorter one leaves fewer
+    /// contacts; a packing from --packings is used as it was saved).
+    #[arg(long, default_value_t = 0.3)]
+    settle_time: f64,
+    /// The interval the overhead is given for, s.
+    #[arg(long, default_value_t = crate::run::checkpoint::DEFAULT_INTERVAL_S)]
+    interval: f64,
+    /// Where the checkpoints are written (the file system matters: the write is synced).
+    #[arg(long, default_value = ".aor-bench-checkpoints")]
+    dir: std::path::PathBuf,
+    /// Settled packings saved by `bench kernel --packings DIR` (same settling): used when
+    /// there, saved there otherwise.
+    #[arg(long)]
+    packings: Option<std::path::PathBuf>,
+    /// Also the reference scene of the LAMMPS comparison (2,150 grains settled to rest: the
+    /// contacts of a packing at rest; a few minutes to settle).
+    #[arg(long)]
+    reference: bool,
 }
 
 #[derive(clap::Args)]
@@ -60,7 +91,56 @@ pub fn run(cmd: &BenchCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         BenchCommand::Kernel(a) => kernel(a),
         BenchCommand::Compare(a) => super::bench_compare::run(a),
+        BenchCommand::Checkpoint(a) => checkpoint(a),
     }
+}
+
+fn checkpoint(a: &CheckpointArgs) -> anyhow::Result<ExitCode> {
+    use crate::bench::checkpoint_cost::measure;
+    let settle = Settle {
+        max_time_s: a.settle_time,
+        rest_max_time_s: 0.0,
+        ..Settle::default()
+    };
+    std::fs::create_dir_all(&a.dir)?;
+    println!(
+        "| grains | spheres | contacts per sphere | checkpoint, MB | write, s (median [min, max] of {}) | write / step | overhead at {} s |",
+        a.rounds, a.interval
+    );
+    println!("|---:|---:|---:|---:|---|---:|---:|");
+    let mut worlds: Vec<Box<dyn FnOnce() -> anyhow::Result<crate::dem::World>>> = Vec::new();
+    if a.reference {
+        worlds.push(Box::new(|| {
+            eprintln!("settling the LAMMPS reference packing (2,150 grains) to rest");
+            Ok(crate::bench::compare::lammps_packing(1)?)
+        }));
+    }
+    for &n in &a.sizes {
+        let packings = a.packings.clone();
+        worlds.push(Box::new(move || {
+            settled_packing(n, settle, packings.as_deref())
+        }));
+    }
+    for world in worlds {
+        let mut w = world()?;
+        let c = measure(&mut w, a.rounds, 20, &a.dir)?;
+        let mut sorted = c.write_s.clone();
+        sorted.sort_by(f64::total_cmp);
+        let med = median(&c.write_s);
+        println!(
+            "| {} | {} | {:.2} | {:.1} | {:.3} [{:.3}, {:.3}] | {:.0} steps | {:.3} % |",
+            c.grains,
+            c.spheres,
+            c.contacts as f64 / c.spheres as f64,
+            c.bytes as f64 / 1e6,
+            med,
+            sorted[0],
+            sorted[sorted.len() - 1],
+            med / c.step_s,
+            100.0 * med / a.interval
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// One packing's figures across the rounds.

@@ -35,6 +35,31 @@ pub struct ExecutorArgs {
     /// Slurm: one more #SBATCH line for the script, e.g. --sbatch-arg=--mem=4G (repeatable).
     #[arg(long, allow_hyphen_values = true, help_heading = "Slurm executor")]
     pub sbatch_arg: Vec<String>,
+    /// Slurm: seconds before the time limit at which a task is told to stop (SIGUSR1): the
+    /// running job writes its checkpoint and the task exits; `resume --executor slurm` goes on.
+    #[arg(long, default_value_t = 180, help_heading = "Slurm executor")]
+    pub signal_before: u32,
+    #[command(flatten)]
+    pub checkpoint: CheckpointArgs,
+}
+
+/// How often a running job writes its checkpoint.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CheckpointArgs {
+    /// Wall time between two checkpoints of a running job, s (0: none, except when the job
+    /// is stopped on purpose). It changes no job's key or result.
+    #[arg(long, default_value_t = crate::run::checkpoint::DEFAULT_INTERVAL_S, value_name = "SECONDS")]
+    pub checkpoint_interval: f64,
+}
+
+impl CheckpointArgs {
+    pub fn interval_s(&self) -> anyhow::Result<f64> {
+        let s = self.checkpoint_interval;
+        if !s.is_finite() || s < 0.0 {
+            anyhow::bail!("--checkpoint-interval must be 0 (off) or a number of seconds, got {s}");
+        }
+        Ok(s)
+    }
 }
 
 impl ExecutorArgs {
@@ -53,6 +78,7 @@ impl ExecutorArgs {
                 }
                 Ok(Executor::Local {
                     workers: self.workers.count(),
+                    checkpoint_interval_s: self.checkpoint.interval_s()?,
                 })
             }
             ExecutorKind::Slurm => {
@@ -72,6 +98,8 @@ impl ExecutorArgs {
                     sbatch_args: self.sbatch_arg.clone(),
                     binary: std::env::current_exe()
                         .map_err(|e| anyhow::anyhow!("cannot find this program's path: {e}"))?,
+                    checkpoint_interval_s: self.checkpoint.interval_s()?,
+                    signal_before_s: self.signal_before,
                 }))
             }
         }

@@ -56,10 +56,11 @@ pub fn run_and_print(
                 "{} job(s) done, {} failed in this run{}",
                 s.done,
                 s.failed,
-                match (s.interrupted, s.abandoned) {
-                    (_, true) => "; interrupted, running jobs abandoned: `resume` runs them",
-                    (true, false) => "; interrupted: `resume` runs the rest",
-                    _ => "",
+                match (s.interrupted, s.checkpointed, s.abandoned) {
+                    (_, _, true) => "; interrupted, running jobs abandoned: `resume` runs them from their last checkpoints".to_string(),
+                    (true, n, false) if n > 0 => format!("; interrupted, {n} running job(s) stopped with a checkpoint: `resume` goes on from there"),
+                    (true, _, false) => "; interrupted: `resume` runs the rest".to_string(),
+                    _ => String::new(),
                 }
             );
             Ok(if s.interrupted {

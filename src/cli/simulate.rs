@@ -1,6 +1,8 @@
 //! `aor-campaign simulate`: one complete run from flags or a job file.
 
-use crate::run::{Job, RunOptions, RunResult, WallSpeedFactor, run_job};
+use crate::campaign::canonical::job_key;
+use crate::run::checkpoint::{self, Checkpointing, StopFlag};
+use crate::run::{Job, RunError, RunOptions, RunResult, WallSpeedFactor, run_job};
 use crate::scene::DeviceKind;
 use anyhow::{Context, bail};
 use std::io::IsTerminal;
@@ -62,6 +64,12 @@ pub struct SimulateArgs {
     /// (`aor-campaign measure --kind initial` reads it).
     #[arg(long)]
     pub save_sample: Option<PathBuf>,
+    /// Folder of the run's checkpoint (`<job key>.ckpt`): a run started again with the same
+    /// job goes on from it; Ctrl-C, SIGTERM or SIGUSR1 write one and stop.
+    #[arg(long, default_value = ".aor-checkpoints")]
+    pub checkpoint_dir: PathBuf,
+    #[command(flatten)]
+    pub checkpoint: super::executor_args::CheckpointArgs,
 }
 
 impl SimulateArgs {
@@ -114,17 +122,36 @@ impl SimulateArgs {
 
 pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     let job = args.job()?;
+    let stop = StopFlag::default();
     let options = RunOptions {
         cache_dir: (!args.no_cache).then(|| args.cache.clone()),
         progress: std::io::stderr().is_terminal(),
         vtk: args.vtk.clone().map(|d| (d, args.vtk_interval)),
         save_state: args.save_state.clone(),
         save_sample: args.save_sample.clone(),
+        checkpoint: Some(Checkpointing {
+            dir: args.checkpoint_dir.clone(),
+            job_key: job_key(&job.filled().map_err(anyhow::Error::msg)?.0),
+            interval_s: args.checkpoint.interval_s()?,
+            stop: stop.clone(),
+        }),
+        record: None,
     };
+    crate::campaign::signals::stop_on_signals(stop)?;
     // On a pool of our own, so that the kernel's parallel loops start on a worker thread
     // instead of handing each one over from the main thread (RAYON_NUM_THREADS sets its size).
     let pool = rayon::ThreadPoolBuilder::new().build()?;
-    let result = pool.install(|| run_job(&job, &options))?;
+    let result = match pool.install(|| run_job(&job, &options)) {
+        Ok(r) => r,
+        Err(e @ RunError::Interrupted { .. }) => {
+            eprintln!("{e}: the same command goes on from there");
+            return Ok(ExitCode::from(130));
+        }
+        Err(e) => return Err(e.into()),
+    };
+    if let Some(c) = &options.checkpoint {
+        checkpoint::remove(&c.dir, &c.job_key);
+    }
     if args.json {
         println!("{}", serde_json::to_string(&result)?);
     } else {

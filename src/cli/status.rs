@@ -4,6 +4,8 @@
 
 use super::db_args::DbArgs;
 use crate::campaign::slurm::{Queue, TaskState};
+use crate::campaign::work_dir::WorkDir;
+use crate::run::record::{self, ProgressRecord};
 use crate::store::{StateCounts, Store, now};
 use serde::Serialize;
 use std::process::ExitCode;
@@ -30,10 +32,21 @@ struct CampaignStatus {
     /// Only for a campaign submitted with `--executor slurm`.
     #[serde(skip_serializing_if = "Option::is_none")]
     slurm: Option<SlurmStatus>,
+    /// Running and interrupted jobs (and jobs out at Slurm that have one) with their
+    /// progress records.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    progress: Vec<JobProgress>,
     /// The plan's estimate of the jobs left (from the stored runs, or this machine's
     /// calibration when `plan` measured one), as `aor-campaign plan` gives it.
     #[serde(skip_serializing_if = "Option::is_none")]
     plan: Option<PlanSummary>,
+}
+
+#[derive(Serialize)]
+struct JobProgress {
+    key: String,
+    state: String,
+    record: Option<ProgressRecord>,
 }
 
 #[derive(Serialize)]
@@ -77,7 +90,8 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
         let slurm = slurm_status(&store, &c.name, &mut queue)?;
         let counts = store.counts(&c.name)?;
         let finished = counts.done + counts.failed;
-        let left = counts.pending + counts.running;
+        let left = counts.pending + counts.running + counts.interrupted;
+        let progress = job_progress(&store, &args.db.db, &c.name)?;
         // While jobs run, the pace is measured up to now; afterwards, up to the last one.
         let end = if counts.running > 0 {
             Some(now())
@@ -93,6 +107,7 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
             .flatten();
         list.push(CampaignStatus {
             plan,
+            progress,
             campaign: c.name,
             total: finished + left,
             time_left_s: jobs_per_hour.map(|r| left as f64 * 3600.0 / r),
@@ -111,23 +126,45 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
     for s in &list {
         let c = &s.counts;
         println!(
-            "{}: {} jobs: {} done, {} running, {} pending, {} failed; {}; {}",
+            "{}: {} jobs: {} done, {} running, {} pending, {} failed{}; {}; {}",
             s.campaign,
             s.total,
             c.done,
             c.running,
             c.pending,
             c.failed,
+            if c.interrupted > 0 {
+                format!(
+                    ", {} interrupted (resume goes on from their checkpoints)",
+                    c.interrupted
+                )
+            } else {
+                String::new()
+            },
             s.jobs_per_hour
                 .map_or("no job finished yet".into(), |r| format!("{r:.1} jobs/h")),
             match s.time_left_s {
-                _ if c.pending + c.running == 0 => "complete".to_string(),
+                _ if c.pending + c.running + c.interrupted == 0 => "complete".to_string(),
                 Some(t) => format!("about {} left", super::plan::human(t)),
                 None => "time left unknown".into(),
             }
         );
         if let Some(p) = &s.plan {
             println!("  {}", p.line);
+        }
+        let t = now();
+        for j in &s.progress {
+            match &j.record {
+                Some(r) => println!("  job {}: {}", &j.key[..12], r.line(t)),
+                None if j.state != "pending" => {
+                    println!(
+                        "  job {}: {}, no progress record yet",
+                        &j.key[..12],
+                        j.state
+                    )
+                }
+                None => {}
+            }
         }
         if let Some(q) = &s.slurm {
             println!(
@@ -144,6 +181,36 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The progress records of the campaign's active jobs: the pool's from the store, a
+/// cluster job's from its file, whichever is newer.
+fn job_progress(
+    store: &Store,
+    db: &std::path::Path,
+    campaign: &str,
+) -> anyhow::Result<Vec<JobProgress>> {
+    let dir = WorkDir::for_campaign(db, campaign).progress();
+    Ok(store
+        .active_jobs(campaign)?
+        .into_iter()
+        .map(|j| {
+            let stored = j
+                .progress
+                .as_deref()
+                .and_then(|t| serde_json::from_str::<ProgressRecord>(t).ok());
+            let file = record::read(&dir.join(format!("{}.json", j.key)));
+            let record = match (stored, file) {
+                (Some(a), Some(b)) => Some(if b.updated_at > a.updated_at { b } else { a }),
+                (a, b) => a.or(b),
+            };
+            JobProgress {
+                key: j.key,
+                state: j.state,
+                record,
+            }
+        })
+        .collect())
 }
 
 /// The plan of the jobs left, priced without running a calibration (`None` when neither

@@ -46,7 +46,7 @@ pub fn run(args: &SubmitArgs) -> anyhow::Result<ExitCode> {
     drop(store);
     // A Slurm array runs each task's jobs one after the other, the tasks side by side.
     let (workers, tasks) = match &executor {
-        campaign::Executor::Local { workers } => (*workers, None),
+        campaign::Executor::Local { workers, .. } => (*workers, None),
         campaign::Executor::Slurm(o) => (
             1,
             Some(campaign.jobs.len().div_ceil(o.jobs_per_task.max(1))),

@@ -13,13 +13,23 @@ pub struct WorkerArgs {
     /// The array task index (the script passes $SLURM_ARRAY_TASK_ID).
     #[arg(long)]
     pub task: usize,
+    #[command(flatten)]
+    pub checkpoint: super::executor_args::CheckpointArgs,
 }
 
 pub fn run(args: &WorkerArgs) -> anyhow::Result<ExitCode> {
-    let s = run_task(&args.manifest, args.task)?;
+    let s = run_task(&args.manifest, args.task, args.checkpoint.interval_s()?)?;
     eprintln!(
-        "task {}: {} job(s) done, {} failed, {} had a result already",
-        args.task, s.done, s.failed, s.skipped
+        "task {}: {} job(s) done, {} failed, {} had a result already{}",
+        args.task,
+        s.done,
+        s.failed,
+        s.skipped,
+        if s.interrupted > 0 {
+            "; stopped by a signal with the running job's checkpoint: `resume --executor slurm` goes on"
+        } else {
+            ""
+        }
     );
     Ok(if s.failed > 0 {
         ExitCode::FAILURE

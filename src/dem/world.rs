@@ -25,6 +25,7 @@ mod order;
 mod pairs;
 mod removal;
 mod saved;
+pub use saved::STATE_VERSION;
 mod sleep;
 use super::split::{
     BODY_PIECE, BOOK_PIECE_BLOCKS, PAIR_PIECE_BLOCKS, POSE_PIECE, WALL_PIECE, piece,

@@ -2,7 +2,7 @@
 //! calibration run (cached per machine and program version), or taken from a campaign's
 //! own stored runs.
 
-use crate::campaign::run_one::{run_one, single_thread_pool};
+use crate::campaign::run_one::{JobOutcome, run_one, single_thread_pool};
 use crate::run::{Job, Model, RunOptions, RunResult};
 use crate::scene::DeviceKind;
 use serde::{Deserialize, Serialize};
@@ -205,7 +205,10 @@ pub fn calibrated(device: DeviceKind, model: Model, cache_dir: &Path) -> Result<
 pub fn calibrate(job: &Job) -> Result<Rates, String> {
     let pool = single_thread_pool()?;
     let json = serde_json::to_string(job).expect("plain data");
-    let result = run_one(&pool, &json, &RunOptions::default())?;
+    let result = match run_one(&pool, &json, &RunOptions::default()) {
+        JobOutcome::Done(r) => r,
+        JobOutcome::Failed(e) | JobOutcome::Interrupted(e) => return Err(e),
+    };
     Rates::from_runs(&[StoredCost::from_result(&result)])
         .map(|r| Rates {
             source: RateSource::Calibration,

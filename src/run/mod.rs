@@ -1,8 +1,10 @@
 //! One job end to end: the sample from the cache or a fresh generation, the collapse and
 //! repose, the measurements of the initial sample and of the heap, each phase timed.
 
+pub mod checkpoint;
 pub mod job;
 pub mod progress;
+pub mod record;
 pub mod result;
 pub mod snapshot;
 pub mod vtk;
@@ -11,13 +13,14 @@ pub use job::{ContactSpec, Job, Model, WallSpeedFactor};
 pub use result::{Diagnostics, RunResult, SleepReport};
 pub use snapshot::snapshot_of;
 
-use crate::dem::Params;
+use crate::dem::{Params, World};
 use crate::measure::{Measurements, StateKind, measure_heap};
 use crate::scene::generation::GenerationError;
 use crate::scene::walls::Release;
 use crate::scene::{
-    DeviceGeometry, DeviceKind, GenerationSpec, RunStatus, Sample, StabilityChecks, cache,
-    collapse, generate, generation_height, run_world,
+    CollapseState, DeviceGeometry, DeviceKind, GenerationSpec, GenerationStart, Phase, RunStatus,
+    Sample, StabilityChecks, cache, collapse, empty_run_world, generate, generation_height,
+    generation_world, run_world,
 };
 use progress::RunObserver;
 use serde::Serialize;
@@ -38,6 +41,10 @@ pub struct RunOptions {
     /// Where to write the settled sample, as the initial measurements see it, in the same
     /// format (`aor-campaign measure --kind initial`).
     pub save_sample: Option<PathBuf>,
+    /// Checkpoints: where, how often, and the flag that stops the run at its next check.
+    pub checkpoint: Option<checkpoint::Checkpointing>,
+    /// Where the run leaves its progress record.
+    pub record: Option<record::ProgressSink>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -46,6 +53,12 @@ pub enum RunError {
     InvalidJob(String),
     #[error("sample generation: {0}")]
     Generation(GenerationError),
+    /// Stopped on purpose (a signal) after writing its checkpoint.
+    #[error("interrupted at step {world_step} of its phase; checkpoint {}", checkpoint.display())]
+    Interrupted {
+        world_step: u64,
+        checkpoint: PathBuf,
+    },
     #[error("{what}: {source}")]
     Io {
         what: String,
@@ -109,22 +122,171 @@ pub fn generation_key(job: &Job, dt: f64) -> String {
     serde_json::to_string(&key).expect("plain data")
 }
 
-/// Runs one job.
+/// Runs one job: from its checkpoint when one is there and sound, else from the start.
 pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
     let (job, warnings) = job.filled().map_err(RunError::InvalidJob)?;
     for w in &warnings {
         tracing::warn!("{w}");
     }
-    let geom = job.device_geometry();
-    let model = job.model.grain_model();
-    let template = model.template();
-    let r_clump = crate::scene::circumscribed_radius(&template);
+    let keeper = opts.checkpoint.clone().map(checkpoint::Keeper::new);
+    let recorder = opts.record.clone().map(record::Recorder::new);
+    let mut observer = RunObserver::new(opts.progress, opts.vtk.clone(), keeper, recorder);
+    let (saved, set_aside) = match &opts.checkpoint {
+        Some(c) => checkpoint::load(c),
+        None => (None, None),
+    };
+    let mut set_aside: Vec<String> = set_aside.into_iter().collect();
+    if let Some(saved) = saved {
+        let c = opts.checkpoint.as_ref().expect("a checkpoint was loaded");
+        match resume(&job, opts, saved, &mut observer) {
+            Ok(mut r) => {
+                r.checkpoints_set_aside.splice(0..0, set_aside);
+                return Ok(r);
+            }
+            Err(Resume::Failed(e)) => return Err(e),
+            Err(Resume::Unusable(why)) => set_aside.push(checkpoint::set_aside(c, &why)),
+        }
+    }
+    let mut r = fresh_result(&job, warnings);
+    r.checkpoints_set_aside = set_aside;
+    let Some(sample) = generation_phase(&job, opts, &mut r, GenerationStart::Fresh, &mut observer)?
+    else {
+        return Ok(r);
+    };
+    let start = Instant::now();
+    let Some((world, state, initial)) = start_collapse(&job, opts, &mut r, &sample)? else {
+        return Ok(r);
+    };
+    drop(sample);
+    let prior = start.elapsed().as_secs_f64();
+    collapse_phase(
+        &job,
+        opts,
+        r,
+        world,
+        state,
+        initial,
+        (prior, Vec::new()),
+        &mut observer,
+    )
+}
+
+/// The collapse's world from the settled sample, its one step with the walls at rest (the
+/// sample's contacts exist for the initial measurement), the initial measurements and the
+/// collapse's starting state; `None` when that step already failed (`r` says why).
+fn start_collapse(
+    job: &Job,
+    opts: &RunOptions,
+    r: &mut RunResult,
+    sample: &Sample,
+) -> Result<Option<(World, CollapseState, Measurements)>, RunError> {
+    let ctx = collapse_context(job);
+    let mut world = run_world(
+        sample, job.rho, ctx.params, &ctx.geom, ctx.height, ctx.model,
+    );
+    if let Err(u) = world.step() {
+        r.diagnostics.unstable_step = Some(u.step);
+        r.diagnostics.unstable_reason = Some(u.reason);
+        return Ok(None);
+    }
+    let initial = snapshot_of(&mut world, ctx.geom.measure_device());
+    if let Some(path) = &opts.save_sample {
+        write_snapshot(path, &initial, "the settled sample")?;
+    }
+    let started = Instant::now();
+    let measured = measure_heap(&initial, &job.measure, StateKind::Initial);
+    r.wall_s_measure = started.elapsed().as_secs_f64();
+    let state = CollapseState::start(&world, &ctx.geom, job.release());
+    Ok(Some((world, state, measured)))
+}
+
+/// Why a checkpoint did not give a result.
+enum Resume {
+    /// The run failed after the resume as it would have without it.
+    Failed(RunError),
+    /// The checkpoint cannot be used (its world does not restore): set it aside.
+    Unusable(String),
+}
+
+/// Goes on from a checkpoint.
+fn resume(
+    job: &Job,
+    opts: &RunOptions,
+    saved: checkpoint::Saved,
+    observer: &mut RunObserver,
+) -> Result<RunResult, Resume> {
+    let checkpoint::RunState {
+        mut result,
+        stage,
+        vtk,
+    } = saved.state;
+    result.resumed_from_steps.push(saved.run_steps);
+    tracing::info!(
+        "job resumed from its checkpoint at run step {} ({} resume(s) so far)",
+        saved.run_steps,
+        result.resumed_from_steps.len()
+    );
+    match stage {
+        checkpoint::Stage::Generation { peak } => {
+            let spec = generation_spec(job);
+            let mut world = generation_world(&spec);
+            world
+                .restore_state(&saved.world)
+                .map_err(Resume::Unusable)?;
+            observer.resume_vtk(vtk, Phase::Generation);
+            let start = GenerationStart::Resumed {
+                world: Box::new(world),
+                peak,
+            };
+            let sample = generation_phase(job, opts, &mut result, start, observer)
+                .map_err(Resume::Failed)?;
+            let Some(sample) = sample else {
+                return Ok(result);
+            };
+            let start = Instant::now();
+            let started =
+                start_collapse(job, opts, &mut result, &sample).map_err(Resume::Failed)?;
+            let Some((world, state, initial)) = started else {
+                return Ok(result);
+            };
+            let prior = start.elapsed().as_secs_f64();
+            collapse_phase(
+                job,
+                opts,
+                result,
+                world,
+                state,
+                initial,
+                (prior, Vec::new()),
+                observer,
+            )
+            .map_err(Resume::Failed)
+        }
+        checkpoint::Stage::Collapse {
+            state,
+            initial,
+            stage_s,
+        } => {
+            let ctx = collapse_context(job);
+            let mut world = empty_run_world(ctx.params.clone(), &ctx.geom, ctx.height, ctx.model);
+            world
+                .restore_state(&saved.world)
+                .map_err(Resume::Unusable)?;
+            observer.resume_vtk(vtk, Phase::Collapse);
+            let prior = (result.wall_s_collapse, stage_s);
+            collapse_phase(job, opts, result, world, *state, *initial, prior, observer)
+                .map_err(Resume::Failed)
+        }
+    }
+}
+
+/// The result before the run: the job's figures, every count zero.
+pub(crate) fn fresh_result(job: &Job, warnings: Vec<String>) -> RunResult {
     let (dt, t_ref) = job.time_step();
-    let n_part = job.n_part();
-    let mut r = RunResult {
+    RunResult {
         status: RunStatus::Unstable,
         device: job.device,
-        n_part,
+        n_part: job.n_part(),
         seed: job.seed,
         dt,
         dt_fraction: dt / t_ref,
@@ -156,35 +318,65 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         stage_s_collapse: Default::default(),
         rebuilds_collapse: 0,
         sleep: None,
+        resumed_from_steps: Vec::new(),
+        checkpoints_set_aside: Vec::new(),
         notes: Vec::new(),
         warnings,
         measurements: Measurements::default(),
         job: job.clone(),
-    };
-    let mut observer = RunObserver::new(opts.progress, opts.vtk.clone());
+    }
+}
 
-    // Generation, or the cache.
-    let started = Instant::now();
-    let key = generation_key(&job, dt);
-    let cached = opts.cache_dir.as_ref().and_then(|d| cache::load(d, &key));
+fn generation_spec(job: &Job) -> GenerationSpec {
+    let (dt, _) = job.time_step();
+    GenerationSpec {
+        geometry: job.device_geometry(),
+        n_part: job.n_part(),
+        rho: job.rho,
+        dt,
+        contact: job.contact.model(),
+        phi_gen: job.phi_gen.expect("filled"),
+        phi_gen_wall: job.phi_gen_wall,
+        seed: job.seed,
+        stop: job.stop.clone(),
+        stability: job.stability.clone(),
+        model: job.model.grain_model(),
+    }
+}
+
+/// The sample, from the cache or generated (and then cached); `None` when the run ended
+/// in the generation (not settled, unstable), with `r` saying why.
+fn generation_phase(
+    job: &Job,
+    opts: &RunOptions,
+    r: &mut RunResult,
+    start: GenerationStart,
+    observer: &mut RunObserver,
+) -> Result<Option<Sample>, RunError> {
+    let clock = Instant::now();
+    let prior = r.wall_s_generation;
+    let elapsed = |clock: Instant| prior + clock.elapsed().as_secs_f64();
+    let key = generation_key(job, r.dt);
+    let resumed = matches!(start, GenerationStart::Resumed { .. });
+    let cached = if resumed {
+        None
+    } else {
+        opts.cache_dir.as_ref().and_then(|d| cache::load(d, &key))
+    };
     r.sample_from_cache = cached.is_some();
     let sample: Sample = match cached {
         Some(s) => s,
         None => {
-            let spec = GenerationSpec {
-                geometry: geom.clone(),
-                n_part,
-                rho: job.rho,
-                dt,
-                contact: job.contact.model(),
-                phi_gen: job.phi_gen.expect("filled"),
-                phi_gen_wall: job.phi_gen_wall,
-                seed: job.seed,
-                stop: job.stop.clone(),
-                stability: job.stability.clone(),
-                model,
-            };
-            match generate(&spec, &mut observer) {
+            observer.context = Some(progress::RunContext {
+                result: r.clone(),
+                prior_s: prior,
+                clock,
+                initial: None,
+                stage_s: Vec::new(),
+            });
+            let outcome = generate(&generation_spec(job), start, observer);
+            observer.context = None;
+            match outcome {
                 Ok(s) => s,
                 Err(GenerationError::NotSettled {
                     ke_ratio,
@@ -202,8 +394,8 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
                     r.diagnostics.energy_error_generation = Some(energy_error);
                     r.notes
                         .push("the sample did not settle: no collapse was run".into());
-                    r.wall_s_generation = started.elapsed().as_secs_f64();
-                    return Ok(r);
+                    r.wall_s_generation = elapsed(clock);
+                    return Ok(None);
                 }
                 Err(GenerationError::Unstable(u)) => {
                     r.status = RunStatus::Unstable;
@@ -211,8 +403,11 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
                     r.diagnostics.peak_overlap_generation = Some(u.peak_overlap);
                     r.diagnostics.energy_error_generation = Some(u.energy_error);
                     r.diagnostics.unstable_reason = Some(u.reason);
-                    r.wall_s_generation = started.elapsed().as_secs_f64();
-                    return Ok(r);
+                    r.wall_s_generation = elapsed(clock);
+                    return Ok(None);
+                }
+                Err(GenerationError::Interrupted { step }) => {
+                    return Err(interrupted(opts, step));
                 }
                 Err(e) => return Err(RunError::Generation(e)),
             }
@@ -228,7 +423,7 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         }
         r.sample_file = Some(path.display().to_string());
     }
-    r.wall_s_generation = started.elapsed().as_secs_f64();
+    r.wall_s_generation = elapsed(clock);
     r.steps_generation = sample.settle.steps;
     r.sim_time_generation_s = sample.settle.sim_time_s;
     r.diagnostics.generation_ke_ratio = Some(sample.settle.ke_ratio);
@@ -236,10 +431,34 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
     r.diagnostics.peak_overlap_generation = Some(sample.settle.peak_overlap);
     r.diagnostics.energy_error_generation = Some(sample.settle.energy_error);
     r.initial_particles = sample.bodies.len();
-
-    // Collapse and repose.
-    let started = Instant::now();
     r.diagnostics.phase = "collapse".into();
+    Ok(Some(sample))
+}
+
+fn interrupted(opts: &RunOptions, step: u64) -> RunError {
+    let c = opts
+        .checkpoint
+        .as_ref()
+        .expect("only a checkpointing run stops");
+    RunError::Interrupted {
+        world_step: step,
+        checkpoint: c.path(),
+    }
+}
+
+/// What the collapse's world is built from.
+struct CollapseContext {
+    geom: DeviceGeometry,
+    model: crate::scene::GrainModel,
+    params: Params,
+    height: f64,
+}
+
+fn collapse_context(job: &Job) -> CollapseContext {
+    let geom = job.device_geometry();
+    let model = job.model.grain_model();
+    let r_clump = crate::scene::circumscribed_radius(&model.template());
+    let (dt, _) = job.time_step();
     let mut params = Params {
         dt,
         seed: job.seed,
@@ -251,23 +470,58 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         ..Params::default()
     };
     job.stability.apply(&mut params);
-    let height = generation_height(&geom, n_part, r_clump);
-    let mut world = run_world(&sample, job.rho, params, &geom, height, model);
-    // One step with the walls at rest: the sample's contacts exist for the initial measurement.
-    if let Err(u) = world.step() {
-        r.diagnostics.unstable_step = Some(u.step);
-        r.diagnostics.unstable_reason = Some(u.reason);
-        return Ok(r);
+    let height = generation_height(&geom, job.n_part(), r_clump);
+    CollapseContext {
+        geom,
+        model,
+        params,
+        height,
     }
-    let initial = snapshot_of(&mut world, geom.measure_device());
-    if let Some(path) = &opts.save_sample {
-        write_snapshot(path, &initial, "the settled sample")?;
+}
+
+/// Adds `world`'s kernel stage times to `into` (by stage name).
+pub(crate) fn add_stage_times(into: &mut Vec<(String, f64)>, world: &World) {
+    for (name, s) in world.stage_times().seconds() {
+        match into.iter_mut().find(|(n, _)| n == name) {
+            Some((_, t)) => *t += s,
+            None => into.push((name.to_string(), s)),
+        }
     }
-    let outcome = collapse(&mut world, &geom, job.release(), &job.stop, &mut observer);
+}
+
+/// The collapse and repose from `state`, then the measurements. `prior`: the collapse's
+/// wall time and kernel stage times of earlier attempts.
+#[allow(clippy::too_many_arguments)]
+fn collapse_phase(
+    job: &Job,
+    opts: &RunOptions,
+    mut r: RunResult,
+    mut world: World,
+    state: CollapseState,
+    initial: Measurements,
+    prior: (f64, Vec<(String, f64)>),
+    observer: &mut RunObserver,
+) -> Result<RunResult, RunError> {
+    let clock = Instant::now();
+    let geom = job.device_geometry();
+    observer.context = Some(progress::RunContext {
+        result: r.clone(),
+        prior_s: prior.0,
+        clock,
+        initial: Some(initial),
+        stage_s: prior.1,
+    });
+    let outcome = collapse(&mut world, &geom, state, &job.stop, observer);
+    let ctx = observer.context.take().expect("set above");
+    let initial = ctx.initial.expect("set above");
+    let outcome = match outcome {
+        Ok(o) => o,
+        Err(i) => return Err(interrupted(opts, i.step)),
+    };
     if let Some(e) = observer.finish(&mut world) {
         r.warnings.push(format!("VTK output: {e}"));
     }
-    r.wall_s_collapse = started.elapsed().as_secs_f64();
+    r.wall_s_collapse = ctx.prior_s + clock.elapsed().as_secs_f64();
     if let Some(s) = world.potential_stats() {
         // Never silent: every solve that missed its tolerance is in the result.
         r.notes.push(format!(
@@ -282,12 +536,9 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         }
     }
     r.status = outcome.status;
-    r.stage_s_collapse = world
-        .stage_times()
-        .seconds()
-        .iter()
-        .map(|(n, s)| (n.to_string(), *s))
-        .collect();
+    let mut stage_s = ctx.stage_s;
+    add_stage_times(&mut stage_s, &world);
+    r.stage_s_collapse = stage_s.into_iter().collect();
     r.rebuilds_collapse = world.rebuild_count();
     r.diagnostics.peak_overlap_collapse = Some(world.peak_overlap_fraction());
     r.diagnostics.energy_error_end = Some(world.energy_error_fraction());
@@ -321,11 +572,22 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         d.unstable_step = Some(u.step);
         d.unstable_reason = Some(u.reason.clone());
     }
+    measurement_phase(job, opts, &mut r, &mut world, initial, &outcome)?;
+    Ok(r)
+}
 
-    // Measurements: the initial sample always; the heap only at rest.
+/// The heap, at rest only, with the initial sample's measurements.
+fn measurement_phase(
+    job: &Job,
+    opts: &RunOptions,
+    r: &mut RunResult,
+    world: &mut World,
+    initial_m: Measurements,
+    outcome: &crate::scene::CollapseOutcome,
+) -> Result<(), RunError> {
     let started = Instant::now();
-    let initial_m = measure_heap(&initial, &job.measure, StateKind::Initial);
-    let end = snapshot_of(&mut world, geom.measure_device());
+    let geom = job.device_geometry();
+    let end = snapshot_of(world, geom.measure_device());
     r.measurements = if r.status == RunStatus::Settled {
         measure_heap(&end, &job.measure, StateKind::Final).merged(initial_m)
     } else {
@@ -348,11 +610,11 @@ pub fn run_job(job: &Job, opts: &RunOptions) -> Result<RunResult, RunError> {
         r.notes
             .push("no grain left the container: the heap may not have formed".into());
     }
-    r.wall_s_measure = started.elapsed().as_secs_f64();
+    r.wall_s_measure += started.elapsed().as_secs_f64();
     if let Some(path) = &opts.save_state {
         write_snapshot(path, &end, "the end state")?;
     }
-    Ok(r)
+    Ok(())
 }
 
 fn write_snapshot(

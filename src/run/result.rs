@@ -55,6 +55,13 @@ pub struct RunResult {
     /// The sleeping grains of the collapse (only with `sleep.enabled`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sleep: Option<SleepReport>,
+    /// The run's steps (generation and collapse together) at which it went on from a
+    /// checkpoint, one per resume; empty for a run that was never interrupted.
+    #[serde(default)]
+    pub resumed_from_steps: Vec<u64>,
+    /// Checkpoints of this job that were found unusable and set aside, with why.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub checkpoints_set_aside: Vec<String>,
     /// Plain statements about this result (e.g. why it has no angle).
     pub notes: Vec<String>,
     pub warnings: Vec<String>,
@@ -64,9 +71,10 @@ pub struct RunResult {
     pub job: Job,
 }
 
-/// The fields of a result that depend on the machine or the file system, not on the
-/// physics: wall-clock times, speeds derived from them, and where the sample came from.
-pub const MACHINE_FIELDS: [&str; 9] = [
+/// The fields of a result that depend on the machine, the file system or the run's
+/// history, not on the physics: wall-clock times, speeds derived from them, where the
+/// sample came from, and the resumes from checkpoints.
+pub const MACHINE_FIELDS: [&str; 11] = [
     "wall_s_generation",
     "wall_s_collapse",
     "wall_s_measure",
@@ -76,6 +84,8 @@ pub const MACHINE_FIELDS: [&str; 9] = [
     "stage_s_collapse",
     "sample_from_cache",
     "sample_file",
+    "resumed_from_steps",
+    "checkpoints_set_aside",
 ];
 
 impl RunResult {

@@ -8,7 +8,7 @@
 
 use super::device::DeviceGeometry;
 use super::loss::{is_in_container, lost_mask};
-use super::observer::{Observer, Phase, Progress, kinetic_energy_of};
+use super::observer::{Flow, Observer, Phase, PhaseState, Progress, kinetic_energy_of};
 use super::sample::Sample;
 use super::stop::{StopRules, at_rest};
 use super::walls::{Release, Stage, WallDrive, device_walls};
@@ -60,114 +60,170 @@ pub fn run_world(
     wall_height: f64,
     model: super::GrainModel,
 ) -> World {
-    let mut world = model.world(params);
-    for wall in device_walls(geom, wall_height, Stage::Run) {
-        world.add_wall(wall);
-    }
+    let mut world = empty_run_world(params, geom, wall_height, model);
     sample.add_to(&mut world, rho);
     world
 }
 
-/// Runs the collapse and repose on `world` (built by [`run_world`]).
+/// The run's world without grains: what a checkpoint's state is restored into.
+pub fn empty_run_world(
+    params: Params,
+    geom: &DeviceGeometry,
+    wall_height: f64,
+    model: super::GrainModel,
+) -> World {
+    let mut world = model.world(params);
+    for wall in device_walls(geom, wall_height, Stage::Run) {
+        world.add_wall(wall);
+    }
+    world
+}
+
+/// Where the collapse's loop stands between two checks: with the world, all it needs to
+/// go on (a checkpoint keeps it).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CollapseState {
+    pub drive: WallDrive,
+    /// The world's step count when the collapse began.
+    pub start_steps: u64,
+    pub lost: usize,
+    /// The peak of the kinetic energy in the container, J.
+    #[serde(with = "crate::codec::f64_bits")]
+    pub peak: f64,
+    /// The unbalanced-force ratio at the last check (infinite before the first).
+    #[serde(with = "crate::codec::f64_bits")]
+    pub unbalanced: f64,
+}
+
+impl CollapseState {
+    /// The state before the collapse's first step.
+    pub fn start(world: &World, geom: &DeviceGeometry, release: Release) -> Self {
+        let r_clump = super::circumscribed_radius(&world.templates()[0]);
+        Self {
+            drive: WallDrive::new(geom, release, world),
+            start_steps: world.step_count(),
+            lost: 0,
+            peak: kinetic_energy_of(world.bodies(), |k| {
+                is_in_container(geom, &world.bodies().position[k], r_clump)
+            }),
+            unbalanced: f64::INFINITY,
+        }
+    }
+
+    /// Whether the moving wall has finished its schedule (the repose has begun).
+    pub fn in_repose(&self) -> bool {
+        self.drive.finished_at().is_some()
+    }
+}
+
+/// The collapse stopped by its observer ([`Flow::Stop`]) at this step of the world.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Interrupted {
+    pub step: u64,
+}
+
+/// Runs the collapse and repose on `world` (built by [`run_world`]), from its start or from
+/// a saved `state` (with the world restored to the same step).
 pub fn collapse(
     world: &mut World,
     geom: &DeviceGeometry,
-    release: Release,
+    state: CollapseState,
     stop: &StopRules,
     observer: &mut dyn Observer,
-) -> CollapseOutcome {
+) -> Result<CollapseOutcome, Interrupted> {
     let r_clump = super::circumscribed_radius(&world.templates()[0]);
-    let mut drive = WallDrive::new(geom, release, world);
+    let mut s = state;
     // The stopping rule watches the grains still in the container.
     let kinetic_energy = |b: &crate::dem::Bodies| {
         kinetic_energy_of(b, |k| is_in_container(geom, &b.position[k], r_clump))
     };
-    let start_steps = world.step_count();
-    let mut lost = 0usize;
-    let mut peak = kinetic_energy(world.bodies());
-    let mut unbalanced = f64::INFINITY;
     let mut unstable = None;
-    let start = Progress {
+    let progress = |world: &mut World, s: &CollapseState, ke: f64| Progress {
         phase: Phase::Collapse,
         sim_time_s: world.time(),
-        steps: 0,
+        steps: world.step_count() - s.start_steps,
         grains: world.bodies().len(),
-        lost: 0,
-        kinetic: peak,
-        earliest_end_s: None,
-        latest_end_s: f64::INFINITY,
+        lost: s.lost,
+        kinetic: ke,
+        earliest_end_s: s
+            .drive
+            .expected_finish_s(world)
+            .map(|f| f + stop.repose_min_time_s),
+        latest_end_s: s
+            .drive
+            .finished_at()
+            .map_or(f64::INFINITY, |f| f + stop.repose_max_time_s),
     };
-    observer.observe(world, &start);
+    let ke = kinetic_energy(world.bodies());
+    let p = progress(world, &s, ke);
+    observer.observe(world, &p);
     let status = 'run: loop {
         for _ in 0..stop.check_interval_steps {
-            drive.before_step(world);
+            s.drive.before_step(world);
             if let Err(e) = world.step() {
                 unstable = Some(e);
                 break 'run RunStatus::Unstable;
             }
             if let Some(mask) = lost_mask(geom, &world.bodies().position, r_clump) {
-                lost += world.remove_bodies(&mask).len();
+                s.lost += world.remove_bodies(&mask).len();
             }
-            peak = peak.max(kinetic_energy(world.bodies()));
+            s.peak = s.peak.max(kinetic_energy(world.bodies()));
         }
         let ke = kinetic_energy(world.bodies());
-        let t = world.time();
-        let finished = drive.finished_at();
-        let wall_end = drive.expected_finish_s(world);
-        observer.observe(
-            world,
-            &Progress {
-                phase: Phase::Collapse,
-                sim_time_s: t,
-                steps: world.step_count() - start_steps,
-                grains: world.bodies().len(),
-                lost,
-                kinetic: ke,
-                earliest_end_s: wall_end.map(|f| f + stop.repose_min_time_s),
-                latest_end_s: finished.map_or(f64::INFINITY, |f| f + stop.repose_max_time_s),
-            },
-        );
-        let Some(finished) = finished else { continue };
-        let since = t - finished;
-        if since < stop.repose_min_time_s {
-            continue;
+        let p = progress(world, &s, ke);
+        observer.observe(world, &p);
+        if let Some(status) = verdict(world, &mut s, ke, stop) {
+            break status;
         }
-        unbalanced = world.unbalanced_force();
-        if world.bodies().is_empty()
-            || at_rest(
-                ke,
-                peak,
-                unbalanced,
-                stop.repose_ke_ratio,
-                stop.repose_unbalanced,
-                stop.repose_ke_ratio_unbalanced,
-            )
-        {
-            tracing::info!(
-                "heap at rest {since:.3} s after the wall finished: kinetic energy {:.3e} of its peak, unbalanced force {unbalanced:.3e}",
-                ke / peak.max(f64::MIN_POSITIVE)
-            );
-            break RunStatus::Settled;
-        }
-        if since >= stop.repose_max_time_s {
-            break RunStatus::NotSettled;
+        if observer.at_check(world, PhaseState::Collapse(&s)) == Flow::Stop {
+            return Err(Interrupted {
+                step: world.step_count(),
+            });
         }
     };
     let ke = kinetic_energy(world.bodies());
-    CollapseOutcome {
+    Ok(CollapseOutcome {
         status,
-        steps: world.step_count() - start_steps,
+        steps: world.step_count() - s.start_steps,
         sim_time_s: world.time(),
-        lost,
+        lost: s.lost,
         remaining: world.bodies().len(),
-        wall_finished_at_s: drive.finished_at(),
-        wall_travel_m: drive.travelled(world),
-        wall_opened: drive.opened(),
-        wall_removed: drive.removed(),
+        wall_finished_at_s: s.drive.finished_at(),
+        wall_travel_m: s.drive.travelled(world),
+        wall_opened: s.drive.opened(),
+        wall_removed: s.drive.removed(),
         kinetic_end: ke,
-        kinetic_peak: peak,
-        ke_ratio: if peak > 0.0 { ke / peak } else { 0.0 },
-        unbalanced,
+        kinetic_peak: s.peak,
+        ke_ratio: if s.peak > 0.0 { ke / s.peak } else { 0.0 },
+        unbalanced: s.unbalanced,
         unstable,
+    })
+}
+
+/// The stopping rule at a check: `Some` when the collapse ends here.
+fn verdict(world: &World, s: &mut CollapseState, ke: f64, stop: &StopRules) -> Option<RunStatus> {
+    let finished = s.drive.finished_at()?;
+    let since = world.time() - finished;
+    if since < stop.repose_min_time_s {
+        return None;
     }
+    s.unbalanced = world.unbalanced_force();
+    if world.bodies().is_empty()
+        || at_rest(
+            ke,
+            s.peak,
+            s.unbalanced,
+            stop.repose_ke_ratio,
+            stop.repose_unbalanced,
+            stop.repose_ke_ratio_unbalanced,
+        )
+    {
+        tracing::info!(
+            "heap at rest {since:.3} s after the wall finished: kinetic energy {:.3e} of its peak, unbalanced force {:.3e}",
+            ke / s.peak.max(f64::MIN_POSITIVE),
+            s.unbalanced
+        );
+        return Some(RunStatus::Settled);
+    }
+    (since >= stop.repose_max_time_s).then_some(RunStatus::NotSettled)
 }

@@ -10,7 +10,7 @@
 
 use super::device::DeviceGeometry;
 use super::grain_model::GrainModel;
-use super::observer::{Observer, Phase, Progress, kinetic_energy};
+use super::observer::{Flow, Observer, Phase, PhaseState, Progress, kinetic_energy};
 use super::sample::{Sample, SettleReport};
 use super::stop::{StopRules, at_rest};
 use super::walls::{Stage, device_walls};
@@ -60,6 +60,9 @@ pub enum GenerationError {
     },
     #[error("generation: {0}")]
     Unstable(Unstable),
+    /// Stopped by its observer at this step, its state kept in a checkpoint.
+    #[error("generation interrupted at step {step}")]
+    Interrupted { step: u64 },
 }
 
 /// Height of the generation container: the cloud at `cloud_fraction` over the base, and at
@@ -70,13 +73,10 @@ pub fn generation_height(geom: &DeviceGeometry, n_part: usize, r_clump: f64) -> 
     h.max(geom.container_height()) + 2.0 * r_clump
 }
 
-/// Generates and settles the sample.
-pub fn generate(
-    spec: &GenerationSpec,
-    observer: &mut dyn Observer,
-) -> Result<Sample, GenerationError> {
-    let template = spec.model.template();
-    let r_clump = crate::scene::circumscribed_radius(&template);
+/// The generation's world: the run's parameters with the generation friction and damping,
+/// the tall container, no grains yet.
+pub fn generation_world(spec: &GenerationSpec) -> World {
+    let r_clump = crate::scene::circumscribed_radius(&spec.model.template());
     let height = generation_height(&spec.geometry, spec.n_part, r_clump);
     let mut contact = spec.contact.clone();
     contact.friction_override_deg = Some(spec.phi_gen);
@@ -94,13 +94,38 @@ pub fn generate(
     for wall in device_walls(&spec.geometry, height, Stage::Generation) {
         world.add_wall(wall);
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed ^ 0x0c10_0d5e_ed00_0001);
-    let centres = random_cloud(&spec.geometry, spec.n_part, r_clump, height, &mut rng)?;
-    for c in centres {
-        let q = random_orientation(&mut rng);
-        world.add_body(0, spec.rho, c, q, Vector3::zeros(), Vector3::zeros());
-    }
-    let report = settle(&mut world, spec, observer)?;
+    world
+}
+
+/// Where a generation starts: a fresh cloud, or a world restored from a checkpoint (built
+/// by [`generation_world`]) with the kinetic energy's peak so far.
+pub enum GenerationStart {
+    Fresh,
+    Resumed { world: Box<World>, peak: f64 },
+}
+
+/// Generates and settles the sample.
+pub fn generate(
+    spec: &GenerationSpec,
+    start: GenerationStart,
+    observer: &mut dyn Observer,
+) -> Result<Sample, GenerationError> {
+    let r_clump = crate::scene::circumscribed_radius(&spec.model.template());
+    let (mut world, peak) = match start {
+        GenerationStart::Resumed { world, peak } => (*world, peak),
+        GenerationStart::Fresh => {
+            let mut world = generation_world(spec);
+            let height = generation_height(&spec.geometry, spec.n_part, r_clump);
+            let mut rng = ChaCha8Rng::seed_from_u64(spec.seed ^ 0x0c10_0d5e_ed00_0001);
+            let centres = random_cloud(&spec.geometry, spec.n_part, r_clump, height, &mut rng)?;
+            for c in centres {
+                let q = random_orientation(&mut rng);
+                world.add_body(0, spec.rho, c, q, Vector3::zeros(), Vector3::zeros());
+            }
+            (world, 0.0)
+        }
+    };
+    let report = settle(&mut world, spec, peak, observer)?;
     // Keep what lies inside the real container: the whole grain below its top.
     let top = spec.geometry.container_height();
     let keep: Vec<bool> = world
@@ -115,10 +140,10 @@ pub fn generate(
 fn settle(
     world: &mut World,
     spec: &GenerationSpec,
+    mut peak: f64,
     observer: &mut dyn Observer,
 ) -> Result<SettleReport, GenerationError> {
     let stop = &spec.stop;
-    let mut peak = 0.0f64;
     let progress = |world: &World, ke: f64| Progress {
         phase: Phase::Generation,
         sim_time_s: world.time(),
@@ -129,7 +154,7 @@ fn settle(
         earliest_end_s: Some(stop.generation_min_time_s),
         latest_end_s: stop.generation_max_time_s,
     };
-    observer.observe(world, &progress(world, 0.0));
+    observer.observe(world, &progress(world, kinetic_energy(world.bodies())));
     loop {
         for _ in 0..stop.check_interval_steps {
             world.step().map_err(GenerationError::Unstable)?;
@@ -182,6 +207,11 @@ fn settle(
                     energy_error: world.energy_error_fraction(),
                 });
             }
+        }
+        if observer.at_check(world, PhaseState::Generation { peak }) == Flow::Stop {
+            return Err(GenerationError::Interrupted {
+                step: world.step_count(),
+            });
         }
     }
 }

@@ -15,11 +15,15 @@ pub mod stability;
 pub mod stop;
 pub mod walls;
 
-pub use collapse::{CollapseOutcome, RunStatus, collapse, run_world};
+pub use collapse::{
+    CollapseOutcome, CollapseState, Interrupted, RunStatus, collapse, empty_run_world, run_world,
+};
 pub use device::{DeviceGeometry, DeviceKind, Geometry};
-pub use generation::{GenerationError, GenerationSpec, generate, generation_height};
+pub use generation::{
+    GenerationError, GenerationSpec, GenerationStart, generate, generation_height, generation_world,
+};
 pub use grain_model::GrainModel;
-pub use observer::{Observer, Phase, Progress, Silent};
+pub use observer::{Flow, Observer, Phase, PhaseState, Progress, Silent};
 pub use sample::{Sample, SampleBody, SettleReport};
 pub use sleep::SleepSpec;
 pub use stability::StabilityChecks;

@@ -33,9 +33,33 @@ pub struct Progress {
     pub latest_end_s: f64,
 }
 
+/// Where a phase's loop stands after a check that did not end it: with the world, all a
+/// checkpoint needs to go on from there.
+#[derive(Clone, Copy, Debug)]
+pub enum PhaseState<'a> {
+    /// Generation: the kinetic energy's peak so far, J.
+    Generation {
+        peak: f64,
+    },
+    Collapse(&'a super::collapse::CollapseState),
+}
+
+/// What a phase does after [`Observer::at_check`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    Go,
+    /// Stop here: the observer kept the state (a checkpoint) to go on from later.
+    Stop,
+}
+
 /// Called at the start, at every check and at the end of a phase.
 pub trait Observer {
     fn observe(&mut self, world: &mut World, progress: &Progress);
+
+    /// Called after every check that did not end the phase, between two blocks of steps.
+    fn at_check(&mut self, _world: &World, _state: PhaseState<'_>) -> Flow {
+        Flow::Go
+    }
 }
 
 /// Observes nothing.

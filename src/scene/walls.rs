@@ -146,20 +146,22 @@ pub fn device_walls(geom: &DeviceGeometry, height: f64, stage: Stage) -> Vec<Wal
 }
 
 /// How the moving wall is driven: at a speed, or removed at once.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Release {
     Speed(f64),
     Instant,
 }
 
-/// The moving wall's schedule during the collapse.
-#[derive(Clone, Debug)]
+/// The moving wall's schedule during the collapse (kept whole in a checkpoint).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct WallDrive {
     index: usize,
     release: Release,
     /// Plane strain: rises until it clears the grains; axisymmetric: goes down to the rim.
     rises: bool,
+    #[serde(with = "crate::codec::f64_bits")]
     max_travel: f64,
+    #[serde(with = "crate::codec::f64_bits")]
     start_z: f64,
     finished_at: Option<f64>,
     /// Whether the wall left the scene (the plate once clear) rather than stopped.

@@ -68,6 +68,8 @@ pub const JSON_COLUMNS: &[&str] = &[
     "errors",
     "stage_s_collapse",
     "sleep",
+    "resumed_from_steps",
+    "checkpoints_set_aside",
 ];
 
 /// Numeric columns a report can average: the scalar ones that are numbers, and

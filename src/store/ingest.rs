@@ -13,6 +13,9 @@ pub struct FinishedJob<'a> {
     pub key: &'a str,
     /// The result's JSON (as `simulate --json` prints it), or why there is none.
     pub outcome: std::result::Result<&'a Value, &'a str>,
+    /// Stopped with a checkpoint (`outcome` is then the reason): the job becomes
+    /// `interrupted`, to go on from it.
+    pub interrupted: bool,
     /// Unix s.
     pub started_at: f64,
     pub finished_at: f64,
@@ -20,7 +23,7 @@ pub struct FinishedJob<'a> {
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Ingested {
-    /// Recorded now: the job was pending or running.
+    /// Recorded now: the job was pending, running or interrupted.
     Recorded,
     /// No such job in the campaign.
     Unknown,
@@ -50,6 +53,7 @@ impl Store {
             return Ok(Ingested::AlreadyRecorded(state));
         }
         let (new_state, error) = match job.outcome {
+            Err(e) if job.interrupted => ("interrupted", Some(e)),
             Ok(_) => ("done", None),
             Err(e) => ("failed", Some(e)),
         };

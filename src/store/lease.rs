@@ -57,7 +57,8 @@ impl Store {
         let row = tx
             .query_row(
                 "SELECT id, campaign, key, sample_key, seed, params, job FROM jobs
-                 WHERE state = 'pending' AND current = 1 AND (?1 IS NULL OR campaign = ?1)
+                 WHERE state IN ('pending', 'interrupted') AND current = 1
+                   AND (?1 IS NULL OR campaign = ?1)
                    AND sample_key NOT IN (SELECT value FROM json_each(?2))
                  ORDER BY campaign, position LIMIT 1",
                 params![campaign, busy],
@@ -78,7 +79,7 @@ impl Store {
         let Some(job) = row else {
             let pending: i64 = tx
                 .query_row(
-                    "SELECT count(*) FROM jobs WHERE state = 'pending' AND current = 1 AND (?1 IS NULL OR campaign = ?1)",
+                    "SELECT count(*) FROM jobs WHERE state IN ('pending', 'interrupted') AND current = 1 AND (?1 IS NULL OR campaign = ?1)",
                     params![campaign],
                     |r| r.get(0),
                 )
@@ -91,7 +92,7 @@ impl Store {
         };
         tx.execute(
             "UPDATE jobs SET state = 'running', attempts = attempts + 1, lease_owner = ?2,
-                 lease_expires_at = ?3, started_at = ?4, error = NULL
+                 lease_expires_at = ?3, started_at = ?4, error = NULL, progress = NULL
              WHERE id = ?1",
             params![job.id, owner.to_string(), t + LEASE_S, t],
         )
@@ -100,14 +101,47 @@ impl Store {
         Ok(Claim::Job(Box::new(job)))
     }
 
-    /// Renews every lease `owner` holds; returns how many.
-    pub fn heartbeat(&mut self, owner: &Owner) -> Result<usize> {
-        self.conn
+    /// Renews every lease `owner` holds, and writes the given jobs' progress records (JSON),
+    /// in one transaction; returns how many leases.
+    pub fn heartbeat(&mut self, owner: &Owner, progress: &[(i64, String)]) -> Result<usize> {
+        let sql = super::sql_error(&self.path);
+        let tx = self.conn.transaction().map_err(&sql)?;
+        let n = tx
             .execute(
                 "UPDATE jobs SET lease_expires_at = ?2 WHERE state = 'running' AND lease_owner = ?1",
                 params![owner.to_string(), now() + LEASE_S],
             )
-            .map_err(|e| self.err(e))
+            .map_err(&sql)?;
+        for (id, record) in progress {
+            tx.execute(
+                "UPDATE jobs SET progress = ?3 WHERE id = ?1 AND state = 'running' AND lease_owner = ?2",
+                params![id, owner.to_string(), record],
+            )
+            .map_err(&sql)?;
+        }
+        tx.commit().map_err(&sql)?;
+        Ok(n)
+    }
+
+    /// Marks the job interrupted (stopped with a checkpoint to go on from), with the reason
+    /// and its last progress record.
+    pub fn interrupt(
+        &mut self,
+        job_id: i64,
+        owner: &Owner,
+        why: &str,
+        progress: Option<&str>,
+    ) -> Result<bool> {
+        let changed = self
+            .conn
+            .execute(
+                "UPDATE jobs SET state = 'interrupted', lease_owner = NULL, lease_expires_at = NULL,
+                     error = ?3, progress = coalesce(?4, progress)
+                 WHERE id = ?1 AND state = 'running' AND lease_owner = ?2",
+                params![job_id, owner.to_string(), why, progress],
+            )
+            .map_err(|e| self.err(e))?;
+        Ok(changed == 1)
     }
 
     /// Gives back to `pending` the running jobs whose lease expired, and those whose owner

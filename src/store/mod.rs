@@ -12,7 +12,7 @@ pub mod slurm;
 pub use ingest::{FinishedJob, Ingested};
 pub use lease::{Claim, ClaimedJob, Reclaimed};
 pub use owner::Owner;
-pub use query::{CampaignRow, JobRow, StateCounts};
+pub use query::{ActiveJob, CampaignRow, JobRow, StateCounts};
 pub use register::Registered;
 pub use slurm::{ArrayRow, OutstandingJob};
 
@@ -43,6 +43,7 @@ const MIGRATIONS: &[M<'static>] = &[
     M::up(include_str!("../../migrations/0001_init.sql")),
     M::up(include_str!("../../migrations/0002_slurm.sql")),
     M::up(include_str!("../../migrations/0003_kernel_counters.sql")),
+    M::up(include_str!("../../migrations/0004_checkpoints.sql")).foreign_key_check(),
 ];
 
 /// A connection to the database file. One per thread or process; SQLite's WAL lets
@@ -70,7 +71,9 @@ impl Store {
             .map_err(&sql)?;
         conn.pragma_update(None, "synchronous", "NORMAL")
             .map_err(&sql)?;
-        conn.pragma_update(None, "foreign_keys", "ON")
+        // Off while migrating (a migration may rebuild a table others refer to; those that
+        // do check the keys after), on for everything else.
+        conn.pragma_update(None, "foreign_keys", "OFF")
             .map_err(&sql)?;
         Migrations::from_slice(MIGRATIONS)
             .to_latest(&mut conn)
@@ -78,6 +81,8 @@ impl Store {
                 path: name.clone(),
                 cause,
             })?;
+        conn.pragma_update(None, "foreign_keys", "ON")
+            .map_err(&sql)?;
         Ok(Self {
             conn,
             path: path.to_path_buf(),

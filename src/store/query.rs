@@ -19,6 +19,8 @@ pub struct CampaignRow {
 pub struct StateCounts {
     pub pending: usize,
     pub running: usize,
+    /// Stopped with a checkpoint; they go on from it when run again.
+    pub interrupted: usize,
     pub done: usize,
     pub failed: usize,
     /// Earliest start and latest finish among finished jobs, unix s.
@@ -44,7 +46,40 @@ pub struct JobRow {
     pub result: Map<String, Value>,
 }
 
+/// A job that is running, interrupted, or out at Slurm, with its progress record as the
+/// local pool stored it (cluster jobs keep theirs in a file).
+#[derive(Clone, Debug)]
+pub struct ActiveJob {
+    pub key: String,
+    pub state: String,
+    pub progress: Option<String>,
+}
+
 impl Store {
+    /// The current jobs of `campaign` that are running or interrupted, or pending with a
+    /// Slurm array (out at the cluster), in expansion order.
+    pub fn active_jobs(&self, campaign: &str) -> Result<Vec<ActiveJob>> {
+        let mut stmt = self
+            .conn
+            .prepare(
+                "SELECT key, state, progress FROM jobs WHERE campaign = ?1 AND current = 1
+                   AND (state IN ('running', 'interrupted')
+                        OR (state = 'pending' AND slurm_array_id IS NOT NULL))
+                 ORDER BY position",
+            )
+            .map_err(|e| self.err(e))?;
+        stmt.query_map([campaign], |r| {
+            Ok(ActiveJob {
+                key: r.get(0)?,
+                state: r.get(1)?,
+                progress: r.get(2)?,
+            })
+        })
+        .map_err(|e| self.err(e))?
+        .collect::<rusqlite::Result<Vec<_>>>()
+        .map_err(|e| self.err(e))
+    }
+
     pub fn campaigns(&self) -> Result<Vec<CampaignRow>> {
         let mut stmt = self
             .conn
@@ -83,6 +118,7 @@ impl Store {
             match state.as_str() {
                 "pending" => out.pending = n,
                 "running" => out.running = n,
+                "interrupted" => out.interrupted = n,
                 "done" => out.done = n,
                 _ => out.failed = n,
             }

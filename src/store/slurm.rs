@@ -16,7 +16,8 @@ pub struct ArrayRow {
     pub submitted_at: f64,
 }
 
-/// A current job without an outcome (pending: not run, or out at Slurm).
+/// A current job without an outcome (pending: not run, or out at Slurm; interrupted: to
+/// go on from its checkpoint).
 #[derive(Clone, Debug)]
 pub struct OutstandingJob {
     pub key: String,
@@ -80,13 +81,14 @@ impl Store {
         .map_err(|e| self.err(e))
     }
 
-    /// The current pending jobs of `campaign`, in expansion order.
+    /// The current pending and interrupted jobs of `campaign`, in expansion order.
     pub fn outstanding(&self, campaign: &str) -> Result<Vec<OutstandingJob>> {
         let mut stmt = self
             .conn
             .prepare(
                 "SELECT key, sample_key, job, slurm_array_id, slurm_task FROM jobs
-                 WHERE campaign = ?1 AND current = 1 AND state = 'pending' ORDER BY position",
+                 WHERE campaign = ?1 AND current = 1 AND state IN ('pending', 'interrupted')
+                 ORDER BY position",
             )
             .map_err(|e| self.err(e))?;
         stmt.query_map([campaign], |r| {

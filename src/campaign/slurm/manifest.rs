@@ -36,6 +36,17 @@ impl Manifest {
         Ok(m)
     }
 
+    /// The campaign's work folder: the one that holds the results folder.
+    pub fn work_dir(&self) -> crate::campaign::work_dir::WorkDir {
+        crate::campaign::work_dir::WorkDir {
+            root: self
+                .results_dir
+                .parent()
+                .unwrap_or(Path::new("."))
+                .to_path_buf(),
+        }
+    }
+
     pub fn write(&self, path: &Path) -> std::io::Result<()> {
         std::fs::write(
             path,

@@ -31,4 +31,9 @@ pub struct SlurmOptions {
     pub sbatch_args: Vec<String>,
     /// The `aor-campaign` binary the tasks run (on a file system the nodes see).
     pub binary: PathBuf,
+    /// Wall time between two checkpoints of a running job, s.
+    pub checkpoint_interval_s: f64,
+    /// Seconds before the time limit at which Slurm sends the task SIGUSR1
+    /// (`--signal=B:USR1@<s>`): the running job checkpoints and the task exits.
+    pub signal_before_s: u32,
 }

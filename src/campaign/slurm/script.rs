@@ -56,6 +56,9 @@ pub fn script(s: &ScriptFor<'_>, o: &SlurmOptions) -> String {
     if let Some(time) = &o.time {
         let _ = writeln!(t, "#SBATCH --time={time}");
     }
+    // Before the time limit, SIGUSR1 to the batch shell, which is the worker (`exec`): it
+    // checkpoints the running job and exits; `resume --executor slurm` goes on from there.
+    let _ = writeln!(t, "#SBATCH --signal=B:USR1@{}", o.signal_before_s);
     for a in &o.sbatch_args {
         let _ = writeln!(t, "#SBATCH {a}");
     }
@@ -63,9 +66,10 @@ pub fn script(s: &ScriptFor<'_>, o: &SlurmOptions) -> String {
     let _ = writeln!(t, "set -euo pipefail");
     let _ = writeln!(
         t,
-        "exec {} worker --manifest {} --task \"$SLURM_ARRAY_TASK_ID\"",
+        "exec {} worker --manifest {} --task \"$SLURM_ARRAY_TASK_ID\" --checkpoint-interval {}",
         quote(&o.binary.display().to_string()),
-        quote(&s.manifest.display().to_string())
+        quote(&s.manifest.display().to_string()),
+        o.checkpoint_interval_s
     );
     t
 }
@@ -95,6 +99,8 @@ mod tests {
             jobs_per_task: 1,
             sbatch_args: vec!["--account=abc".into()],
             binary: PathBuf::from("/opt/my bin/aor-campaign"),
+            checkpoint_interval_s: 300.0,
+            signal_before_s: 180,
         };
         let manifest = PathBuf::from("/d/c.work/submit-3.tasks.json");
         let text = script(
@@ -118,8 +124,9 @@ mod tests {
             "#SBATCH --cpus-per-task=2",
             "#SBATCH --account=abc",
             "#SBATCH --output=/d/c.work/logs/%A_%a.out",
+            "#SBATCH --signal=B:USR1@180",
             "sbatch /d/c.work/submit-3.sbatch",
-            "exec '/opt/my bin/aor-campaign' worker --manifest /d/c.work/submit-3.tasks.json --task \"$SLURM_ARRAY_TASK_ID\"",
+            "exec '/opt/my bin/aor-campaign' worker --manifest /d/c.work/submit-3.tasks.json --task \"$SLURM_ARRAY_TASK_ID\" --checkpoint-interval 300",
         ] {
             assert!(text.contains(line), "{line} in\n{text}");
         }

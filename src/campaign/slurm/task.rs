@@ -1,11 +1,16 @@
 //! One array task on its node: runs its share of the jobs one after the other and leaves
 //! a result file for each. It never opens the database. A job that already has a `done`
-//! result file (a requeued or resubmitted task) is not run again.
+//! result file (a requeued or resubmitted task) is not run again; one with a checkpoint
+//! goes on from it. On SIGUSR1 (Slurm's warning before the time limit), SIGTERM or
+//! SIGINT the running job writes its checkpoint, the task leaves an `interrupted` result
+//! file for it and exits without starting the jobs after it.
 
 use super::manifest::Manifest;
 use crate::campaign::result_file::{self, FileStatus, ResultFile, host_name};
-use crate::campaign::run_one::{run_one, single_thread_pool};
+use crate::campaign::run_one::{JobOutcome, run_one, single_thread_pool};
 use crate::run::RunOptions;
+use crate::run::checkpoint::{self, Checkpointing, StopFlag};
+use crate::run::record::ProgressSink;
 use crate::store::now;
 use anyhow::Context;
 use std::path::Path;
@@ -16,10 +21,17 @@ pub struct TaskSummary {
     pub failed: usize,
     /// Jobs that had a result file already.
     pub skipped: usize,
+    /// The job stopped with a checkpoint by a signal (the task then ended).
+    pub interrupted: usize,
 }
 
-/// Runs task `task` of the task list at `manifest`.
-pub fn run_task(manifest: &Path, task: usize) -> anyhow::Result<TaskSummary> {
+/// Runs task `task` of the task list at `manifest`, each job checkpointing every
+/// `checkpoint_interval_s` of wall time.
+pub fn run_task(
+    manifest: &Path,
+    task: usize,
+    checkpoint_interval_s: f64,
+) -> anyhow::Result<TaskSummary> {
     let m = Manifest::read(manifest).map_err(anyhow::Error::msg)?;
     let Some(keys) = m.tasks.get(task) else {
         anyhow::bail!(
@@ -31,10 +43,10 @@ pub fn run_task(manifest: &Path, task: usize) -> anyhow::Result<TaskSummary> {
     std::fs::create_dir_all(&m.results_dir)
         .with_context(|| format!("creating {}", m.results_dir.display()))?;
     let pool = single_thread_pool().map_err(anyhow::Error::msg)?;
-    let options = RunOptions {
-        cache_dir: Some(m.cache_dir.clone()),
-        ..RunOptions::default()
-    };
+    let stop = StopFlag::default();
+    crate::campaign::signals::stop_on_signals(stop.clone())
+        .context("installing the signal handlers")?;
+    let work = m.work_dir();
     let host = host_name();
     let array = std::env::var("SLURM_ARRAY_JOB_ID").ok();
     let mut summary = TaskSummary::default();
@@ -46,24 +58,43 @@ pub fn run_task(manifest: &Path, task: usize) -> anyhow::Result<TaskSummary> {
         }
         let job_path = m.jobs_dir.join(format!("{key}.json"));
         let started_at = now();
-        let outcome = std::fs::read_to_string(&job_path)
-            .map_err(|e| format!("cannot read the job file {}: {e}", job_path.display()))
-            .and_then(|json| run_one(&pool, &json, &options));
+        let options = RunOptions {
+            cache_dir: Some(m.cache_dir.clone()),
+            checkpoint: Some(Checkpointing {
+                dir: work.checkpoints(),
+                job_key: key.clone(),
+                interval_s: checkpoint_interval_s,
+                stop: stop.clone(),
+            }),
+            record: Some(ProgressSink::File(
+                work.progress().join(format!("{key}.json")),
+            )),
+            ..RunOptions::default()
+        };
+        let outcome = match std::fs::read_to_string(&job_path) {
+            Ok(json) => run_one(&pool, &json, &options),
+            Err(e) => JobOutcome::Failed(format!(
+                "cannot read the job file {}: {e}",
+                job_path.display()
+            )),
+        };
         let finished_at = now();
+        let (status, result, error) = match &outcome {
+            JobOutcome::Done(r) => (
+                FileStatus::Done,
+                Some(serde_json::to_value(r).expect("plain data")),
+                None,
+            ),
+            JobOutcome::Failed(e) => (FileStatus::Failed, None, Some(e.clone())),
+            JobOutcome::Interrupted(e) => (FileStatus::Interrupted, None, Some(e.clone())),
+        };
         let file = ResultFile {
             format: result_file::FORMAT.into(),
             campaign: m.campaign.clone(),
             key: key.clone(),
-            status: if outcome.is_ok() {
-                FileStatus::Done
-            } else {
-                FileStatus::Failed
-            },
-            error: outcome.as_ref().err().cloned(),
-            result: outcome
-                .as_ref()
-                .ok()
-                .map(|r| serde_json::to_value(r).expect("plain data")),
+            status,
+            error,
+            result,
             started_at,
             finished_at,
             host: host.clone(),
@@ -73,8 +104,10 @@ pub fn run_task(manifest: &Path, task: usize) -> anyhow::Result<TaskSummary> {
         let path = result_file::write(&m.results_dir, &file)
             .with_context(|| format!("writing the result of job {key}"))?;
         match &outcome {
-            Ok(r) => {
+            JobOutcome::Done(r) => {
                 summary.done += 1;
+                checkpoint::remove(&work.checkpoints(), key);
+                let _ = std::fs::remove_file(work.progress().join(format!("{key}.json")));
                 eprintln!(
                     "job {key}: {:?} in {:.1} s -> {}",
                     r.status,
@@ -82,9 +115,14 @@ pub fn run_task(manifest: &Path, task: usize) -> anyhow::Result<TaskSummary> {
                     path.display()
                 );
             }
-            Err(e) => {
+            JobOutcome::Failed(e) => {
                 summary.failed += 1;
                 eprintln!("job {key}: failed: {e} -> {}", path.display());
+            }
+            JobOutcome::Interrupted(e) => {
+                summary.interrupted += 1;
+                eprintln!("job {key}: {e} -> {}; the task stops here", path.display());
+                break;
             }
         }
     }

@@ -143,6 +143,11 @@ impl SpherePairs {
     fn index_blocks(&mut self) {
         let run = 1 + self.owner.windows(2).take_while(|p| p[0] < p[1]).count();
         self.ordered = run.min(self.owner.len());
+        self.index_block_starts();
+    }
+
+    /// Where each candidate block starts among the ordered contacts.
+    fn index_block_starts(&mut self) {
         let ordered = &self.owner[..self.ordered];
         self.block_first.clear();
         self.block_first.extend(
@@ -169,22 +174,43 @@ impl SpherePairs {
         self.owner.push(k);
     }
 
-    /// Gives every candidate `(a, b)` that `found` names a contact with that state and output, in
-    /// candidate order; for a restored world (`world::saved`), right after its first rebuild
-    /// (no contacts yet).
-    pub fn install(
+    /// The contacts as a saved world keeps them: each one's candidate, in contact order, and
+    /// how many of the first are in candidate order (the rest were opened since).
+    pub fn layout(&self) -> (&[u32], usize) {
+        (&self.owner, self.ordered)
+    }
+
+    /// Gives the candidates their saved contacts in the saved order (`contacts`: candidate,
+    /// state, output), the first `ordered` of them in candidate order, so that every block
+    /// of the contact pass sums what it dissipates as the saved world's did; for a restored
+    /// world, right after its first rebuild (no contacts yet).
+    pub fn install_layout(
         &mut self,
-        mut found: impl FnMut((u32, u32)) -> Option<(ContactState, ContactOut)>,
-    ) {
+        contacts: Vec<(u32, ContactState, ContactOut)>,
+        ordered: usize,
+    ) -> Result<(), String> {
         assert!(self.state.is_empty(), "contacts installed over contacts");
-        for k in 0..self.ab.len() {
-            if let Some((state, out)) = found(self.ab[k]) {
-                self.open(k as u32);
-                self.state[self.contact[k] as usize] = state;
-                self.out[self.contact[k] as usize] = out;
+        for (k, state, out) in contacts {
+            match self.contact.get(k as usize) {
+                Some(&NO_CONTACT) => {}
+                _ => return Err(format!("candidate {k} given two contacts, or none such")),
             }
+            self.open(k);
+            let c = self.state.len() - 1;
+            (self.state[c], self.out[c]) = (state, out);
         }
-        self.index_blocks();
+        let increasing = self.owner[..ordered.min(self.owner.len())]
+            .windows(2)
+            .all(|p| p[0] < p[1]);
+        if ordered > self.owner.len() || !increasing {
+            return Err(format!(
+                "the first {ordered} of {} contacts are not in candidate order",
+                self.owner.len()
+            ));
+        }
+        self.ordered = ordered;
+        self.index_block_starts();
+        Ok(())
     }
 
     /// Replaces the candidates by `pairs` (`(i, j)`, `i < j`, sorted, from the broad phase).

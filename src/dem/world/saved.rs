@@ -5,15 +5,16 @@
 //! 50,000 grains), and a run to go on from a checkpoint.
 //!
 //! Saved: the step and time, every per-body column, the walls' positions and velocities,
-//! the energy books, the touching sphere pairs (by their spheres' keys) with their states
-//! and outputs, the wall contacts (by wall and key) that touch or keep books of their own,
+//! the energy books, every sphere-pair contact (by its spheres' keys) with its state and
+//! output in the order of the contact arrays (parted ones too, and which of them are in
+//! candidate order: the contact pass sums its blocks' dissipation in that order), the wall contacts (by wall and key) that touch or keep books of their own,
 //! and the list state: the rebuild count (which also places a large world in its
 //! renumbering cycle), whether the lists are due, and the spheres' and walls' positions
 //! at the last rebuild, from which the restore builds the same candidate lists again, so
 //! the next rebuild comes at the same step; for potential particles, their contact set as
-//! it stands (`potential::set::saved`). Not saved: contacts parted since the last
-//! rebuild (their properties are drawn again from the seed if they touch again); the
-//! stage times and the sleep statistics, which start again.
+//! it stands (`potential::set::saved`); the sleep counters. Not saved: wall contacts
+//! parted since the last rebuild that keep no books (their properties are drawn again from
+//! the seed if they touch again); the stage times, which start again.
 
 use super::{ContactOut, Ledger, World};
 use crate::codec::{Reader, Writer};
@@ -23,8 +24,8 @@ use std::collections::HashMap;
 
 const MAGIC: &[u8; 8] = b"AORWRLD\0";
 /// Bump when the layout below changes. 2: the largest overlap seen is kept; 3: the list
-/// state.
-pub const STATE_VERSION: u32 = 3;
+/// state; 4: the sleep counters, every pair contact in its order.
+pub const STATE_VERSION: u32 = 4;
 
 fn put_out(w: &mut Writer, o: &ContactOut) {
     w.vec3(&o.force);
@@ -101,19 +102,20 @@ impl World {
             w.u32(wall.active as u32);
         }
 
+        // Every sphere-pair contact in its order, parted ones too: the contact pass sums
+        // what its blocks dissipate in that order.
         let (p, key) = (&self.pairs, &self.spheres.key);
         let k_springs = self.params.contact.stiffness();
-        let touching: Vec<usize> = (0..p.state.len())
-            .filter(|&c| p.state[c].touching())
-            .collect();
-        w.u64(touching.len() as u64);
-        for &c in &touching {
-            let (a, b) = p.ab[p.owner[c] as usize];
+        let (owner, ordered) = p.layout();
+        w.u64(owner.len() as u64);
+        for (c, &k) in owner.iter().enumerate() {
+            let (a, b) = p.ab[k as usize];
             w.u64(key[a as usize]);
             w.u64(key[b as usize]);
             p.state[c].write(&mut w, k_springs);
             put_out(&mut w, &p.out[c]);
         }
+        w.u64(ordered as u64);
 
         // A wall contact keeps its own books while it is listed, parted or not.
         let slots: Vec<usize> = (0..self.wall_slots.len())
@@ -139,6 +141,10 @@ impl World {
         self.built_sphere_pos.iter().for_each(|p| w.vec3(p));
         w.u64(self.built_wall_pos.len() as u64);
         self.built_wall_pos.iter().for_each(|p| w.vec3(p));
+        let s = &self.sleep_stats;
+        [s.asleep_body_steps, s.body_steps, s.fell_asleep, s.woken]
+            .into_iter()
+            .for_each(|v| w.u64(v));
         w.u32(self.potential.is_some() as u32);
         if let Some(pp) = &self.potential {
             pp.save(&mut w, k_springs);
@@ -198,11 +204,13 @@ impl World {
             .collect::<Result<_, String>>()?;
 
         let n_pairs = r.count(8 * 2 + 8 * 10 + 8 * 6)?;
-        let mut pairs = HashMap::with_capacity(n_pairs);
-        for _ in 0..n_pairs {
-            let keys = (r.u64()?, r.u64()?);
-            pairs.insert(keys, (ContactState::read(&mut r)?, read_out(&mut r)?));
-        }
+        let pairs: Vec<((u64, u64), ContactState, ContactOut)> = (0..n_pairs)
+            .map(|_| {
+                let keys = (r.u64()?, r.u64()?);
+                Ok((keys, ContactState::read(&mut r)?, read_out(&mut r)?))
+            })
+            .collect::<Result<_, String>>()?;
+        let ordered = r.u64()? as usize;
         let n_slots = r.count(4 + 8 + 8 * 10 + 8 * 3 + 8 * 6)?;
         let mut slots = HashMap::with_capacity(n_slots);
         for _ in 0..n_slots {
@@ -220,6 +228,13 @@ impl World {
         let built_walls: Vec<Vector3<f64>> = (0..n_built_walls)
             .map(|_| r.vec3())
             .collect::<Result<_, _>>()?;
+        let sleep_stats = super::SleepStats {
+            asleep_body_steps: r.u64()?,
+            body_steps: r.u64()?,
+            fell_asleep: r.u64()?,
+            woken: r.u64()?,
+            asleep_now: 0,
+        };
         let saved_potential = r.u32()? == 1;
         let mut potential = self.potential.clone();
         match (&mut potential, saved_potential) {
@@ -267,16 +282,23 @@ impl World {
         }
         self.update_spheres();
         (self.rebuilds, self.lists_stale) = (rebuilds, stale);
+        self.sleep_stats = sleep_stats;
         self.potential = potential;
 
         let key = &self.spheres.key;
-        self.pairs
-            .install(|(a, b)| pairs.remove(&(key[a as usize], key[b as usize])));
-        if let Some(((a, b), _)) = pairs.iter().next() {
-            return Err(format!(
-                "the contact of spheres {a:#x} and {b:#x} is not a candidate of the restored world"
-            ));
-        }
+        let candidate: HashMap<(u64, u64), u32> = (self.pairs.ab.iter().enumerate())
+            .map(|(k, &(a, b))| ((key[a as usize], key[b as usize]), k as u32))
+            .collect();
+        let contacts = pairs
+            .into_iter()
+            .map(|((a, b), state, out)| match candidate.get(&(a, b)) {
+                Some(&k) => Ok((k, state, out)),
+                None => Err(format!(
+                    "the contact of spheres {a:#x} and {b:#x} is not a candidate of the restored world"
+                )),
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        self.pairs.install_layout(contacts, ordered)?;
         for (k, slot) in self.wall_slots.iter_mut().enumerate() {
             if let Some((state, dissipated, work, out)) = slots.remove(&(slot.wall, slot.key)) {
                 (slot.state, slot.dissipated, slot.work) = (state, dissipated, work);
