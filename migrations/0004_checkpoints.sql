@@ -1,6 +1,7 @@
--- Checkpoints: a job stopped on purpose with a checkpoint (a second Ctrl-C of the local
--- pool, Slurm's warning before a time limit) is 'interrupted' and goes on from its
--- checkpoint when it is claimed or submitted again; a running job's progress record
+-- Checkpoints and controls: a job stopped on purpose with a checkpoint (a second Ctrl-C
+-- of the local pool, Slurm's warning before a time limit) is 'interrupted' and goes on
+-- from its checkpoint when it is claimed or submitted again; a pending job cancelled from
+-- the status page is 'cancelled' (never claimed until `resume --retry-cancelled`); a running job's progress record
 -- (JSON: phase, steps, simulated time, last checkpoint) is kept with its heartbeat; a
 -- result says from which steps it was resumed and which checkpoints were set aside.
 -- SQLite cannot change a CHECK constraint: the jobs table is rebuilt (the store runs its
@@ -18,7 +19,7 @@ CREATE TABLE jobs_new (
     params       TEXT NOT NULL,
     job          TEXT NOT NULL,
     state        TEXT NOT NULL DEFAULT 'pending'
-                 CHECK (state IN ('pending', 'running', 'interrupted', 'done', 'failed')),
+                 CHECK (state IN ('pending', 'running', 'interrupted', 'done', 'failed', 'cancelled')),
     attempts     INTEGER NOT NULL DEFAULT 0,
     lease_owner  TEXT,
     lease_expires_at REAL,
@@ -46,3 +47,5 @@ CREATE INDEX jobs_claim ON jobs (state, campaign, position);
 
 ALTER TABLE results ADD COLUMN resumed_from_steps TEXT;
 ALTER TABLE results ADD COLUMN checkpoints_set_aside TEXT;
+-- The heap's outer-surface points (x~, y~) that the angle's fits take (JSON list).
+ALTER TABLE results ADD COLUMN aor_profile TEXT;

@@ -9,5 +9,6 @@ pub mod plan;
 pub mod report;
 pub mod run;
 pub mod scene;
+pub mod serve;
 pub mod store;
 pub mod verify;

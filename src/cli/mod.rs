@@ -11,6 +11,7 @@ pub mod measure;
 mod plan;
 mod report;
 mod resume;
+mod serve;
 mod shape;
 pub mod simulate;
 mod status;
@@ -54,6 +55,8 @@ enum Command {
     Worker(worker::WorkerArgs),
     /// Jobs by state, throughput and time left, per campaign.
     Status(status::StatusArgs),
+    /// A live status page of the database's campaigns (a local web server with a token).
+    Serve(serve::ServeArgs),
     /// Mean, standard deviation, min and max per group of runs.
     Report(report::ReportArgs),
     /// One row per run with its parameters and results (CSV or JSON).
@@ -85,6 +88,7 @@ pub fn main() -> ExitCode {
         Command::Submit(a) => submit::run(a),
         Command::Resume(a) => resume::run(a),
         Command::Status(a) => status::run(a),
+        Command::Serve(a) => serve::run(a),
         Command::Collect(a) => collect::run(a),
         Command::Worker(a) => worker::run(a),
         Command::Report(a) => report::run(a),

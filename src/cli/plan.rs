@@ -64,7 +64,7 @@ pub fn estimate(
 /// The one-line summary `submit` and `status` print.
 pub fn summary_line(name: &str, p: &CampaignPlan) -> String {
     let slurm = match (p.slurm_tasks, p.slurm_wall_s) {
-        (Some(k), Some(w)) => format!(", {} on {k} Slurm tasks", human(w)),
+        (Some(k), Some(w)) => format!(", {} on {k} Slurm tasks", crate::plan::human(w)),
         _ => String::new(),
     };
     format!(
@@ -72,7 +72,7 @@ pub fn summary_line(name: &str, p: &CampaignPlan) -> String {
         p.jobs_left,
         p.jobs,
         p.core_hours_left,
-        human(p.wall_s),
+        crate::plan::human(p.wall_s),
         p.workers,
         sources(p)
     )
@@ -143,7 +143,7 @@ fn table(name: &str, p: &CampaignPlan) -> String {
             wall,
             rest,
             g.steps_generation + g.steps_collapse,
-            human(g.run_s),
+            crate::plan::human(g.run_s),
             g.core_hours,
         ));
     }
@@ -172,16 +172,5 @@ fn truncate(s: &str, n: usize) -> String {
         let mut t: String = s.chars().take(n - 1).collect();
         t.push('…');
         t
-    }
-}
-
-/// Seconds, minutes or hours, whichever reads best.
-pub(super) fn human(s: f64) -> String {
-    if s < 120.0 {
-        format!("{s:.0} s")
-    } else if s < 7200.0 {
-        format!("{:.0} min", s / 60.0)
-    } else {
-        format!("{:.1} h", s / 3600.0)
     }
 }

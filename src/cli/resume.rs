@@ -20,6 +20,9 @@ pub struct ResumeArgs {
     /// Also rerun the jobs that failed (no result: a panic, an I/O error).
     #[arg(long)]
     pub retry_failed: bool,
+    /// Also run the jobs cancelled from the status page.
+    #[arg(long)]
+    pub retry_cancelled: bool,
 }
 
 pub fn run(args: &ResumeArgs) -> anyhow::Result<ExitCode> {
@@ -39,6 +42,10 @@ pub fn run(args: &ResumeArgs) -> anyhow::Result<ExitCode> {
     if args.retry_failed {
         let n = store.retry_failed(args.campaign.as_deref())?;
         eprintln!("{n} failed job(s) set to run again");
+    }
+    if args.retry_cancelled {
+        let n = store.retry_cancelled(args.campaign.as_deref())?;
+        eprintln!("{n} cancelled job(s) set to run");
     }
     drop(store);
     run_and_print(&executor, &args.db.db, args.campaign.as_deref())

@@ -3,9 +3,9 @@
 //! Collects the result files first.
 
 use super::db_args::DbArgs;
-use crate::campaign::slurm::{Queue, TaskState};
-use crate::campaign::work_dir::WorkDir;
-use crate::run::record::{self, ProgressRecord};
+use crate::campaign::records::{JobProgress, job_progress};
+use crate::campaign::slurm::Queue;
+use crate::campaign::slurm::queue::{SlurmStatus, slurm_status};
 use crate::store::{StateCounts, Store, now};
 use serde::Serialize;
 use std::process::ExitCode;
@@ -43,13 +43,6 @@ struct CampaignStatus {
 }
 
 #[derive(Serialize)]
-struct JobProgress {
-    key: String,
-    state: String,
-    record: Option<ProgressRecord>,
-}
-
-#[derive(Serialize)]
 struct PlanSummary {
     core_hours_left: f64,
     /// On as many workers as this machine has cores, s.
@@ -57,22 +50,6 @@ struct PlanSummary {
     workers: usize,
     #[serde(skip)]
     line: String,
-}
-
-/// The jobs without an outcome of a campaign handed to Slurm, by what `squeue` says of
-/// their task.
-#[derive(Serialize)]
-struct SlurmStatus {
-    /// Array job ids, oldest first.
-    arrays: Vec<String>,
-    queued: usize,
-    running: usize,
-    /// Neither queued nor running nor with a result (e.g. cancelled): `resume --executor
-    /// slurm` submits them again.
-    not_in_queue: usize,
-    /// Why the queue could not be read (then the three counts are 0).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    queue_error: Option<String>,
 }
 
 pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
@@ -90,18 +67,9 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
         let slurm = slurm_status(&store, &c.name, &mut queue)?;
         let counts = store.counts(&c.name)?;
         let finished = counts.done + counts.failed;
-        let left = counts.pending + counts.running + counts.interrupted;
+        let left = counts.left();
         let progress = job_progress(&store, &args.db.db, &c.name)?;
-        // While jobs run, the pace is measured up to now; afterwards, up to the last one.
-        let end = if counts.running > 0 {
-            Some(now())
-        } else {
-            counts.last_finished_at
-        };
-        let jobs_per_hour = match (counts.first_started_at, end) {
-            (Some(a), Some(b)) if b > a && finished > 0 => Some(finished as f64 * 3600.0 / (b - a)),
-            _ => None,
-        };
+        let (jobs_per_hour, time_left_s) = counts.pace(now());
         let plan = (left > 0)
             .then(|| plan_summary(&store, &args.db.db, &c.name))
             .flatten();
@@ -109,8 +77,8 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
             plan,
             progress,
             campaign: c.name,
-            total: finished + left,
-            time_left_s: jobs_per_hour.map(|r| left as f64 * 3600.0 / r),
+            total: finished + left + counts.cancelled,
+            time_left_s,
             jobs_per_hour,
             counts,
             slurm,
@@ -145,7 +113,7 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
                 .map_or("no job finished yet".into(), |r| format!("{r:.1} jobs/h")),
             match s.time_left_s {
                 _ if c.pending + c.running + c.interrupted == 0 => "complete".to_string(),
-                Some(t) => format!("about {} left", super::plan::human(t)),
+                Some(t) => format!("about {} left", crate::plan::human(t)),
                 None => "time left unknown".into(),
             }
         );
@@ -183,36 +151,6 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The progress records of the campaign's active jobs: the pool's from the store, a
-/// cluster job's from its file, whichever is newer.
-fn job_progress(
-    store: &Store,
-    db: &std::path::Path,
-    campaign: &str,
-) -> anyhow::Result<Vec<JobProgress>> {
-    let dir = WorkDir::for_campaign(db, campaign).progress();
-    Ok(store
-        .active_jobs(campaign)?
-        .into_iter()
-        .map(|j| {
-            let stored = j
-                .progress
-                .as_deref()
-                .and_then(|t| serde_json::from_str::<ProgressRecord>(t).ok());
-            let file = record::read(&dir.join(format!("{}.json", j.key)));
-            let record = match (stored, file) {
-                (Some(a), Some(b)) => Some(if b.updated_at > a.updated_at { b } else { a }),
-                (a, b) => a.or(b),
-            };
-            JobProgress {
-                key: j.key,
-                state: j.state,
-                record,
-            }
-        })
-        .collect())
-}
-
 /// The plan of the jobs left, priced without running a calibration (`None` when neither
 /// stored runs nor a cached calibration can price them).
 fn plan_summary(store: &Store, db: &std::path::Path, campaign: &str) -> Option<PlanSummary> {
@@ -227,40 +165,4 @@ fn plan_summary(store: &Store, db: &std::path::Path, campaign: &str) -> Option<P
         workers,
         line: super::plan::summary_line(campaign, &p),
     })
-}
-
-/// `None` for a campaign never handed to Slurm; asks `squeue` once, on the first one that was.
-fn slurm_status(
-    store: &Store,
-    campaign: &str,
-    queue: &mut Option<Result<Queue, String>>,
-) -> anyhow::Result<Option<SlurmStatus>> {
-    let arrays = store.slurm_arrays(campaign)?;
-    if arrays.is_empty() {
-        return Ok(None);
-    }
-    let mut out = SlurmStatus {
-        arrays: arrays.into_iter().map(|a| a.array_id).collect(),
-        queued: 0,
-        running: 0,
-        not_in_queue: 0,
-        queue_error: None,
-    };
-    match queue.get_or_insert_with(Queue::ask) {
-        Err(e) => out.queue_error = Some(e.clone()),
-        Ok(q) => {
-            for job in store.outstanding(campaign)? {
-                let state = match (&job.slurm_array_id, job.slurm_task) {
-                    (Some(a), Some(t)) => q.get(a, t),
-                    _ => None,
-                };
-                match state {
-                    Some(TaskState::Queued) => out.queued += 1,
-                    Some(TaskState::Running) => out.running += 1,
-                    None => out.not_in_queue += 1,
-                }
-            }
-        }
-    }
-    Ok(Some(out))
 }

@@ -37,6 +37,9 @@ pub struct Measurements {
     pub aor_jgs_deg: Option<f64>,
     /// Points of the outer surface.
     pub surface_points: Option<usize>,
+    /// The outer surface's points `(x~, y~)`, m, that the fits take (the heap's profile).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub aor_profile: Vec<[f64; 2]>,
     /// Sub-volume method on the initial sample (box sub-volume).
     pub void_ratio_initial: Option<f64>,
     /// Reference (bounding-box) method, box-shaped (plane-strain) initial samples only.
@@ -194,6 +197,7 @@ fn measure_final(snapshot: &Snapshot, settings: &MeasureSettings, out: &mut Meas
         .and_then(|s| rec.run("phi_mob", || phi_mob_deg(s.principal[0], s.principal[2])));
 
     out.surface_points = surface.map(|s| s.len());
+    out.aor_profile = points.iter().map(|&(x, y)| [x, y]).collect();
     out.aor_deg = linear.as_ref().map(|f| f.alpha_deg);
     out.aor_std_deg = linear.as_ref().map(|f| f.std_alpha_deg);
     out.aor_linear = linear;
@@ -234,6 +238,11 @@ impl Measurements {
             },
             aor_jgs_deg: self.aor_jgs_deg.or(other.aor_jgs_deg),
             surface_points: self.surface_points.or(other.surface_points),
+            aor_profile: if self.aor_profile.is_empty() {
+                other.aor_profile
+            } else {
+                self.aor_profile
+            },
             void_ratio_initial: self.void_ratio_initial.or(other.void_ratio_initial),
             void_ratio_initial_reference: self
                 .void_ratio_initial_reference

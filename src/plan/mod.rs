@@ -199,6 +199,17 @@ pub fn makespan(costs: &[f64], workers: usize) -> f64 {
     load.into_iter().fold(0.0, f64::max)
 }
 
+/// Seconds, minutes or hours, whichever reads best.
+pub fn human(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.0} min", s / 60.0)
+    } else {
+        format!("{:.1} h", s / 3600.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

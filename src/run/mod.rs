@@ -637,6 +637,7 @@ fn without_heap_quantities(m: &mut Measurements) {
     m.aor_linear = None;
     m.aor_quad = None;
     m.aor_scan.clear();
+    m.aor_profile.clear();
     m.aor_jgs_deg = None;
     m.void_ratio_final = None;
     for key in ["final.aor", "final.void_ratio_subvolume"] {

@@ -70,6 +70,7 @@ pub const JSON_COLUMNS: &[&str] = &[
     "sleep",
     "resumed_from_steps",
     "checkpoints_set_aside",
+    "aor_profile",
 ];
 
 /// Numeric columns a report can average: the scalar ones that are numbers, and

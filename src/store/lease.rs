@@ -199,6 +199,41 @@ impl Store {
             .map_err(|e| self.err(e))
     }
 
+    /// Makes one failed job pending again (the status page's control); `false` when it is
+    /// not failed.
+    pub fn retry_job(&mut self, job_id: i64) -> Result<bool> {
+        let changed = self
+            .conn
+            .execute(
+                "UPDATE jobs SET state = 'pending' WHERE id = ?1 AND state = 'failed'",
+                [job_id],
+            )
+            .map_err(|e| self.err(e))?;
+        Ok(changed == 1)
+    }
+
+    /// Cancels the pending jobs of `campaign` (they are not run); returns how many.
+    pub fn cancel_pending(&mut self, campaign: &str) -> Result<usize> {
+        self.conn
+            .execute(
+                "UPDATE jobs SET state = 'cancelled', finished_at = ?2
+                 WHERE campaign = ?1 AND current = 1 AND state = 'pending'",
+                params![campaign, now()],
+            )
+            .map_err(|e| self.err(e))
+    }
+
+    /// Makes cancelled jobs pending again (`--retry-cancelled`).
+    pub fn retry_cancelled(&mut self, campaign: Option<&str>) -> Result<usize> {
+        self.conn
+            .execute(
+                "UPDATE jobs SET state = 'pending', finished_at = NULL
+                 WHERE state = 'cancelled' AND (?1 IS NULL OR campaign = ?1)",
+                params![campaign],
+            )
+            .map_err(|e| self.err(e))
+    }
+
     /// Makes failed jobs pending again (`--retry-failed`).
     pub fn retry_failed(&mut self, campaign: Option<&str>) -> Result<usize> {
         self.conn

@@ -12,7 +12,7 @@ pub mod slurm;
 pub use ingest::{FinishedJob, Ingested};
 pub use lease::{Claim, ClaimedJob, Reclaimed};
 pub use owner::Owner;
-pub use query::{ActiveJob, CampaignRow, JobRow, StateCounts};
+pub use query::{ActiveJob, CampaignRow, JobDetail, JobRow, StateCounts};
 pub use register::Registered;
 pub use slurm::{ArrayRow, OutstandingJob};
 
@@ -34,6 +34,14 @@ pub enum StoreError {
     Migration {
         path: String,
         cause: rusqlite_migration::Error,
+    },
+    #[error(
+        "database {path}: schema version {found}, this program's is {expected}: open it once with a command that migrates (e.g. status)"
+    )]
+    Schema {
+        path: String,
+        found: usize,
+        expected: usize,
     },
 }
 
@@ -83,6 +91,33 @@ impl Store {
             })?;
         conn.pragma_update(None, "foreign_keys", "ON")
             .map_err(&sql)?;
+        Ok(Self {
+            conn,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// A read-only connection to a database already at the latest schema (the status
+    /// page's reads: they never take a write lock, so they never hold up the workers).
+    pub fn open_read_only(path: &Path) -> Result<Self> {
+        use rusqlite::OpenFlags;
+        let sql = sql_error(path);
+        let conn = Connection::open_with_flags(
+            path,
+            OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+        )
+        .map_err(&sql)?;
+        conn.busy_timeout(Duration::from_secs(30)).map_err(&sql)?;
+        let version = conn
+            .pragma_query_value(None, "user_version", |r| r.get::<_, i64>(0))
+            .map_err(&sql)? as usize;
+        if version != MIGRATIONS.len() {
+            return Err(StoreError::Schema {
+                path: path.display().to_string(),
+                found: version,
+                expected: MIGRATIONS.len(),
+            });
+        }
         Ok(Self {
             conn,
             path: path.to_path_buf(),

@@ -23,6 +23,8 @@ pub struct StateCounts {
     pub interrupted: usize,
     pub done: usize,
     pub failed: usize,
+    /// Cancelled before they ran (the status page's control); not run.
+    pub cancelled: usize,
     /// Earliest start and latest finish among finished jobs, unix s.
     pub first_started_at: Option<f64>,
     pub last_finished_at: Option<f64>,
@@ -55,7 +57,87 @@ pub struct ActiveJob {
     pub progress: Option<String>,
 }
 
+/// Everything the store has of one job, for the status page's run page.
+#[derive(Clone, Debug, Serialize)]
+pub struct JobDetail {
+    pub id: i64,
+    pub campaign: String,
+    pub key: String,
+    pub state: String,
+    pub attempts: i64,
+    pub seed: u64,
+    pub params: Value,
+    pub job: Value,
+    pub error: Option<String>,
+    pub lease_owner: Option<String>,
+    pub lease_expires_at: Option<f64>,
+    pub started_at: Option<f64>,
+    pub finished_at: Option<f64>,
+    /// The progress record (JSON) the pool kept with the heartbeat.
+    pub progress: Option<String>,
+    /// The whole result, as `simulate --json` prints it.
+    pub result: Option<Value>,
+}
+
+impl StateCounts {
+    /// Jobs not finished: pending, running or interrupted.
+    pub fn left(&self) -> usize {
+        self.pending + self.running + self.interrupted
+    }
+
+    /// Finished jobs per hour since the first one started, up to `now` while jobs run
+    /// (else up to the last finish), and at that pace the time left, s.
+    pub fn pace(&self, now: f64) -> (Option<f64>, Option<f64>) {
+        let finished = self.done + self.failed;
+        let end = if self.running > 0 {
+            Some(now)
+        } else {
+            self.last_finished_at
+        };
+        let per_hour = match (self.first_started_at, end) {
+            (Some(a), Some(b)) if b > a && finished > 0 => Some(finished as f64 * 3600.0 / (b - a)),
+            _ => None,
+        };
+        (per_hour, per_hour.map(|r| self.left() as f64 * 3600.0 / r))
+    }
+}
+
 impl Store {
+    /// One job with its lease, progress record and result; `None` when there is no such id.
+    pub fn job_detail(&self, id: i64) -> Result<Option<JobDetail>> {
+        use rusqlite::OptionalExtension;
+        let parse = |t: Option<String>| t.and_then(|t| serde_json::from_str(&t).ok());
+        self.conn
+            .query_row(
+                "SELECT j.id, j.campaign, j.key, j.state, j.attempts, j.seed, j.params, j.job,
+                        j.error, j.lease_owner, j.lease_expires_at, j.started_at, j.finished_at,
+                        j.progress, r.result_json
+                 FROM jobs j LEFT JOIN results r ON r.job_id = j.id WHERE j.id = ?1",
+                [id],
+                |r| {
+                    Ok(JobDetail {
+                        id: r.get(0)?,
+                        campaign: r.get(1)?,
+                        key: r.get(2)?,
+                        state: r.get(3)?,
+                        attempts: r.get(4)?,
+                        seed: r.get::<_, i64>(5)? as u64,
+                        params: parse(r.get(6)?).unwrap_or_default(),
+                        job: parse(r.get(7)?).unwrap_or_default(),
+                        error: r.get(8)?,
+                        lease_owner: r.get(9)?,
+                        lease_expires_at: r.get(10)?,
+                        started_at: r.get(11)?,
+                        finished_at: r.get(12)?,
+                        progress: r.get(13)?,
+                        result: parse(r.get(14)?),
+                    })
+                },
+            )
+            .optional()
+            .map_err(|e| self.err(e))
+    }
+
     /// The current jobs of `campaign` that are running or interrupted, or pending with a
     /// Slurm array (out at the cluster), in expansion order.
     pub fn active_jobs(&self, campaign: &str) -> Result<Vec<ActiveJob>> {
@@ -119,6 +201,7 @@ impl Store {
                 "pending" => out.pending = n,
                 "running" => out.running = n,
                 "interrupted" => out.interrupted = n,
+                "cancelled" => out.cancelled = n,
                 "done" => out.done = n,
                 _ => out.failed = n,
             }

@@ -1,6 +1,7 @@
 //! What Slurm has queued, from `squeue` (no accounting, so no `sacct`): the state of each
 //! array task still in the queue.
 
+use crate::store::Store;
 use std::collections::HashMap;
 use std::process::Command;
 
@@ -85,4 +86,56 @@ mod tests {
         assert_eq!(q.tasks.len(), 3);
         assert!(q.has_array("41") && !q.has_array("50"));
     }
+}
+
+/// The jobs without an outcome of a campaign handed to Slurm, by what `squeue` says of
+/// their task.
+#[derive(serde::Serialize)]
+pub struct SlurmStatus {
+    /// Array job ids, oldest first.
+    pub arrays: Vec<String>,
+    pub queued: usize,
+    pub running: usize,
+    /// Neither queued nor running nor with a result (e.g. cancelled): `resume --executor
+    /// slurm` submits them again.
+    pub not_in_queue: usize,
+    /// Why the queue could not be read (then the three counts are 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub queue_error: Option<String>,
+}
+
+/// `None` for a campaign never handed to Slurm; asks `squeue` once, on the first one that was.
+pub fn slurm_status(
+    store: &Store,
+    campaign: &str,
+    queue: &mut Option<Result<Queue, String>>,
+) -> anyhow::Result<Option<SlurmStatus>> {
+    let arrays = store.slurm_arrays(campaign)?;
+    if arrays.is_empty() {
+        return Ok(None);
+    }
+    let mut out = SlurmStatus {
+        arrays: arrays.into_iter().map(|a| a.array_id).collect(),
+        queued: 0,
+        running: 0,
+        not_in_queue: 0,
+        queue_error: None,
+    };
+    match queue.get_or_insert_with(Queue::ask) {
+        Err(e) => out.queue_error = Some(e.clone()),
+        Ok(q) => {
+            for job in store.outstanding(campaign)? {
+                let state = match (&job.slurm_array_id, job.slurm_task) {
+                    (Some(a), Some(t)) => q.get(a, t),
+                    _ => None,
+                };
+                match state {
+                    Some(TaskState::Queued) => out.queued += 1,
+                    Some(TaskState::Running) => out.running += 1,
+                    None => out.not_in_queue += 1,
+                }
+            }
+        }
+    }
+    Ok(Some(out))
 }

@@ -83,8 +83,9 @@ pub fn figure(
             secondary: None,
         }],
         footer: vec![format!(
-            "campaign {campaign}: {total} settled runs in {} groups, {k} bins of {w:.3}; legend: n, mean ± std; {}",
+            "campaign {campaign}: {total} settled runs in {} group{}, {k} bins of {w:.3}; legend: n, mean ± std; {}",
             groups.len(),
+            if groups.len() == 1 { "" } else { "s" },
             left.describe()
         )],
         columns: 1,

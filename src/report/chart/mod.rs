@@ -14,7 +14,7 @@ pub mod tradeoff;
 pub mod window;
 
 pub use figure::{Axis, Figure, Layer, Mark, Panel, Secondary};
-pub use render::save;
+pub use render::{save, svg};
 
 use crate::store::{CampaignRow, JobRow, Store};
 

@@ -63,6 +63,18 @@ pub fn save(fig: &Figure, path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The figure as an SVG document (for a web page).
+pub fn svg(fig: &Figure) -> anyhow::Result<String> {
+    register_font();
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, fig.size).into_drawing_area();
+        draw(fig, &root)?;
+        root.present()?;
+    }
+    Ok(out)
+}
+
 fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
 where
     DB::ErrorType: 'static,
