@@ -16,7 +16,9 @@ fn group_statistics_match_a_hand_computation() {
     let db = dir.join("aor.sqlite");
     let mut store = Store::open(&db).unwrap();
     let campaign = expand("tiny.json", TINY).unwrap();
-    store.register(&campaign, "tiny.json").unwrap();
+    store
+        .register(&campaign.registration(), "tiny.json")
+        .unwrap();
     let me = Owner::this_process();
     let template: RunResult = run_job(
         &Job::from_json(&campaign.jobs[0].job_json).unwrap(),
@@ -46,7 +48,11 @@ fn group_statistics_match_a_hand_computation() {
             panic!("a job")
         };
         match outcome {
-            Ok(r) => assert!(store.complete(job.id, &me, &r).unwrap()),
+            Ok(r) => assert!(
+                store
+                    .complete(job.id, &me, &serde_json::to_value(&r).unwrap())
+                    .unwrap()
+            ),
             Err(e) => assert!(store.fail(job.id, &me, e).unwrap()),
         }
     }

@@ -30,14 +30,18 @@ fn submitting_twice_adds_no_job_and_an_edit_adds_only_its_jobs() {
     let dir = temp_dir("store-twice");
     let mut store = Store::open(&dir.join("aor.sqlite")).unwrap();
     let campaign = expand("tiny.json", TINY).unwrap();
-    let first = store.register(&campaign, "tiny.json").unwrap();
+    let first = store
+        .register(&campaign.registration(), "tiny.json")
+        .unwrap();
     assert_eq!((first.added, first.kept), (8, 0));
-    let second = store.register(&campaign, "tiny.json").unwrap();
+    let second = store
+        .register(&campaign.registration(), "tiny.json")
+        .unwrap();
     assert_eq!((second.added, second.kept, second.retired), (0, 8, 0));
     assert_eq!(store.consistency().unwrap().0, 8);
     // One n_part value changed: its 4 jobs are added, the old 4 retired (kept, not run).
     let edited = expand("tiny.json", &TINY.replace("[30, 40]", "[30, 45]")).unwrap();
-    let third = store.register(&edited, "tiny.json").unwrap();
+    let third = store.register(&edited.registration(), "tiny.json").unwrap();
     assert_eq!((third.added, third.kept, third.retired), (4, 4, 4));
     let c = store.counts("tiny").unwrap();
     assert_eq!(c.pending, 8, "only the current jobs count");
@@ -50,7 +54,10 @@ fn a_dead_workers_lease_is_reclaimed_at_once_and_a_silent_ones_when_it_expires()
     let db = dir.join("aor.sqlite");
     let mut store = Store::open(&db).unwrap();
     store
-        .register(&expand("tiny.json", TINY).unwrap(), "tiny.json")
+        .register(
+            &expand("tiny.json", TINY).unwrap().registration(),
+            "tiny.json",
+        )
         .unwrap();
     let dead = dead_owner();
     let me = Owner::this_process();
@@ -95,7 +102,10 @@ fn an_interrupted_job_keeps_its_progress_and_is_claimed_again() {
     let db = dir.join("aor.sqlite");
     let mut store = Store::open(&db).unwrap();
     store
-        .register(&expand("tiny.json", TINY).unwrap(), "tiny.json")
+        .register(
+            &expand("tiny.json", TINY).unwrap().registration(),
+            "tiny.json",
+        )
         .unwrap();
     let me = Owner::this_process();
     let job = claimed(&mut store, &me);
@@ -178,26 +188,29 @@ fn only_the_lease_holder_records_and_the_result_comes_with_done() {
     let dir = temp_dir("store-complete");
     let mut store = Store::open(&dir.join("aor.sqlite")).unwrap();
     store
-        .register(&expand("tiny.json", TINY).unwrap(), "tiny.json")
+        .register(
+            &expand("tiny.json", TINY).unwrap().registration(),
+            "tiny.json",
+        )
         .unwrap();
     let me = Owner::this_process();
     let job = claimed(&mut store, &me);
     let parsed = aor_campaign::run::Job::from_json(&job.job_json).unwrap();
     let result = aor_campaign::run::run_job(&parsed, &Default::default()).unwrap();
+    let json = serde_json::to_value(&result).unwrap();
     let other = dead_owner();
     assert!(
-        !store.complete(job.id, &other, &result).unwrap(),
+        !store.complete(job.id, &other, &json).unwrap(),
         "not its lease"
     );
     assert_eq!(store.consistency().unwrap(), (8, 0, 0));
-    assert!(store.complete(job.id, &me, &result).unwrap());
-    assert!(!store.complete(job.id, &me, &result).unwrap(), "done once");
+    assert!(store.complete(job.id, &me, &json).unwrap());
+    assert!(!store.complete(job.id, &me, &json).unwrap(), "done once");
     assert_eq!(store.consistency().unwrap(), (8, 1, 0));
     let rows = store.job_rows(Some("tiny")).unwrap();
     let row = rows.iter().find(|r| r.id == job.id).unwrap();
     assert_eq!(row.state, "done");
     // Every scalar field of the result has its column, with the result's value.
-    let json = serde_json::to_value(&result).unwrap();
     for c in aor_campaign::store::columns::SCALAR_COLUMNS {
         let expected = &json[*c];
         let got = &row.result[*c];

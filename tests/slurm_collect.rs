@@ -32,7 +32,9 @@ fn worker_files_are_collected_once_and_bad_files_are_set_aside() {
     let db_arg = db.to_str().unwrap();
     let campaign = expand("tiny.json", TINY).unwrap();
     let mut store = Store::open(&db).unwrap();
-    store.register(&campaign, "tiny.json").unwrap();
+    store
+        .register(&campaign.registration(), "tiny.json")
+        .unwrap();
     let work = WorkDir::for_campaign(&db, "tiny");
     assert_eq!(work.root, dir.join("tiny.work"));
     work.create().unwrap();

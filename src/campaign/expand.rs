@@ -44,6 +44,32 @@ pub struct Campaign {
     pub warnings: Vec<String>,
 }
 
+impl Campaign {
+    /// The campaign as the store registers it.
+    pub fn registration(&self) -> crate::store::NewCampaign<'_> {
+        crate::store::NewCampaign {
+            name: &self.name,
+            description: &self.description,
+            file_hash: &self.file_hash,
+            content: &self.content,
+            varying: &self.varying,
+            jobs: self
+                .jobs
+                .iter()
+                .map(|j| crate::store::NewJob {
+                    key: &j.key,
+                    sample_key: &j.sample_key,
+                    position: j.position,
+                    replicate: j.replicate,
+                    seed: j.seed,
+                    params: &j.params,
+                    job_json: &j.job_json,
+                })
+                .collect(),
+        }
+    }
+}
+
 /// Reads and expands a campaign file.
 pub fn load(path: &std::path::Path) -> Result<Campaign, CampaignError> {
     let file = path.display().to_string();

@@ -119,7 +119,10 @@ async fn coordinate(options: &PoolOptions) -> anyhow::Result<PoolSummary> {
                 Some(Request::Finished(f)) => {
                     running.remove(&f.job.id);
                     let stored = match &f.outcome {
-                        JobOutcome::Done(result) => store.complete(f.job.id, &owner, result)?,
+                        JobOutcome::Done(result) => {
+                            let json = serde_json::to_value(result).expect("plain data");
+                            store.complete(f.job.id, &owner, &json)?
+                        }
                         JobOutcome::Failed(e) => store.fail(f.job.id, &owner, e)?,
                         JobOutcome::Interrupted(why) => {
                             let record = f.record.as_ref().map(|r| serde_json::to_string(r).expect("plain data"));

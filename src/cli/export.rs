@@ -29,7 +29,7 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<ExitCode> {
             args.db.db.display()
         );
     }
-    let rows = Store::open(&args.db.db)?.job_rows(args.campaign.as_deref())?;
+    let rows = crate::report::job_rows(&Store::open(&args.db.db)?, args.campaign.as_deref())?;
     print!(
         "{}",
         match args.format {

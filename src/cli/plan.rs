@@ -50,7 +50,7 @@ pub fn estimate(
 ) -> anyhow::Result<CampaignPlan> {
     let cache_dir = cache_dir_for(db);
     let rows = if db.exists() {
-        Store::open(db)?.job_rows(Some(&campaign.name))?
+        crate::report::job_rows(&Store::open(db)?, Some(&campaign.name))?
     } else {
         Vec::new()
     };

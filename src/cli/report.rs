@@ -80,7 +80,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
                 );
             }
         }
-        let rows = store.job_rows(None)?;
+        let rows = crate::report::job_rows(&store, None)?;
         let list = compare(&rows, &sel[0], &sel[1], &metrics);
         print!(
             "{}",
@@ -98,7 +98,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
             anyhow::bail!("no campaign to fit in {}", args.db.db.display());
         }
         for c in campaigns {
-            let rows = store.job_rows(Some(&c.name))?;
+            let rows = crate::report::job_rows(&store, Some(&c.name))?;
             print!(
                 "{}",
                 analysis_format::fits(&c.name, &size_series(&c, &rows), args.format)

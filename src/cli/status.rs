@@ -155,7 +155,7 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
 /// stored runs nor a cached calibration can price them).
 fn plan_summary(store: &Store, db: &std::path::Path, campaign: &str) -> Option<PlanSummary> {
     let cache_dir = crate::campaign::pool::cache_dir_for(db);
-    let rows = store.job_rows(Some(campaign)).ok()?;
+    let rows = crate::report::job_rows(store, Some(campaign)).ok()?;
     let (jobs, stored) = crate::plan::from_rows(&rows, &cache_dir);
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
     let p = crate::plan::priced(&jobs, &stored, &cache_dir, false, workers, None).ok()?;

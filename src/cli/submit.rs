@@ -30,7 +30,7 @@ pub fn run(args: &SubmitArgs) -> anyhow::Result<ExitCode> {
         eprintln!("warning: {}: {w}", args.file.display());
     }
     let mut store = Store::open(&args.db.db)?;
-    let r = store.register(&campaign, &args.file.display().to_string())?;
+    let r = store.register(&campaign.registration(), &args.file.display().to_string())?;
     eprintln!(
         "campaign {}: {} jobs ({} new, {} already registered{})",
         campaign.name,

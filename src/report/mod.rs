@@ -30,7 +30,18 @@ pub struct Report {
 
 pub mod export;
 
-use crate::store::Store;
+use crate::store::{JobRow, Store};
+
+/// The store's job rows of `campaign` (or of every campaign) with the defaults that filled
+/// jobs leave out put back into each job, so that reports, charts and exports can select on
+/// them (`sleep.enabled=false`).
+pub fn job_rows(store: &Store, campaign: Option<&str>) -> crate::store::Result<Vec<JobRow>> {
+    let mut rows = store.job_rows(campaign)?;
+    for r in &mut rows {
+        r.job = crate::run::job::with_defaults_shown(std::mem::take(&mut r.job));
+    }
+    Ok(rows)
+}
 
 /// Builds the reports of `campaign` (or of every campaign). `by` defaults to the
 /// campaign's varying parameters plus `device`; `metrics` to [`DEFAULT_METRICS`].
@@ -74,7 +85,7 @@ pub fn build(
                 b
             }
         };
-        let rows = store.job_rows(Some(&c.name))?;
+        let rows = job_rows(store, Some(&c.name))?;
         out.push(Report {
             campaign: c.name.clone(),
             groups: group_rows(&rows, &by, &metrics),

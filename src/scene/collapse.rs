@@ -6,12 +6,14 @@
 //! `repose_unbalanced` with the kinetic energy below `repose_ke_ratio_unbalanced` of its
 //! peak; `repose_max_time_s` after the wall finished the run is `not_settled`.
 
+pub use super::collapse_state::CollapseState;
 use super::device::DeviceGeometry;
+use super::kinetic::kinetic_energy_of;
 use super::loss::{is_in_container, lost_mask};
-use super::observer::{Flow, Observer, Phase, PhaseState, Progress, kinetic_energy_of};
+use super::observer::{Flow, Observer, Phase, PhaseState, Progress};
 use super::sample::Sample;
 use super::stop::{StopRules, at_rest};
-use super::walls::{Release, Stage, WallDrive, device_walls};
+use super::walls::{Stage, device_walls};
 use crate::dem::{Params, Unstable, World};
 use serde::{Deserialize, Serialize};
 
@@ -77,43 +79,6 @@ pub fn empty_run_world(
         world.add_wall(wall);
     }
     world
-}
-
-/// Where the collapse's loop stands between two checks: with the world, all it needs to
-/// go on (a checkpoint keeps it).
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct CollapseState {
-    pub drive: WallDrive,
-    /// The world's step count when the collapse began.
-    pub start_steps: u64,
-    pub lost: usize,
-    /// The peak of the kinetic energy in the container, J.
-    #[serde(with = "crate::codec::f64_bits")]
-    pub peak: f64,
-    /// The unbalanced-force ratio at the last check (infinite before the first).
-    #[serde(with = "crate::codec::f64_bits")]
-    pub unbalanced: f64,
-}
-
-impl CollapseState {
-    /// The state before the collapse's first step.
-    pub fn start(world: &World, geom: &DeviceGeometry, release: Release) -> Self {
-        let r_clump = super::circumscribed_radius(&world.templates()[0]);
-        Self {
-            drive: WallDrive::new(geom, release, world),
-            start_steps: world.step_count(),
-            lost: 0,
-            peak: kinetic_energy_of(world.bodies(), |k| {
-                is_in_container(geom, &world.bodies().position[k], r_clump)
-            }),
-            unbalanced: f64::INFINITY,
-        }
-    }
-
-    /// Whether the moving wall has finished its schedule (the repose has begun).
-    pub fn in_repose(&self) -> bool {
-        self.drive.finished_at().is_some()
-    }
 }
 
 /// The collapse stopped by its observer ([`Flow::Stop`]) at this step of the world.

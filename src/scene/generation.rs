@@ -10,7 +10,8 @@
 
 use super::device::DeviceGeometry;
 use super::grain_model::GrainModel;
-use super::observer::{Flow, Observer, Phase, PhaseState, Progress, kinetic_energy};
+use super::kinetic::kinetic_energy;
+use super::observer::{Flow, Observer, Phase, PhaseState, Progress};
 use super::sample::{Sample, SettleReport};
 use super::stop::{StopRules, at_rest};
 use super::walls::{Stage, device_walls};

@@ -4,9 +4,11 @@
 
 pub mod cache;
 pub mod collapse;
+pub mod collapse_state;
 pub mod device;
 pub mod generation;
 pub mod grain_model;
+pub mod kinetic;
 pub mod loss;
 pub mod observer;
 pub mod sample;

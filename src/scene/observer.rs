@@ -1,6 +1,6 @@
 //! What a phase reports at each check, for progress bars and VTK output.
 
-use crate::dem::{Bodies, World};
+use crate::dem::World;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
@@ -41,7 +41,7 @@ pub enum PhaseState<'a> {
     Generation {
         peak: f64,
     },
-    Collapse(&'a super::collapse::CollapseState),
+    Collapse(&'a super::collapse_state::CollapseState),
 }
 
 /// What a phase does after [`Observer::at_check`].
@@ -67,21 +67,4 @@ pub struct Silent;
 
 impl Observer for Silent {
     fn observe(&mut self, _: &mut World, _: &Progress) {}
-}
-
-/// Kinetic energy of the bodies (translation and rotation), J: a cheap sum, fine to take
-/// every step for the peak.
-pub fn kinetic_energy(b: &Bodies) -> f64 {
-    kinetic_energy_of(b, |_| true)
-}
-
-/// Kinetic energy of the bodies `k` with `keep(k)`, J.
-pub fn kinetic_energy_of(b: &Bodies, keep: impl Fn(usize) -> bool) -> f64 {
-    (0..b.len())
-        .filter(|&k| keep(k))
-        .map(|k| {
-            0.5 * b.mass[k] * b.velocity[k].norm_squared()
-                + 0.5 * b.angular_velocity[k].dot(&b.angular_momentum[k])
-        })
-        .sum()
 }

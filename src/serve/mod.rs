@@ -228,7 +228,7 @@ async fn export(
             {
                 return Err(Refused::NotFound(format!("no campaign \"{name}\"")));
             }
-            let rows = store.job_rows(Some(&name)).map_err(failed)?;
+            let rows = crate::report::job_rows(store, Some(&name)).map_err(failed)?;
             Ok(if json {
                 crate::report::export::json(&rows)
             } else {

@@ -80,7 +80,7 @@ pub fn campaign(store: &Store, db: &Path, name: &str) -> anyhow::Result<Option<C
     else {
         return Ok(None);
     };
-    let rows = store.job_rows(Some(name))?;
+    let rows = crate::report::job_rows(store, Some(name))?;
     let metrics: Vec<String> = PAGE_METRICS.iter().map(|m| m.to_string()).collect();
     let report = crate::report::build(store, Some(name), None, Some(&metrics))?
         .into_iter()

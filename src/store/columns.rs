@@ -1,7 +1,6 @@
 //! The results table's columns: each scalar field of a run result (by its JSON name) has
 //! its own column, the structured ones are JSON text, and the whole result is kept too.
 
-use crate::run::RunResult;
 use rusqlite::Transaction;
 use rusqlite::types::Value as Sql;
 use serde_json::Value;
@@ -91,22 +90,8 @@ pub fn numeric_columns() -> Vec<&'static str> {
         .collect()
 }
 
-pub(super) fn insert_result(
-    tx: &Transaction<'_>,
-    job_id: i64,
-    result: &RunResult,
-    recorded_at: f64,
-) -> rusqlite::Result<()> {
-    insert_result_json(
-        tx,
-        job_id,
-        &serde_json::to_value(result).expect("plain data"),
-        recorded_at,
-    )
-}
-
-/// The same from the result's JSON (as a result file holds it): both executors' results
-/// reach the table through here.
+/// Inserts a result from its JSON (as `simulate --json` prints it and a result file holds
+/// it): both executors' results reach the table through here.
 pub(super) fn insert_result_json(
     tx: &Transaction<'_>,
     job_id: i64,

@@ -3,7 +3,6 @@
 //! lease's holder, so a job is done exactly once even when a lease was reclaimed.
 
 use super::{Owner, Result, Store, now};
-use crate::run::RunResult;
 use rusqlite::{OptionalExtension, TransactionBehavior, params};
 
 /// A lease lasts this long without a heartbeat.
@@ -244,9 +243,15 @@ impl Store {
             .map_err(|e| self.err(e))
     }
 
-    /// Records the result and marks the job done, in one transaction. `false` (and nothing
-    /// written) when `owner` no longer holds the job's lease.
-    pub fn complete(&mut self, job_id: i64, owner: &Owner, result: &RunResult) -> Result<bool> {
+    /// Records the result (its JSON, as `simulate --json` prints it) and marks the job done,
+    /// in one transaction. `false` (and nothing written) when `owner` no longer holds the
+    /// job's lease.
+    pub fn complete(
+        &mut self,
+        job_id: i64,
+        owner: &Owner,
+        result: &serde_json::Value,
+    ) -> Result<bool> {
         let sql = super::sql_error(&self.path);
         let tx = self
             .conn
@@ -264,7 +269,7 @@ impl Store {
         if changed == 0 {
             return Ok(false);
         }
-        super::columns::insert_result(&tx, job_id, result, t).map_err(&sql)?;
+        super::columns::insert_result_json(&tx, job_id, result, t).map_err(&sql)?;
         tx.commit().map_err(&sql)?;
         Ok(true)
     }

@@ -13,7 +13,7 @@ pub use ingest::{FinishedJob, Ingested};
 pub use lease::{Claim, ClaimedJob, Reclaimed};
 pub use owner::Owner;
 pub use query::{ActiveJob, CampaignRow, JobDetail, JobRow, StateCounts};
-pub use register::Registered;
+pub use register::{NewCampaign, NewJob, Registered};
 pub use slurm::{ArrayRow, OutstandingJob};
 
 use rusqlite::Connection;

@@ -257,7 +257,7 @@ impl Store {
                         Value::Object(m) => m,
                         _ => Map::new(),
                     },
-                    job: crate::run::job::with_defaults_shown(text(8)?),
+                    job: text(8)?,
                     error: r.get(9)?,
                     result,
                 })

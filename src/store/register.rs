@@ -3,9 +3,33 @@
 //! no longer has.
 
 use super::{Result, Store, now};
-use crate::campaign::Campaign;
 use rusqlite::{OptionalExtension, params};
-use std::collections::{HashMap, HashSet};
+use serde_json::Value;
+use std::collections::{BTreeMap, HashMap, HashSet};
+
+/// A campaign as the store keeps it: its file and its expanded jobs, as plain rows.
+#[derive(Clone, Debug)]
+pub struct NewCampaign<'a> {
+    pub name: &'a str,
+    pub description: &'a str,
+    /// SHA-256 of the file's text, and the text.
+    pub file_hash: &'a str,
+    pub content: &'a str,
+    pub varying: &'a [String],
+    pub jobs: Vec<NewJob<'a>>,
+}
+
+/// One expanded job: its key, place, seed, sample key, varied parameters and canonical JSON.
+#[derive(Clone, Debug)]
+pub struct NewJob<'a> {
+    pub key: &'a str,
+    pub sample_key: &'a str,
+    pub position: usize,
+    pub replicate: usize,
+    pub seed: u64,
+    pub params: &'a BTreeMap<String, Value>,
+    pub job_json: &'a str,
+}
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Registered {
@@ -17,14 +41,14 @@ pub struct Registered {
 }
 
 impl Store {
-    pub fn register(&mut self, campaign: &Campaign, file_path: &str) -> Result<Registered> {
+    pub fn register(&mut self, campaign: &NewCampaign<'_>, file_path: &str) -> Result<Registered> {
         let t = now();
         let sql = super::sql_error(&self.path);
         let tx = self.conn.transaction().map_err(&sql)?;
         let known: Option<String> = tx
             .query_row(
                 "SELECT file_hash FROM campaigns WHERE name = ?1",
-                [&campaign.name],
+                [campaign.name],
                 |r| r.get(0),
             )
             .optional()
@@ -49,7 +73,7 @@ impl Store {
             let mut stmt = tx
                 .prepare("SELECT key, current FROM jobs WHERE campaign = ?1")
                 .map_err(&sql)?;
-            stmt.query_map([&campaign.name], |r| Ok((r.get(0)?, r.get(1)?)))
+            stmt.query_map([campaign.name], |r| Ok((r.get(0)?, r.get(1)?)))
                 .map_err(&sql)?
                 .collect::<rusqlite::Result<_>>()
                 .map_err(&sql)?
@@ -57,12 +81,12 @@ impl Store {
         let mut out = Registered::default();
         tx.execute(
             "UPDATE jobs SET current = 0 WHERE campaign = ?1",
-            [&campaign.name],
+            [campaign.name],
         )
         .map_err(&sql)?;
         for job in &campaign.jobs {
             let params_json = serde_json::to_string(&job.params).expect("plain data");
-            if existing.contains_key(&job.key) {
+            if existing.contains_key(job.key) {
                 out.kept += 1;
                 tx.execute(
                     "UPDATE jobs SET current = 1, position = ?3, params = ?4 WHERE campaign = ?1 AND key = ?2",
@@ -89,7 +113,7 @@ impl Store {
                 .map_err(&sql)?;
             }
         }
-        let now_keys: HashSet<&str> = campaign.jobs.iter().map(|j| j.key.as_str()).collect();
+        let now_keys: HashSet<&str> = campaign.jobs.iter().map(|j| j.key).collect();
         out.retired = existing
             .iter()
             .filter(|(k, current)| **current && !now_keys.contains(k.as_str()))

@@ -59,7 +59,9 @@ pub fn fixture(name: &str) -> Fixture {
     let mut store = Store::open(&db).unwrap();
     let campaign = expand("synth.json", SYNTH).unwrap();
     let total = campaign.jobs.len();
-    store.register(&campaign, "synth.json").unwrap();
+    store
+        .register(&campaign.registration(), "synth.json")
+        .unwrap();
     let me = Owner::this_process();
     for i in 0..total {
         let Claim::Job(job) = store.claim(&me, None, &[]).unwrap() else {
@@ -91,7 +93,11 @@ pub fn fixture(name: &str) -> Fixture {
         m.void_ratio_final = Some(0.62 - 0.001 * n);
         m.mean_stress_pa = Some(20.0 * n);
         m.phi_mob_deg = Some(m.aor_deg.unwrap() - 4.0);
-        assert!(store.complete(job.id, &me, &r).unwrap());
+        assert!(
+            store
+                .complete(job.id, &me, &serde_json::to_value(&r).unwrap())
+                .unwrap()
+        );
     }
     Fixture { dir, db, state }
 }

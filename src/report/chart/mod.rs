@@ -38,7 +38,7 @@ pub fn load(store: &Store, name: &str) -> anyhow::Result<(CampaignRow, Vec<JobRo
             }
         );
     };
-    Ok((c.clone(), store.job_rows(Some(name))?))
+    Ok((c.clone(), crate::report::job_rows(store, Some(name))?))
 }
 
 /// `n + 1` values from `lo` to 1 (window ends, sub-volume factors).
