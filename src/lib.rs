@@ -1,9 +1,11 @@
 //! aor-campaign: angle-of-repose DEM campaigns (see ARCHITECTURE.md).
 pub mod bench;
+pub mod calibrate;
 pub mod campaign;
 pub mod cli;
 pub mod codec;
 pub mod dem;
+pub mod json_path;
 pub mod measure;
 pub mod plan;
 pub mod report;

@@ -179,3 +179,51 @@ fn equivalence_reads_its_margins_from_a_file_and_names_a_bad_one() {
         "{err}"
     );
 }
+
+#[test]
+fn measured_compares_each_group_with_an_experiment_by_welch() {
+    let f = fixture("measured");
+    let db = db_arg(&f);
+    let v = json(&[
+        "report",
+        "--db",
+        &db,
+        "--format",
+        "json",
+        "--by",
+        "device,n_part,wall_speed_factor",
+        "--measured",
+        "aor_deg=27.5,0.9,50",
+    ]);
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 16, "one per group of the fixture");
+    // Plane strain, n_part 30, wall speed 1000: the fixture's first three runs.
+    let r = rows
+        .iter()
+        .find(|r| r["values"] == serde_json::json!(["plane-strain", 30, 1000.0]))
+        .or_else(|| {
+            rows.iter()
+                .find(|r| r["values"] == serde_json::json!(["plane-strain", 30, 1000]))
+        })
+        .unwrap();
+    let a: Vec<f64> = (0..3)
+        .map(|i| synthetic_aor(false, 30.0, false, i))
+        .collect();
+    let m = a.iter().sum::<f64>() / 3.0;
+    let va = a.iter().map(|v| (v - m).powi(2)).sum::<f64>() / 2.0 / 3.0;
+    let vb = 0.81 / 50.0;
+    let se = (va + vb).sqrt();
+    let dof = (va + vb).powi(2) / (va * va / 2.0 + vb * vb / 49.0);
+    let t = (m - 27.5) / se;
+    let p = 2.0 * StudentsT::new(0.0, 1.0, dof).unwrap().cdf(-t.abs());
+    let w = &r["welch"];
+    assert!(
+        (w["diff"].as_f64().unwrap() - (m - 27.5)).abs() < 1e-9,
+        "{r}"
+    );
+    assert!((w["se"].as_f64().unwrap() - se).abs() < 1e-9);
+    assert!((w["p"].as_f64().unwrap() - p).abs() < 1e-9);
+    let bad = bin(&["report", "--db", &db, "--measured", "aor_deg=1,2"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("METRIC=MEAN,SD,N"));
+}

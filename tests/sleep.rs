@@ -4,7 +4,7 @@
 
 mod common;
 
-use aor_campaign::bench::lattice::Lattice;
+use aor_campaign::dem::packing_scene::Lattice;
 use aor_campaign::dem::{ClumpTemplate, Params, SleepRule, World, walls::open_box};
 use common::in_pool;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -32,13 +32,13 @@ fn settled_pile() -> World {
         speed: 0.05,
     }
     .fill(&mut w, N, RHO, 3);
-    w.params.dt = 0.3 * w.t_ref();
+    w.set_time_step(0.3 * w.t_ref());
     w.run(20000).expect("settling is stable");
-    w.params.local_damping = 0.0;
-    w.params.sleep = Some(SleepRule {
+    w.set_local_damping(0.0);
+    w.set_sleep_rule(Some(SleepRule {
         speed: 3e-3,
         calm_steps: 200,
-    });
+    }));
     w
 }
 

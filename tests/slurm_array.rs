@@ -689,3 +689,64 @@ fn a_slurm_task_at_its_time_limit_leaves_a_checkpoint_that_resume_goes_on_from()
         t0.elapsed().as_secs_f64()
     ));
 }
+
+/// A calibration's rounds through Slurm, one array a round (and one for the validation),
+/// reach the answer of the same calibration on the local pool.
+#[test]
+fn a_calibration_runs_one_slurm_array_per_round_to_the_local_answer() {
+    let _lock = one_at_a_time();
+    let slurm = match start() {
+        Ok(s) => s,
+        Err(why) => {
+            verdict(&format!("SLURM CALIBRATION TEST SKIPPED: {why}"));
+            return;
+        }
+    };
+    let t0 = Instant::now();
+    let dir = temp_dir("slurm-calibrate");
+    let file = write_campaign(&dir, "tiny-cal.json", campaign_support::TINY_CALIBRATION);
+    let file = file.to_str().unwrap();
+    let local = own_db(&dir, "local");
+    let reference: Value = serde_json::from_str(&stdout(&aor(
+        &slurm,
+        &[
+            "calibrate",
+            file,
+            "--db",
+            &local,
+            "--workers",
+            "2",
+            "--format",
+            "json",
+        ],
+    )))
+    .unwrap();
+    let cluster = own_db(&dir, "cluster");
+    let out = aor(
+        &slurm,
+        &[
+            "calibrate",
+            file,
+            "--db",
+            &cluster,
+            "--executor",
+            "slurm",
+            "--poll-interval",
+            "1",
+            "--format",
+            "json",
+        ],
+    );
+    let answer: Value = serde_json::from_str(&stdout(&out)).unwrap();
+    assert_eq!(answer, reference, "{}", stderr(&out));
+    let rounds = answer["rounds"].as_array().unwrap().len() as i64;
+    let conn = rusqlite::Connection::open(&cluster).unwrap();
+    let arrays: i64 = conn
+        .query_row("SELECT count(*) FROM slurm_arrays", [], |r| r.get(0))
+        .unwrap();
+    assert_eq!(arrays, rounds + 1, "one array per round and the validation");
+    verdict(&format!(
+        "SLURM CALIBRATION TEST RAN: {rounds} rounds and the validation as {arrays} arrays, the local answer, in {:.0} s",
+        t0.elapsed().as_secs_f64()
+    ));
+}

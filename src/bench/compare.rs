@@ -5,7 +5,7 @@
 //! scenes ship with the repository; [`default_reference`] finds them, and [`preflight`]
 //! checks that the programs and scenes a comparison needs are there before anything runs.
 
-use super::lattice::Lattice;
+use super::Lattice;
 use crate::dem::{
     ClumpTemplate, ContactModel, DampingRecipe, Distribution, Params, Unstable, World,
     walls::open_box,
@@ -129,7 +129,7 @@ pub fn lammps_packing(seed: u64) -> Result<World, Unstable> {
             break;
         }
     }
-    w.params.local_damping = 0.0;
+    w.set_local_damping(0.0);
     Ok(w)
 }
 

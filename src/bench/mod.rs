@@ -3,34 +3,12 @@
 
 pub mod checkpoint_cost;
 pub mod compare;
-pub mod lattice;
+pub mod kernel_rounds;
 pub mod packings;
 
-use crate::dem::{ClumpTemplate, ContactModel, Params, Unstable, World, walls::open_box};
-use lattice::Lattice;
+pub use crate::dem::packing_scene::{Lattice, RHO, box_side, packing_box, packing_params};
+use crate::dem::{Unstable, World};
 use std::time::Instant;
-
-pub const RHO: f64 = 10_000.0;
-
-/// Side of the square box that holds `n` grains about 10 cm deep once settled (the study's
-/// plane-strain sample: 2,150 grains in 0.1 x 0.1 m).
-pub fn box_side(n: usize) -> f64 {
-    0.1 * (n as f64 / 2150.0).sqrt()
-}
-
-/// The study's contact set at `dt = 0.3 t_ref`, with local damping for the settling.
-pub fn packing_params(seed: u64) -> Params {
-    let t = ClumpTemplate::jgs_tetra();
-    let contact = ContactModel::study_default();
-    let t_ref = (RHO * t.volume / contact.kn).sqrt();
-    Params {
-        dt: 0.3 * t_ref,
-        seed,
-        contact,
-        local_damping: 0.4,
-        ..Params::default()
-    }
-}
 
 /// How far [`dense_packing`] settles. First with local damping, until the kinetic energy is
 /// below `ke_ratio` of its peak (after 0.3 s) or for `max_time_s` of simulated time; then
@@ -73,15 +51,6 @@ pub enum SettlePhase {
     Undamped,
 }
 
-/// The empty box that [`dense_packing`] fills with `n` grains.
-pub fn packing_box(n: usize, seed: u64) -> World {
-    let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
-    for wall in open_box(box_side(n)) {
-        w.add_wall(wall);
-    }
-    w
-}
-
 /// `n` grains dropped from a loose lattice into a square box and settled by `settle`; the
 /// packing comes back without local damping, as in a collapse.
 pub fn dense_packing(
@@ -111,7 +80,7 @@ pub fn dense_packing(
         ),
     ] {
         if phase == SettlePhase::Undamped {
-            w.params.local_damping = 0.0;
+            w.set_local_damping(0.0);
             if allowance <= 0.0 {
                 break;
             }
@@ -174,7 +143,7 @@ mod tests {
         };
         let quiet = |settle: Settle| {
             let mut w = dense_packing(600, 3, settle, |_, _, _| {}).unwrap();
-            assert_eq!(w.params.local_damping, 0.0);
+            assert_eq!(w.params().local_damping, 0.0);
             let rebuilds = w.rebuild_count();
             w.run(REST_STEPS).unwrap();
             let b = w.bodies();

@@ -51,7 +51,7 @@ pub fn load(dir: &Path, n: usize, seed: u64, settle: &Settle) -> Result<Option<W
     }
     let mut w = packing_box(n, seed);
     // Saved after the settling, which ends without local damping.
-    w.params.local_damping = 0.0;
+    w.set_local_damping(0.0);
     w.restore_state(r.rest()).map_err(in_file)?;
     Ok(Some(w))
 }
@@ -93,7 +93,7 @@ mod tests {
         let mut settled = super::super::dense_packing(150, 2, settle, |_, _, _| {}).unwrap();
         store(&dir, 150, 2, &settle, &settled).unwrap();
         let mut loaded = load(&dir, 150, 2, &settle).unwrap().expect("saved");
-        assert_eq!(loaded.params, settled.params);
+        assert_eq!(loaded.params(), settled.params());
         assert_eq!(loaded.contacts().count(), settled.contacts().count());
         settled.run(200).unwrap();
         loaded.run(200).unwrap();

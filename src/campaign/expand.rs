@@ -4,8 +4,8 @@
 
 use super::canonical::{canonical_json, sha256_hex};
 use super::error::CampaignError;
-use super::json_path;
 use super::spec::{Axis, CampaignSpec, Choice, Choices, parse};
+use crate::json_path;
 use crate::run::Job;
 use crate::scene::DeviceKind;
 use serde_json::{Map, Value};

@@ -7,7 +7,6 @@ pub mod collect;
 pub mod error;
 pub mod executor;
 pub mod expand;
-pub mod json_path;
 pub mod records;
 pub mod result_file;
 pub mod run_one;

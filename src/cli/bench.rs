@@ -1,8 +1,10 @@
 //! `aor-campaign bench kernel`: sphere-steps per second on dense settled packings.
 
+use crate::bench::Settle;
 use crate::bench::compare::median;
-use crate::bench::{Settle, SettlePhase, dense_packing, packings, time_steps};
-use std::io::Write;
+use crate::bench::kernel_rounds::{
+    Timed, peak_rss_kib, per_round, same_on_1_and_2_threads, settled_packing, time_rounds,
+};
 use std::process::ExitCode;
 
 #[derive(clap::Subcommand)]
@@ -143,18 +145,6 @@ fn checkpoint(a: &CheckpointArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// One packing's figures across the rounds.
-struct Timed {
-    world: crate::dem::World,
-    spheres: usize,
-    contacts: f64,
-    candidates: f64,
-    /// Per thread count (in `--threads` order): the rate of each round, and the stage split
-    /// of the last round.
-    rates: Vec<Vec<f64>>,
-    split: Vec<String>,
-}
-
 fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
     let settle = crate::bench::Settle {
         ke_ratio: a.settle_ratio,
@@ -164,39 +154,13 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
     };
     let mut packings = Vec::new();
     for &n in &a.sizes {
-        let mut w = settled_packing(n, settle, a.packings.as_deref())?;
-        let spheres = w.spheres().len();
-        packings.push(Timed {
-            contacts: w.contacts().count() as f64 / spheres as f64,
-            candidates: w.candidate_pair_count() as f64 / spheres as f64,
-            spheres,
-            world: w,
-            rates: vec![Vec::new(); a.threads.len()],
-            split: vec![String::new(); a.threads.len()],
-        });
+        packings.push(Timed::new(
+            settled_packing(n, settle, a.packings.as_deref())?,
+            a.threads.len(),
+        ));
     }
-    // Rounds over every packing and thread count in turn, so that a ratio between two of
-    // them is measured side by side: this machine's speed drifts by 10-20 % over minutes.
-    // Every measurement does the same sphere-steps (`--steps` of the largest packing), so
-    // that each one spans about the same wall time.
     let rounds = a.repeat.max(1);
-    let most = packings.iter().map(|p| p.spheres).max().unwrap_or(1);
-    let steps: Vec<u64> = packings
-        .iter()
-        .map(|p| (a.steps * most as u64).div_ceil(p.spheres.max(1) as u64))
-        .collect();
-    for round in 0..rounds {
-        eprint!("\rtiming: round {} of {rounds}   ", round + 1);
-        let _ = std::io::stderr().flush();
-        for (p, &steps) in packings.iter_mut().zip(&steps) {
-            for (t, &threads) in a.threads.iter().enumerate() {
-                p.world.reset_stage_times();
-                let rebuilds = p.world.rebuild_count();
-                p.rates[t].push(time_steps(&mut p.world, steps, threads)?);
-                p.split[t] = stage_split(&p.world, p.world.rebuild_count() - rebuilds);
-            }
-        }
-    }
+    let steps = time_rounds(&mut packings, &a.threads, rounds, a.steps)?;
     eprintln!();
     println!(
         "grains  spheres  contacts/sphere  candidates/sphere  threads  sphere-steps/s (median of {rounds})"
@@ -251,59 +215,10 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The packing of `n` grains: restored from `dir` where it was saved, else settled (and then
-/// saved there).
-fn settled_packing(
-    n: usize,
-    settle: Settle,
-    dir: Option<&std::path::Path>,
-) -> anyhow::Result<crate::dem::World> {
-    const SEED: u64 = 1;
-    if let Some(dir) = dir {
-        match packings::load(dir, n, SEED, &settle) {
-            Ok(Some(w)) => {
-                eprintln!(
-                    "{n} grains restored from {} (settled to t = {:.3} s, {} steps)",
-                    packings::path_for(dir, n, SEED, &settle).display(),
-                    w.time(),
-                    w.step_count()
-                );
-                return Ok(w);
-            }
-            Ok(None) => {}
-            // Settled again and saved over it.
-            Err(why) => eprintln!("ignoring {why}"),
-        }
-    }
-    let mut last_ratio = f64::NAN;
-    let w = dense_packing(n, SEED, settle, |phase, step, ratio| {
-        last_ratio = ratio;
-        let phase = match phase {
-            SettlePhase::Damped => "damped",
-            SettlePhase::Undamped => "undamped",
-        };
-        eprint!("\rsettling {n} grains ({phase}): step {step}, KE/peak {ratio:.1e}   ");
-        let _ = std::io::stderr().flush();
-    })?;
-    eprintln!();
-    eprintln!(
-        "{n} grains settled at t = {:.3} s ({} steps), KE/peak {last_ratio:.1e}",
-        w.time(),
-        w.step_count()
-    );
-    if let Some(dir) = dir {
-        let path = packings::store(dir, n, SEED, &settle, &w)?;
-        eprintln!("saved to {}", path.display());
-    }
-    Ok(w)
-}
-
 /// The two scaling ratios, each the median of its per-round ratios: the last packing
 /// against the first on the first thread count (linear cost), and every other thread count
 /// against the first on the last packing (parallel gain).
 fn print_ratios(a: &KernelArgs, packings: &[Timed]) {
-    let per_round =
-        |x: &[f64], y: &[f64]| -> Vec<f64> { x.iter().zip(y).map(|(x, y)| x / y).collect() };
     let show = |what: String, r: Vec<f64>| {
         let rounds: Vec<String> = r.iter().map(|v| format!("{v:.2}")).collect();
         println!("{what}: {:.2} (rounds {})", median(&r), rounds.join(", "));
@@ -334,35 +249,4 @@ fn print_ratios(a: &KernelArgs, packings: &[Timed]) {
             );
         }
     }
-}
-
-/// The stage shares of the last measurement, and how often it rebuilt the lists (none in a
-/// packing at rest).
-fn stage_split(w: &crate::dem::World, rebuilds: u64) -> String {
-    let split: Vec<String> = w
-        .stage_times()
-        .shares()
-        .iter()
-        .map(|(n, s)| format!("{n} {:.0}%", 100.0 * s))
-        .chain(std::iter::once(format!("{rebuilds} rebuilds")))
-        .collect();
-    split.join(", ")
-}
-
-/// The process's peak resident set (`VmHWM` of /proc/self/status), KiB; `None` elsewhere.
-fn peak_rss_kib() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    line.split_whitespace().nth(1)?.parse().ok()
-}
-
-fn same_on_1_and_2_threads(w: &crate::dem::World, steps: u64) -> anyhow::Result<bool> {
-    let run = |threads: usize| -> anyhow::Result<crate::dem::Bodies> {
-        let mut copy = w.clone();
-        // Every loop split: the 2,150-grain packing's would not in sized pieces.
-        crate::dem::split::finest_on(threads, || copy.run(steps))??;
-        Ok(copy.bodies().clone())
-    };
-    let (one, two) = (run(1)?, run(2)?);
-    Ok(one.position == two.position && one.velocity == two.velocity)
 }

@@ -32,6 +32,20 @@ pub enum ChartCommand {
     Stability(StabilityArgs),
     /// Final heaps in the (e, p) plane (with a critical-state line), and alpha against phi_mob.
     States(StatesArgs),
+    /// A calibration: each parameter's posterior per round, each target's response over
+    /// each parameter with the surrogate and the measurement, the posterior map for two.
+    Calibration(CalibrationArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct CalibrationArgs {
+    #[command(flatten)]
+    pub db: DbArgs,
+    /// The calibration's name (its file's "name").
+    #[arg(long)]
+    pub calibration: String,
+    #[command(flatten)]
+    pub out: Output,
 }
 
 #[derive(Debug, clap::Args)]
@@ -210,11 +224,11 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         ChartCommand::Param(a) => {
             check_metrics(std::slice::from_ref(&a.y)).map_err(anyhow::Error::msg)?;
-            let (c, rows) = chart::load(&open(&a.c.db)?, &a.c.campaign)?;
+            let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
             write(chart::param::figure(&c, &rows, &a.x, &a.y), &a.c.out)
         }
         ChartCommand::Size(a) => {
-            let (c, rows) = chart::load(&open(&a.db)?, &a.campaign)?;
+            let (c, rows) = crate::report::campaign_rows(&open(&a.db)?, &a.campaign)?;
             write(
                 chart::size::figure(&c.name, &size_series(&c, &rows)),
                 &a.out,
@@ -222,14 +236,14 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
         }
         ChartCommand::Hist(a) => {
             check_metrics(std::slice::from_ref(&a.y)).map_err(anyhow::Error::msg)?;
-            let (c, rows) = chart::load(&open(&a.c.db)?, &a.c.campaign)?;
+            let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
             write(
                 chart::hist::figure(&c.name, &rows, &a.by, &a.y, a.bins),
                 &a.c.out,
             )
         }
         ChartCommand::Tradeoff(a) => {
-            let (c, rows) = chart::load(&open(&a.c.db)?, &a.c.campaign)?;
+            let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
             check_metrics(std::slice::from_ref(&a.time)).map_err(anyhow::Error::msg)?;
             let fig = chart::tradeoff::figure(
                 &c,
@@ -244,9 +258,9 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
         ChartCommand::Stability(a) => {
             check_metrics(std::slice::from_ref(&a.cost)).map_err(anyhow::Error::msg)?;
             let store = open(&a.c.db)?;
-            let (c, rows) = chart::load(&store, &a.c.campaign)?;
+            let (c, rows) = crate::report::campaign_rows(&store, &a.c.campaign)?;
             let relaxed = match &a.relaxed {
-                Some(name) => Some(chart::load(&store, name)?.1),
+                Some(name) => Some(crate::report::campaign_rows(&store, name)?.1),
                 None => None,
             };
             write(
@@ -279,8 +293,13 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
             );
             write(fig, &a.out)
         }
+        ChartCommand::Calibration(a) => {
+            let store = open(&a.db)?;
+            let record = super::calibrate::stored_record(&store, &a.calibration, &a.db.db)?;
+            write(chart::calibration::figure(&record), &a.out)
+        }
         ChartCommand::States(a) => {
-            let (c, rows) = chart::load(&open(&a.c.db)?, &a.c.campaign)?;
+            let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
             write(chart::states::figure(&c, &rows, &a.by, a.csl), &a.c.out)
         }
     }

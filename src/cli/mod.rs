@@ -2,6 +2,7 @@
 
 mod bench;
 mod bench_compare;
+mod calibrate;
 mod chart;
 mod collect;
 mod db_args;
@@ -57,6 +58,8 @@ enum Command {
     Status(status::StatusArgs),
     /// A live status page of the database's campaigns (a local web server with a token).
     Serve(serve::ServeArgs),
+    /// Find the parameters that reproduce measured targets, from seeded rounds of runs.
+    Calibrate(calibrate::CalibrateArgs),
     /// Mean, standard deviation, min and max per group of runs.
     Report(report::ReportArgs),
     /// One row per run with its parameters and results (CSV or JSON).
@@ -91,6 +94,7 @@ pub fn main() -> ExitCode {
         Command::Serve(a) => serve::run(a),
         Command::Collect(a) => collect::run(a),
         Command::Worker(a) => worker::run(a),
+        Command::Calibrate(a) => calibrate::run(a),
         Command::Report(a) => report::run(a),
         Command::Export(a) => export::run(a),
         Command::Chart(c) => chart::run(c),

@@ -39,6 +39,16 @@ pub struct ReportArgs {
     /// campaigns/equivalence/dt-confirm.json).
     #[arg(long, value_name = "FILE")]
     pub equivalence: Option<std::path::PathBuf>,
+    /// The report of calibration NAME: the parameters' posterior (mean, sd, correlation),
+    /// the targets against the simulated means with the validation's Welch test, the runs
+    /// of each round and why it stopped.
+    #[arg(long, value_name = "NAME")]
+    pub calibration: Option<String>,
+    /// Each group's settled runs against a measurement, METRIC=MEAN,SD,N (repeatable; e.g.
+    /// aor_jgs_deg=35.3,0.9,50): the difference of means, its standard error and Welch's
+    /// two-sided p-value.
+    #[arg(long, value_name = "METRIC=MEAN,SD,N")]
+    pub measured: Vec<crate::report::measured::Measured>,
 }
 
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
@@ -50,9 +60,17 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
     }
     super::collect::collect_first(&args.db.db, args.campaign.as_deref())?;
     let store = Store::open(&args.db.db)?;
+    if let Some(name) = &args.calibration {
+        let record = super::calibrate::stored_record(&store, name, &args.db.db)?;
+        print!(
+            "{}",
+            crate::report::calibration::render(&record, args.format)?
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
     if let Some(file) = &args.equivalence {
         let spec = EquivalenceSpec::load(file).map_err(anyhow::Error::msg)?;
-        let (_, rows) = crate::report::chart::load(&store, &spec.campaign)?;
+        let (_, rows) = crate::report::campaign_rows(&store, &spec.campaign)?;
         let list =
             equivalence(&rows, &spec).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
         print!(
@@ -104,6 +122,18 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
                 analysis_format::fits(&c.name, &size_series(&c, &rows), args.format)
             );
         }
+        return Ok(ExitCode::SUCCESS);
+    }
+    if !args.measured.is_empty() {
+        let metrics: Vec<String> = args.measured.iter().map(|m| m.metric.clone()).collect();
+        let reports = build(
+            &store,
+            args.campaign.as_deref(),
+            args.by.as_deref(),
+            Some(&metrics),
+        )?;
+        let rows = crate::report::measured::against(&reports, &args.measured);
+        print!("{}", crate::report::measured::render(&rows, args.format));
         return Ok(ExitCode::SUCCESS);
     }
     let reports = build(

@@ -9,6 +9,7 @@ pub mod energy;
 pub mod error;
 pub mod material;
 pub mod neighbors;
+pub mod packing_scene;
 mod pieces;
 pub mod potential;
 mod rows;

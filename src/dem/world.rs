@@ -151,7 +151,9 @@ pub struct RemovedBody {
 /// on 1 and on 2 threads and compares the bits).
 #[derive(Clone)]
 pub struct World {
-    pub params: Params,
+    /// Changed only through the setters, which keep the energy books and the sleep state
+    /// consistent with it.
+    params: Params,
     templates: Vec<ClumpTemplate>,
     bodies: Bodies,
     spheres: Spheres,
@@ -377,6 +379,24 @@ impl World {
         self.params.gravity = g;
         self.ledger.baseline = None;
         self.wake_all();
+    }
+
+    /// The world's parameters (read only: each has its setter).
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The time step from the next step on.
+    pub fn set_time_step(&mut self, dt: f64) {
+        self.params.dt = dt;
+    }
+
+    /// The sleep rule from now on (`None`: every body awake and none falls asleep).
+    pub fn set_sleep_rule(&mut self, rule: Option<SleepRule>) {
+        self.params.sleep = rule;
+        if rule.is_none() {
+            self.wake_all();
+        }
     }
 
     /// Cundall's local damping from now on (a settled packing left to itself, a phase's own
@@ -1222,7 +1242,7 @@ fn adjacency(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> Adjac
 /// about to fall and settle.
 #[cfg(test)]
 pub(crate) fn lattice_box(seed: u64) -> World {
-    use crate::bench::{RHO, lattice::Lattice, packing_params};
+    use crate::dem::packing_scene::{Lattice, RHO, packing_params};
     let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
     for wall in super::walls::open_box(0.05) {
         w.add_wall(wall);

@@ -8,7 +8,7 @@ use super::format::plain;
 use super::series::{LeftOut, device, left_out, settled_summary};
 use super::stats::Summary;
 use super::welch::{Welch, welch};
-use crate::campaign::json_path;
+use crate::json_path;
 use crate::store::JobRow;
 use serde::Serialize;
 

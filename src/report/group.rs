@@ -3,7 +3,7 @@
 //! counted apart.
 
 use super::stats::{Summary, summarize};
-use crate::campaign::json_path;
+use crate::json_path;
 use crate::store::JobRow;
 use crate::store::columns::numeric_columns;
 use serde::Serialize;

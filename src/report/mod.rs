@@ -2,12 +2,14 @@
 //! fit, comparisons of two groups (Welch), and the charts.
 
 pub mod analysis_format;
+pub mod calibration;
 pub mod chart;
 pub mod compare;
 pub mod equivalence;
 pub mod fit;
 pub mod format;
 pub mod group;
+pub mod measured;
 pub mod series;
 pub mod size_effect;
 pub mod stats;
@@ -30,7 +32,7 @@ pub struct Report {
 
 pub mod export;
 
-use crate::store::{JobRow, Store};
+use crate::store::{CampaignRow, JobRow, Store};
 
 /// The store's job rows of `campaign` (or of every campaign) with the defaults that filled
 /// jobs leave out put back into each job, so that reports, charts and exports can select on
@@ -94,4 +96,22 @@ pub fn build(
         });
     }
     Ok(out)
+}
+
+/// The campaign's row and its current jobs; an error naming the known campaigns.
+pub fn campaign_rows(store: &Store, name: &str) -> anyhow::Result<(CampaignRow, Vec<JobRow>)> {
+    let campaigns = store.campaigns()?;
+    let Some(c) = campaigns.iter().find(|c| c.name == name) else {
+        let known: Vec<&str> = campaigns.iter().map(|c| c.name.as_str()).collect();
+        anyhow::bail!(
+            "no campaign \"{name}\" in {}: known campaigns are {}",
+            store.path().display(),
+            if known.is_empty() {
+                "none".into()
+            } else {
+                known.join(", ")
+            }
+        );
+    };
+    Ok((c.clone(), job_rows(store, Some(name))?))
 }

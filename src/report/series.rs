@@ -4,7 +4,7 @@
 
 use super::format::plain;
 use super::group::{Group, group_rows};
-use crate::campaign::json_path;
+use crate::json_path;
 use crate::store::{CampaignRow, JobRow};
 use serde_json::Value;
 

@@ -542,7 +542,7 @@ fn collapse_phase(
     r.rebuilds_collapse = world.rebuild_count();
     r.diagnostics.peak_overlap_collapse = Some(world.peak_overlap_fraction());
     r.diagnostics.energy_error_end = Some(world.energy_error_fraction());
-    if let Some(rule) = world.params.sleep {
+    if let Some(rule) = world.params().sleep {
         let s = world.sleep_stats();
         r.sleep = Some(SleepReport {
             asleep_fraction: s.asleep_fraction(),

@@ -38,7 +38,7 @@ pub fn snapshot_of(world: &mut World, device: Device) -> Snapshot {
         .collect();
     Snapshot {
         device,
-        gravity: world.params.gravity,
+        gravity: world.params().gravity,
         grain_diameter,
         bodies,
         contacts,

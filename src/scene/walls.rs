@@ -227,7 +227,7 @@ impl WallDrive {
             self.finished_at = Some(now);
             return;
         }
-        let dt = world.params.dt;
+        let dt = world.params().dt;
         match self.release {
             Release::Instant => {
                 if self.rises && self.max_travel.is_infinite() {

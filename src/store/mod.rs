@@ -1,6 +1,7 @@
 //! The SQLite store: schema from `migrations/*.sql`, campaigns and their jobs, job states
 //! and leases, results. Every change that must not be seen half done is one transaction.
 
+pub mod calibration;
 pub mod columns;
 pub mod ingest;
 pub mod lease;
@@ -9,6 +10,8 @@ pub mod query;
 pub mod register;
 pub mod slurm;
 
+pub use calibration::CalibrationRow;
+pub use columns::numeric_columns;
 pub use ingest::{FinishedJob, Ingested};
 pub use lease::{Claim, ClaimedJob, Reclaimed};
 pub use owner::Owner;
@@ -52,6 +55,7 @@ const MIGRATIONS: &[M<'static>] = &[
     M::up(include_str!("../../migrations/0002_slurm.sql")),
     M::up(include_str!("../../migrations/0003_kernel_counters.sql")),
     M::up(include_str!("../../migrations/0004_checkpoints.sql")).foreign_key_check(),
+    M::up(include_str!("../../migrations/0005_calibrations.sql")),
 ];
 
 /// A connection to the database file. One per thread or process; SQLite's WAL lets

@@ -1,6 +1,6 @@
 //! Small scenes shared by the verification cases.
 
-use crate::bench::lattice::Lattice;
+use crate::dem::packing_scene::Lattice;
 use crate::dem::{
     ClumpTemplate, ContactModel, DampingRecipe, Params, Unstable, World, walls::open_box,
 };

@@ -12,7 +12,7 @@ const RHO: f64 = 943.0;
 /// Normal force against time of a head-on collision of two equal bodies of `world`'s
 /// template 0 and radius `radius`, starting two steps short of touching at `speed`.
 fn force_curve(mut w: World, radius: f64, speed: f64) -> Vec<f64> {
-    let dt = w.params.dt;
+    let dt = w.params().dt;
     let id = UnitQuaternion::identity();
     let half = Vector3::new(0.5 * speed, 0.0, 0.0);
     let gap = speed * dt * 2.5;

@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 pub const TINY: &str = include_str!("tiny.json");
+/// A calibration of small plane-strain runs (about 20 runs of a second).
+pub const TINY_CALIBRATION: &str = include_str!("tiny-cal.json");
 
 /// A fresh directory for one test.
 pub fn temp_dir(name: &str) -> PathBuf {

@@ -327,13 +327,13 @@ impl World {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bench::lattice::Lattice;
+    use crate::dem::packing_scene::Lattice;
     use crate::dem::{ClumpTemplate, walls::open_box};
 
     /// 120 grains thrown about a box of 4 cm: contacts open, slide and part, lists rebuild.
     fn shaken_box() -> World {
         let mut w = World::new(
-            crate::bench::packing_params(5),
+            crate::dem::packing_scene::packing_params(5),
             vec![ClumpTemplate::jgs_tetra()],
         );
         for wall in open_box(0.04) {
@@ -351,7 +351,7 @@ mod tests {
             jitter: 1e-3,
             speed: 0.3,
         };
-        lattice.fill(&mut w, 120, crate::bench::RHO, 9);
+        lattice.fill(&mut w, 120, crate::dem::packing_scene::RHO, 9);
         w
     }
 
@@ -414,20 +414,20 @@ mod tests {
         use super::super::order::{REORDER_INTERVAL, REORDER_MIN_BODIES};
         let n = REORDER_MIN_BODIES + 8;
         let lattice = Lattice {
-            per_side: (crate::bench::box_side(n) / 0.0115) as usize,
+            per_side: (crate::dem::packing_scene::box_side(n) / 0.0115) as usize,
             spacing: 0.0115,
             z0: 0.001,
             jitter: 1e-3,
             speed: 0.3,
         };
-        let mut a = crate::bench::packing_box(n, 3);
-        lattice.fill(&mut a, n, crate::bench::RHO, 4);
+        let mut a = crate::dem::packing_scene::packing_box(n, 3);
+        lattice.fill(&mut a, n, crate::dem::packing_scene::RHO, 4);
         while a.rebuild_count() < REORDER_INTERVAL
             || a.rebuild_count() % REORDER_INTERVAL != REORDER_INTERVAL / 2
         {
             a.step().unwrap();
         }
-        let mut b = crate::bench::packing_box(n, 3);
+        let mut b = crate::dem::packing_scene::packing_box(n, 3);
         b.restore_state(&a.save_state().unwrap()).unwrap();
         let order = a.bodies().uid.clone();
         let next = (a.rebuild_count() / REORDER_INTERVAL + 1) * REORDER_INTERVAL + 3;
@@ -443,7 +443,7 @@ mod tests {
     fn potential_box() -> World {
         use crate::dem::potential::PotentialGrain;
         let grain = PotentialGrain::jgs_tetra_pp();
-        let t_ref = (crate::bench::RHO * grain.mass.volume / 58_250.0).sqrt();
+        let t_ref = (crate::dem::packing_scene::RHO * grain.mass.volume / 58_250.0).sqrt();
         let params = crate::dem::Params {
             dt: 0.3 * t_ref,
             seed: 5,
@@ -472,7 +472,14 @@ mod tests {
                 -0.7 * k as f64,
             ));
             let v = nalgebra::Vector3::new(0.1, -0.05, 0.0);
-            a.add_body(0, crate::bench::RHO, x, q, v, nalgebra::Vector3::zeros());
+            a.add_body(
+                0,
+                crate::dem::packing_scene::RHO,
+                x,
+                q,
+                v,
+                nalgebra::Vector3::zeros(),
+            );
         }
         a.run(1500).unwrap();
         assert!(a.contacts().count() > 20, "contacts when saved");
@@ -500,7 +507,7 @@ mod tests {
         let bytes = a.save_state().unwrap();
         assert!(a.restore_state(&bytes).unwrap_err().contains("empty"));
         let mut bare = World::new(
-            crate::bench::packing_params(5),
+            crate::dem::packing_scene::packing_params(5),
             vec![ClumpTemplate::jgs_tetra()],
         );
         assert!(bare.restore_state(&bytes).unwrap_err().contains("5 walls"));

@@ -26,6 +26,10 @@ pub fn label(name: &str) -> String {
         "wall_speed_factor" => "wall speed factor V/V_ref (–)",
         "dt_fraction" => "time step Δt / t_ref (–)",
         "phi_gen" => "generation friction φ_gen (°)",
+        "contact.phi_pp.normal.mean" | "contact.phi_pp.fixed" => {
+            "particle–particle friction φ_pp (°)"
+        }
+        "contact.phi_pw.normal.mean" | "contact.phi_pw.fixed" => "particle–wall friction φ_pw (°)",
         "measure.n_mc" => "sub-volume N_mc (–)",
         "measure.tet_n_mc" => "tetrahedra N_mc (–)",
         "measure.subvolume_c" => "sub-volume factor C (–)",

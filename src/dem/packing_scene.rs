@@ -1,7 +1,9 @@
-//! Grains dropped from a loose simple-cubic lattice: the start of the benchmark packings
-//! and of the verification scenes.
+//! The dense packing's scene: grains of the study's shape dropped from a loose simple-cubic
+//! lattice into an open square box, with the study's contact set. The kernel's own tests,
+//! the verification cases and the benchmarks build their scenes from it.
 
-use crate::dem::World;
+use super::walls::open_box;
+use super::{ClumpTemplate, ContactModel, Params, World};
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 
@@ -43,4 +45,35 @@ impl Lattice {
             w.add_body(0, rho, p, q, v, Vector3::zeros());
         }
     }
+}
+
+pub const RHO: f64 = 10_000.0;
+
+/// Side of the square box that holds `n` grains about 10 cm deep once settled (the study's
+/// plane-strain sample: 2,150 grains in 0.1 x 0.1 m).
+pub fn box_side(n: usize) -> f64 {
+    0.1 * (n as f64 / 2150.0).sqrt()
+}
+
+/// The study's contact set at `dt = 0.3 t_ref`, with local damping for the settling.
+pub fn packing_params(seed: u64) -> Params {
+    let t = ClumpTemplate::jgs_tetra();
+    let contact = ContactModel::study_default();
+    let t_ref = (RHO * t.volume / contact.kn).sqrt();
+    Params {
+        dt: 0.3 * t_ref,
+        seed,
+        contact,
+        local_damping: 0.4,
+        ..Params::default()
+    }
+}
+
+/// The empty box that the benchmarks' dense packing fills with `n` grains.
+pub fn packing_box(n: usize, seed: u64) -> World {
+    let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
+    for wall in open_box(box_side(n)) {
+        w.add_wall(wall);
+    }
+    w
 }
