@@ -68,6 +68,9 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         );
         return Ok(ExitCode::SUCCESS);
     }
+    if !args.measured.is_empty() {
+        return measured(&store, args);
+    }
     if let Some(file) = &args.equivalence {
         let spec = EquivalenceSpec::load(file).map_err(anyhow::Error::msg)?;
         let (_, rows) = crate::report::campaign_rows(&store, &spec.campaign)?;
@@ -124,18 +127,6 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         }
         return Ok(ExitCode::SUCCESS);
     }
-    if !args.measured.is_empty() {
-        let metrics: Vec<String> = args.measured.iter().map(|m| m.metric.clone()).collect();
-        let reports = build(
-            &store,
-            args.campaign.as_deref(),
-            args.by.as_deref(),
-            Some(&metrics),
-        )?;
-        let rows = crate::report::measured::against(&reports, &args.measured);
-        print!("{}", crate::report::measured::render(&rows, args.format));
-        return Ok(ExitCode::SUCCESS);
-    }
     let reports = build(
         &store,
         args.campaign.as_deref(),
@@ -143,5 +134,19 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         args.metrics.as_deref(),
     )?;
     print!("{}", render(&reports, args.format));
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--measured`: each group against the measurements, by Welch.
+fn measured(store: &Store, args: &ReportArgs) -> anyhow::Result<ExitCode> {
+    let metrics: Vec<String> = args.measured.iter().map(|m| m.metric.clone()).collect();
+    let reports = build(
+        store,
+        args.campaign.as_deref(),
+        args.by.as_deref(),
+        Some(&metrics),
+    )?;
+    let rows = crate::report::measured::against(&reports, &args.measured);
+    print!("{}", crate::report::measured::render(&rows, args.format));
     Ok(ExitCode::SUCCESS)
 }

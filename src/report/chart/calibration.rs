@@ -81,34 +81,7 @@ fn convergence(record: &CalibrationRecord, i: usize, name: &str, tolerance: f64)
 fn response(record: &CalibrationRecord, t: usize, i: usize, metric: &str) -> Panel {
     let parameter = &record.parameters[i].name;
     let target = &record.targets[t];
-    let mut layers = Vec::new();
-    if let Some(c) = record
-        .summary
-        .curves
-        .iter()
-        .find(|c| c.metric == metric && &c.parameter == parameter)
-    {
-        let line = |k: f64| -> Vec<(f64, f64)> {
-            c.x.iter()
-                .zip(c.mean.iter().zip(&c.sd))
-                .map(|(&x, (&m, &s))| (x, m + k * s))
-                .collect()
-        };
-        layers.push(Layer::Curve {
-            name: Some("surrogate mean".into()),
-            color: 0,
-            points: line(0.0),
-            dashed: false,
-        });
-        for k in [-1.0, 1.0] {
-            layers.push(Layer::Curve {
-                name: (k > 0.0).then(|| "surrogate ± sd".into()),
-                color: 0,
-                points: line(k),
-                dashed: true,
-            });
-        }
-    }
+    let mut layers = surrogate(record, metric, parameter);
     let marks: Vec<Mark> = record
         .summary
         .observations
@@ -159,6 +132,39 @@ fn response(record: &CalibrationRecord, t: usize, i: usize, metric: &str) -> Pan
         legend_low: true,
         secondary: None,
     }
+}
+
+/// The surrogate's mean and mean ± sd along `parameter`.
+fn surrogate(record: &CalibrationRecord, metric: &str, parameter: &str) -> Vec<Layer> {
+    let mut layers = Vec::new();
+    if let Some(c) = record
+        .summary
+        .curves
+        .iter()
+        .find(|c| c.metric == metric && c.parameter == parameter)
+    {
+        let line = |k: f64| -> Vec<(f64, f64)> {
+            c.x.iter()
+                .zip(c.mean.iter().zip(&c.sd))
+                .map(|(&x, (&m, &s))| (x, m + k * s))
+                .collect()
+        };
+        layers.push(Layer::Curve {
+            name: Some("surrogate mean".into()),
+            color: 0,
+            points: line(0.0),
+            dashed: false,
+        });
+        for k in [-1.0, 1.0] {
+            layers.push(Layer::Curve {
+                name: (k > 0.0).then(|| "surrogate ± sd".into()),
+                color: 0,
+                points: line(k),
+                dashed: true,
+            });
+        }
+    }
+    layers
 }
 
 /// The cells inside the smallest regions holding 50 % and 90 % of the posterior.
