@@ -238,3 +238,44 @@ fn only_the_lease_holder_records_and_the_result_comes_with_done() {
     assert_eq!(store.retry_failed(Some("tiny")).unwrap(), 1);
     assert_eq!(store.counts("tiny").unwrap().failed, 0);
 }
+
+/// The result's declaration, the store's column lists and the migrated table agree both
+/// ways: every listed column is a field of a run result (those left out of the JSON while
+/// empty are named) and a column of the table, and the table has no other column.
+#[test]
+fn the_results_table_holds_exactly_the_result_fields() {
+    use aor_campaign::store::columns::{JSON_COLUMNS, SCALAR_COLUMNS};
+    use std::collections::BTreeSet;
+    let dir = temp_dir("store-columns");
+    let db = dir.join("aor.sqlite");
+    drop(Store::open(&db).unwrap());
+    let conn = rusqlite::Connection::open(&db).unwrap();
+    let mut stmt = conn.prepare("PRAGMA table_xinfo(results)").unwrap();
+    let table: BTreeSet<String> = stmt
+        .query_map([], |r| r.get::<_, String>(1))
+        .unwrap()
+        .map(Result::unwrap)
+        .collect();
+    let bookkeeping = ["job_id", "result_json", "recorded_at", "wall_s_total"];
+    let listed: BTreeSet<String> = SCALAR_COLUMNS
+        .iter()
+        .chain(JSON_COLUMNS)
+        .chain(&bookkeeping)
+        .map(|s| s.to_string())
+        .collect();
+    assert_eq!(table, listed, "the results table against the column lists");
+    // A result of the tiny campaign's first job, with the fields that are skipped while
+    // empty filled in.
+    let campaign = expand("tiny.json", TINY).unwrap();
+    let job = aor_campaign::run::Job::from_json(&campaign.jobs[0].job_json).unwrap();
+    let mut result = aor_campaign::run::run_job(&job, &Default::default()).unwrap();
+    result.checkpoints_set_aside = vec!["a reason".into()];
+    let json = serde_json::to_value(&result).unwrap();
+    let skipped_while_empty = ["sleep", "aor_profile"];
+    for c in SCALAR_COLUMNS.iter().chain(JSON_COLUMNS) {
+        assert!(
+            json.get(*c).is_some() || skipped_while_empty.contains(c),
+            "column {c} is no field of a run result"
+        );
+    }
+}
