@@ -4,7 +4,8 @@
 //! the JSON path inside it and what was expected, as for campaign files.
 
 use super::{Parameter, Settings, Target};
-use crate::campaign::CampaignError;
+use crate::campaign::spec::check_name;
+use crate::campaign::{CampaignError, read_file};
 use crate::json_path;
 use crate::run::Job;
 use serde::Deserialize;
@@ -97,12 +98,7 @@ impl CalibrationFile {
 
 /// Reads and checks a calibration file.
 pub fn load(path: &std::path::Path) -> Result<CalibrationFile, CampaignError> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| CampaignError {
-        file: file.clone(),
-        path: String::new(),
-        message: format!("cannot read the calibration file: {e}"),
-    })?;
+    let (file, text) = read_file(path, "calibration")?;
     parse(&file, &text)
 }
 
@@ -180,20 +176,6 @@ pub fn parse(file: &str, text: &str) -> Result<CalibrationFile, CampaignError> {
         validation_seeds: raw.validation_seeds,
         first_job_seed: raw.first_job_seed,
     })
-}
-
-fn check_name(name: &str) -> Result<(), String> {
-    let ok = !name.is_empty()
-        && name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
-    if ok {
-        Ok(())
-    } else {
-        Err(format!(
-            "the name must be letters, digits, '-', '_' or '.', got {name:?}"
-        ))
-    }
 }
 
 /// The base job as the runs will see it: parsed with its defaults, every field written

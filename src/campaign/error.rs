@@ -22,3 +22,15 @@ impl fmt::Display for CampaignError {
 }
 
 impl std::error::Error for CampaignError {}
+
+/// The file's name as the user gave it and its text; an error says which `kind` of file
+/// (campaign, calibration) could not be read.
+pub fn read_file(path: &std::path::Path, kind: &str) -> Result<(String, String), CampaignError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| CampaignError {
+        file: file.clone(),
+        path: String::new(),
+        message: format!("cannot read the {kind} file: {e}"),
+    })?;
+    Ok((file, text))
+}

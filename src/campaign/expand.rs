@@ -72,12 +72,7 @@ impl Campaign {
 
 /// Reads and expands a campaign file.
 pub fn load(path: &std::path::Path) -> Result<Campaign, CampaignError> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| CampaignError {
-        file: file.clone(),
-        path: String::new(),
-        message: format!("cannot read the campaign file: {e}"),
-    })?;
+    let (file, text) = super::error::read_file(path, "campaign")?;
     expand(&file, &text)
 }
 

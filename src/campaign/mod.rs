@@ -16,7 +16,7 @@ pub mod spec;
 pub mod work_dir;
 
 pub use collect::{Collected, collect};
-pub use error::CampaignError;
+pub use error::{CampaignError, read_file};
 pub use executor::{Executor, Outcome, execute};
 pub use expand::{Campaign, ExpandedJob, expand, load};
 pub mod pool;

@@ -95,6 +95,22 @@ impl CampaignSpec {
     }
 }
 
+/// A campaign's (or calibration's) name: letters, digits, '-', '_' or '.', so that it can
+/// name the work folder and the Slurm job.
+pub fn check_name(name: &str) -> Result<(), String> {
+    let ok = !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "the name must be letters, digits, '-', '_' or '.', got {name:?}"
+        ))
+    }
+}
+
 /// Parses the text of the campaign file `file`.
 pub fn parse(file: &str, text: &str) -> Result<CampaignSpec, CampaignError> {
     let err = |path: &str, message: String| CampaignError {
@@ -103,20 +119,7 @@ pub fn parse(file: &str, text: &str) -> Result<CampaignSpec, CampaignError> {
         message,
     };
     let raw: CampaignFile = serde_json::from_str(text).map_err(|e| err("", e.to_string()))?;
-    let name_ok = !raw.name.is_empty()
-        && raw
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
-    if !name_ok {
-        return Err(err(
-            "name",
-            format!(
-                "the name must be letters, digits, '-', '_' or '.', got {:?}",
-                raw.name
-            ),
-        ));
-    }
+    check_name(&raw.name).map_err(|m| err("name", m))?;
     let Value::Object(base) = raw.base else {
         return Err(err("base", "base must be a job object".into()));
     };
