@@ -19,6 +19,7 @@
 use super::{ContactOut, Ledger, World};
 use crate::codec::{Reader, Writer};
 use crate::dem::contact_law::{ContactState, Dissipation};
+use crate::dem::potential::PotentialSet;
 use nalgebra::Vector3;
 use std::collections::HashMap;
 
@@ -158,6 +159,12 @@ impl World {
         if !self.bodies.is_empty() {
             return Err("a state is restored into an empty world only".into());
         }
+        // Everything is read and checked before the world changes.
+        let saved = self.read_saved(bytes)?;
+        self.install_saved(saved)
+    }
+
+    fn read_saved(&self, bytes: &[u8]) -> Result<Saved, String> {
         let mut r = Reader::new(bytes);
         r.header(MAGIC, STATE_VERSION, "a saved world")?;
         let (step, time, next_uid) = (r.u64()?, r.f64()?, r.u32()?);
@@ -167,31 +174,7 @@ impl World {
         }
         let (has_baseline, baseline) = (r.u32()? == 1, r.f64()?);
         ledger.baseline = has_baseline.then_some(baseline);
-
-        let n = r.count(4 * 2 + 8 * 25 + 4 * 2)?;
-        let (mut bodies, templates) = (super::Bodies::default(), self.templates.len());
-        for _ in 0..n {
-            let b = &mut bodies;
-            b.uid.push(r.u32()?);
-            let t = r.u32()?;
-            if t as usize >= templates {
-                return Err(format!("a body of template {t}; the world has {templates}"));
-            }
-            b.template.push(t);
-            b.position.push(r.vec3()?);
-            b.orientation.push(r.quat()?);
-            b.velocity.push(r.vec3()?);
-            b.angular_momentum.push(r.vec3()?);
-            b.angular_velocity.push(r.vec3()?);
-            b.inertia.push(r.vec3()?);
-            b.force.push(r.vec3()?);
-            b.mass.push(r.f64()?);
-            b.kinetic_at_step.push(r.f64()?);
-            b.damping_dissipated.push(r.f64()?);
-            b.asleep.push(r.u32()? == 1);
-            b.calm_steps.push(r.u32()?);
-        }
-
+        let bodies = read_bodies(&mut r, self.templates.len())?;
         let n_walls = r.count(8 * 6 + 4)?;
         if n_walls != self.walls.len() {
             return Err(format!(
@@ -202,24 +185,7 @@ impl World {
         let walls: Vec<(Vector3<f64>, Vector3<f64>, bool)> = (0..n_walls)
             .map(|_| Ok((r.vec3()?, r.vec3()?, r.u32()? == 1)))
             .collect::<Result<_, String>>()?;
-
-        let n_pairs = r.count(8 * 2 + 8 * 10 + 8 * 6)?;
-        let pairs: Vec<((u64, u64), ContactState, ContactOut)> = (0..n_pairs)
-            .map(|_| {
-                let keys = (r.u64()?, r.u64()?);
-                Ok((keys, ContactState::read(&mut r)?, read_out(&mut r)?))
-            })
-            .collect::<Result<_, String>>()?;
-        let ordered = r.u64()? as usize;
-        let n_slots = r.count(4 + 8 + 8 * 10 + 8 * 3 + 8 * 6)?;
-        let mut slots = HashMap::with_capacity(n_slots);
-        for _ in 0..n_slots {
-            let id = (r.u32()?, r.u64()?);
-            let state = ContactState::read(&mut r)?;
-            let dissipated = Dissipation::read(&mut r)?;
-            let work = r.f64()?;
-            slots.insert(id, (state, dissipated, work, read_out(&mut r)?));
-        }
+        let contacts = read_contacts(&mut r)?;
         let (rebuilds, stale) = (r.u64()?, r.u32()? == 1);
         let n_built = r.count(8 * 3)?;
         let built_spheres: Vec<Vector3<f64>> =
@@ -235,10 +201,37 @@ impl World {
             woken: r.u64()?,
             asleep_now: 0,
         };
+        let potential = self.read_potential(&mut r, bodies.uid.len(), n_walls)?;
+        r.finish("the potential particles' contacts")?;
+        Ok(Saved {
+            step,
+            time,
+            next_uid,
+            ledger,
+            bodies,
+            walls,
+            contacts,
+            rebuilds,
+            stale,
+            built_spheres,
+            built_walls,
+            sleep_stats,
+            potential,
+        })
+    }
+
+    /// The potential particles' contact set, into a copy of this world's (which must be of
+    /// the same kind as the saved one).
+    fn read_potential(
+        &self,
+        r: &mut Reader,
+        bodies: usize,
+        walls: usize,
+    ) -> Result<Option<Box<PotentialSet>>, String> {
         let saved_potential = r.u32()? == 1;
         let mut potential = self.potential.clone();
         match (&mut potential, saved_potential) {
-            (Some(pp), true) => pp.restore(&mut r, n, n_walls)?,
+            (Some(pp), true) => pp.restore(r, bodies, walls)?,
             (None, false) => {}
             (Some(_), false) => {
                 return Err(
@@ -251,16 +244,19 @@ impl World {
                 );
             }
         }
-        r.finish("the potential particles' contacts")?;
+        Ok(potential)
+    }
 
-        for (wall, (position, velocity, active)) in self.walls.iter_mut().zip(walls) {
+    fn install_saved(&mut self, saved: Saved) -> Result<(), String> {
+        for (wall, (position, velocity, active)) in self.walls.iter_mut().zip(saved.walls) {
             (wall.position, wall.velocity, wall.active) = (position, velocity, active);
         }
-        self.bodies = bodies;
-        (self.step, self.time, self.next_uid) = (step, time, next_uid);
-        self.ledger = ledger;
+        self.bodies = saved.bodies;
+        (self.step, self.time, self.next_uid) = (saved.step, saved.time, saved.next_uid);
+        self.ledger = saved.ledger;
         self.layout_dirty = true;
         self.refresh_layout();
+        let (built_spheres, built_walls) = (saved.built_spheres, saved.built_walls);
         if built_spheres.len() != self.spheres.len() || built_walls.len() != self.walls.len() {
             return Err(format!(
                 "the saved lists were built for {} spheres and {} walls; the world has {} and {}",
@@ -281,15 +277,21 @@ impl World {
             wall.position = p;
         }
         self.update_spheres();
-        (self.rebuilds, self.lists_stale) = (rebuilds, stale);
-        self.sleep_stats = sleep_stats;
-        self.potential = potential;
+        (self.rebuilds, self.lists_stale) = (saved.rebuilds, saved.stale);
+        self.sleep_stats = saved.sleep_stats;
+        self.potential = saved.potential;
+        self.install_contacts(saved.contacts)
+    }
 
+    /// The saved contacts into the rebuilt lists: each pair contact to its candidate, each
+    /// wall contact to its slot.
+    fn install_contacts(&mut self, contacts: SavedContacts) -> Result<(), String> {
         let key = &self.spheres.key;
         let candidate: HashMap<(u64, u64), u32> = (self.pairs.ab.iter().enumerate())
             .map(|(k, &(a, b))| ((key[a as usize], key[b as usize]), k as u32))
             .collect();
-        let contacts = pairs
+        let pairs = contacts
+            .pairs
             .into_iter()
             .map(|((a, b), state, out)| match candidate.get(&(a, b)) {
                 Some(&k) => Ok((k, state, out)),
@@ -298,7 +300,8 @@ impl World {
                 )),
             })
             .collect::<Result<Vec<_>, String>>()?;
-        self.pairs.install_layout(contacts, ordered)?;
+        self.pairs.install_layout(pairs, contacts.ordered)?;
+        let mut slots = contacts.walls;
         for (k, slot) in self.wall_slots.iter_mut().enumerate() {
             if let Some((state, dissipated, work, out)) = slots.remove(&(slot.wall, slot.key)) {
                 (slot.state, slot.dissipated, slot.work) = (state, dissipated, work);
@@ -322,6 +325,85 @@ impl World {
         }
         Ok(())
     }
+}
+
+/// A saved state as read, before it goes into the world.
+struct Saved {
+    step: u64,
+    time: f64,
+    next_uid: u32,
+    ledger: Ledger,
+    bodies: super::Bodies,
+    walls: Vec<(Vector3<f64>, Vector3<f64>, bool)>,
+    contacts: SavedContacts,
+    rebuilds: u64,
+    stale: bool,
+    built_spheres: Vec<Vector3<f64>>,
+    built_walls: Vec<Vector3<f64>>,
+    sleep_stats: super::SleepStats,
+    potential: Option<Box<PotentialSet>>,
+}
+
+/// A wall contact's state, books, work and output, by (wall, sphere key).
+type WallContact = (ContactState, Dissipation, f64, ContactOut);
+
+struct SavedContacts {
+    /// Sphere-pair contacts by their spheres' keys, in the contact arrays' order.
+    pairs: Vec<((u64, u64), ContactState, ContactOut)>,
+    /// How many of them are in candidate order.
+    ordered: usize,
+    walls: HashMap<(u32, u64), WallContact>,
+}
+
+fn read_bodies(r: &mut Reader, templates: usize) -> Result<super::Bodies, String> {
+    let n = r.count(4 * 2 + 8 * 25 + 4 * 2)?;
+    let mut b = super::Bodies::default();
+    for _ in 0..n {
+        b.uid.push(r.u32()?);
+        let t = r.u32()?;
+        if t as usize >= templates {
+            return Err(format!("a body of template {t}; the world has {templates}"));
+        }
+        b.template.push(t);
+        b.position.push(r.vec3()?);
+        b.orientation.push(r.quat()?);
+        b.velocity.push(r.vec3()?);
+        b.angular_momentum.push(r.vec3()?);
+        b.angular_velocity.push(r.vec3()?);
+        b.inertia.push(r.vec3()?);
+        b.force.push(r.vec3()?);
+        b.mass.push(r.f64()?);
+        b.kinetic_at_step.push(r.f64()?);
+        b.damping_dissipated.push(r.f64()?);
+        b.asleep.push(r.u32()? == 1);
+        b.calm_steps.push(r.u32()?);
+    }
+    Ok(b)
+}
+
+fn read_contacts(r: &mut Reader) -> Result<SavedContacts, String> {
+    let n_pairs = r.count(8 * 2 + 8 * 10 + 8 * 6)?;
+    let pairs = (0..n_pairs)
+        .map(|_| {
+            let keys = (r.u64()?, r.u64()?);
+            Ok((keys, ContactState::read(r)?, read_out(r)?))
+        })
+        .collect::<Result<_, String>>()?;
+    let ordered = r.u64()? as usize;
+    let n_slots = r.count(4 + 8 + 8 * 10 + 8 * 3 + 8 * 6)?;
+    let mut walls = HashMap::with_capacity(n_slots);
+    for _ in 0..n_slots {
+        let id = (r.u32()?, r.u64()?);
+        let state = ContactState::read(r)?;
+        let dissipated = Dissipation::read(r)?;
+        let work = r.f64()?;
+        walls.insert(id, (state, dissipated, work, read_out(r)?));
+    }
+    Ok(SavedContacts {
+        pairs,
+        ordered,
+        walls,
+    })
 }
 
 #[cfg(test)]
