@@ -7,6 +7,20 @@ use chart_support::{bin, db_arg, fixture, synthetic_aor};
 use serde_json::Value;
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
+/// Welch's test of two samples given as (mean, sample variance, n): the standard error of
+/// the difference, the Welch–Satterthwaite degrees of freedom and the two-sided p-value.
+fn welch_by_hand(a: (f64, f64, f64), b: (f64, f64, f64)) -> (f64, f64, f64) {
+    let (va, vb) = (a.1 / a.2, b.1 / b.2);
+    let se = (va + vb).sqrt();
+    let dof = (va + vb).powi(2) / (va * va / (a.2 - 1.0) + vb * vb / (b.2 - 1.0));
+    let t = (a.0 - b.0) / se;
+    (
+        se,
+        dof,
+        2.0 * StudentsT::new(0.0, 1.0, dof).unwrap().cdf(-t.abs()),
+    )
+}
+
 fn json(args: &[&str]) -> Value {
     let o = bin(args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -47,10 +61,7 @@ fn compare_and_fits_match_hand_computations() {
         )
     };
     let ((ma, va), (mb, vb)) = (mv(&a), mv(&b));
-    let se = (va / 3.0 + vb / 3.0).sqrt();
-    let dof = (va / 3.0 + vb / 3.0).powi(2) / ((va / 3.0).powi(2) / 2.0 + (vb / 3.0).powi(2) / 2.0);
-    let t = (ma - mb) / se;
-    let p = 2.0 * StudentsT::new(0.0, 1.0, dof).unwrap().cdf(-t.abs());
+    let (se, dof, p) = welch_by_hand((ma, va, 3.0), (mb, vb, 3.0));
     let w = &c["welch"];
     assert!((w["diff"].as_f64().unwrap() - (ma - mb)).abs() < 1e-9);
     assert!((w["se"].as_f64().unwrap() - se).abs() < 1e-9);
@@ -210,12 +221,8 @@ fn measured_compares_each_group_with_an_experiment_by_welch() {
         .map(|i| synthetic_aor(false, 30.0, false, i))
         .collect();
     let m = a.iter().sum::<f64>() / 3.0;
-    let va = a.iter().map(|v| (v - m).powi(2)).sum::<f64>() / 2.0 / 3.0;
-    let vb = 0.81 / 50.0;
-    let se = (va + vb).sqrt();
-    let dof = (va + vb).powi(2) / (va * va / 2.0 + vb * vb / 49.0);
-    let t = (m - 27.5) / se;
-    let p = 2.0 * StudentsT::new(0.0, 1.0, dof).unwrap().cdf(-t.abs());
+    let va = a.iter().map(|v| (v - m).powi(2)).sum::<f64>() / 2.0;
+    let (se, _, p) = welch_by_hand((m, va, 3.0), (27.5, 0.81, 50.0));
     let w = &r["welch"];
     assert!(
         (w["diff"].as_f64().unwrap() - (m - 27.5)).abs() < 1e-9,

@@ -61,7 +61,7 @@ pub fn calibrate(cal: &CalibrationFile, opts: &DriveOptions) -> anyhow::Result<D
                 .collect(),
         });
         rounds.push(record);
-        let saved = save(cal, opts, &history, &rounds, None, None)?;
+        let saved = save(cal, opts, &history, &rounds, None)?;
         eprintln!("{}", round_line(&saved));
     };
     let validation = if cal.validation_seeds > 0 {
@@ -69,7 +69,7 @@ pub fn calibrate(cal: &CalibrationFile, opts: &DriveOptions) -> anyhow::Result<D
         let point = rounded(cal, &outcome.accepted);
         let vjobs = round_jobs(cal, history.len(), std::slice::from_ref(&point), &seeds)?;
         jobs.extend(vjobs.iter().cloned());
-        save(cal, opts, &history, &rounds, Some(&outcome), None)?;
+        save(cal, opts, &history, &rounds, None)?;
         let Some(rows) = run_round(cal, &jobs, &vjobs, opts)? else {
             return Ok(Driven::Interrupted);
         };
@@ -77,7 +77,7 @@ pub fn calibrate(cal: &CalibrationFile, opts: &DriveOptions) -> anyhow::Result<D
     } else {
         None
     };
-    let record = save(cal, opts, &history, &rounds, Some(&outcome), validation)?;
+    let record = save(cal, opts, &history, &rounds, validation)?;
     Ok(Driven::Done(Box::new(record)))
 }
 
@@ -189,9 +189,8 @@ fn point_record(
     for job in jobs {
         let result = rows
             .get(&job.key)
-            .filter(|r| r.state == "done")
-            .map(|r| &r.result)
-            .filter(|r| r.get("status").and_then(|s| s.as_str()) == Some("settled"));
+            .filter(|r| r.settled())
+            .map(|r| &r.result);
         let Some(result) = result else {
             excluded += 1;
             continue;
@@ -216,7 +215,6 @@ fn save(
     opts: &DriveOptions,
     history: &[Round],
     rounds: &[RoundRecord],
-    outcome: Option<&super::Outcome>,
     validation: Option<PointRecord>,
 ) -> anyhow::Result<CalibrationRecord> {
     let record = CalibrationRecord {
@@ -226,7 +224,6 @@ fn save(
         targets: cal.settings.targets.clone(),
         rounds: rounds.to_vec(),
         summary: summarize(&cal.settings, history),
-        outcome: outcome.cloned(),
         validation,
         validation_seeds: cal.validation_seeds,
         file_warnings: cal.warnings.clone(),

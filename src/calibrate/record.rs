@@ -13,9 +13,9 @@ pub struct CalibrationRecord {
     pub parameters: Vec<Parameter>,
     pub targets: Vec<Target>,
     pub rounds: Vec<RoundRecord>,
+    /// The posterior after each round and, once the calibration has stopped (converged
+    /// or out of budget), its outcome.
     pub summary: Summary,
-    /// Set once the calibration has stopped (converged or out of budget).
-    pub outcome: Option<Outcome>,
     /// The accepted point run on fresh seeds, once done (`None` while running, or when
     /// the file asks for no validation).
     pub validation: Option<PointRecord>,
@@ -52,7 +52,17 @@ impl CalibrationRecord {
             .sum()
     }
 
+    /// The validation's runs too.
+    pub fn runs_in_all(&self) -> usize {
+        self.runs() + self.validation.as_ref().map_or(0, |v| v.keys.len())
+    }
+
+    /// Set once the calibration has stopped (converged or out of budget).
+    pub fn outcome(&self) -> Option<&Outcome> {
+        self.summary.outcome.as_ref()
+    }
+
     pub fn is_done(&self) -> bool {
-        self.outcome.is_some() && (self.validation.is_some() || self.validation_seeds == 0)
+        self.outcome().is_some() && (self.validation.is_some() || self.validation_seeds == 0)
     }
 }

@@ -59,8 +59,7 @@ pub struct RoundRow {
 
 pub fn build(record: &CalibrationRecord) -> CalibrationReport<'_> {
     let post = record
-        .outcome
-        .as_ref()
+        .outcome()
         .map(|o| o.posterior.clone())
         .or_else(|| record.summary.rounds.last().map(|r| r.posterior.clone()));
     let parameters = record
@@ -69,7 +68,7 @@ pub fn build(record: &CalibrationRecord) -> CalibrationReport<'_> {
         .enumerate()
         .map(|(i, p)| ParameterRow {
             path: p.name.clone(),
-            accepted: record.outcome.as_ref().map(|o| o.accepted[i]),
+            accepted: record.outcome().map(|o| o.accepted[i]),
             mean: post.as_ref().map_or(f64::NAN, |s| s.mean[i]),
             sd: post.as_ref().map_or(f64::NAN, |s| s.sd[i]),
             tolerance: p.tolerance,
@@ -87,13 +86,7 @@ pub fn build(record: &CalibrationRecord) -> CalibrationReport<'_> {
         .iter()
         .enumerate()
         .map(|(t, target)| {
-            let measured = Summary {
-                n: target.n as usize,
-                mean: target.mean,
-                std: Some(target.sd),
-                min: f64::NAN,
-                max: f64::NAN,
-            };
+            let measured = Summary::measured(target.mean, target.sd, target.n as usize);
             let validation = record
                 .validation
                 .as_ref()
@@ -111,8 +104,8 @@ pub fn build(record: &CalibrationRecord) -> CalibrationReport<'_> {
         name: &record.name,
         file: &record.file,
         state: if record.is_done() { "done" } else { "running" },
-        stop: record.outcome.as_ref().map(|o| o.stop),
-        runs_used: record.runs() + record.validation.as_ref().map_or(0, |v| v.keys.len()),
+        stop: record.outcome().map(|o| o.stop),
+        runs_used: record.runs_in_all(),
         parameters,
         correlation: post.map(|p| p.correlation).unwrap_or_default(),
         targets,
@@ -140,7 +133,7 @@ fn round_rows(record: &CalibrationRecord) -> Vec<RoundRow> {
 
 fn warnings(record: &CalibrationRecord) -> Vec<String> {
     let mut out = record.file_warnings.clone();
-    let warnings = record.outcome.as_ref().map(|o| &o.warnings[..]);
+    let warnings = record.outcome().map(|o| &o.warnings[..]);
     for w in warnings.unwrap_or_default() {
         out.push(match w {
             Warning::TargetOutsideResponses { metric, target, seen_min, seen_max } => format!(

@@ -67,13 +67,7 @@ pub fn against(reports: &[Report], measured: &[Measured]) -> Vec<MeasuredRow> {
                 let Some(i) = r.metrics.iter().position(|x| x == &m.metric) else {
                     continue;
                 };
-                let reference = Summary {
-                    n: m.n,
-                    mean: m.mean,
-                    std: Some(m.sd),
-                    min: f64::NAN,
-                    max: f64::NAN,
-                };
+                let reference = Summary::measured(m.mean, m.sd, m.n);
                 rows.push(MeasuredRow {
                     campaign: r.campaign.clone(),
                     by: r.by.clone(),

@@ -125,11 +125,6 @@ pub fn series(rows: &[JobRow], by: &[String], x: &str, metrics: &[String]) -> Ve
     out
 }
 
-/// Whether a run counts: done and settled.
-pub fn settled(row: &JobRow) -> bool {
-    row.state == "done" && row.result.get("status").and_then(Value::as_str) == Some("settled")
-}
-
 /// A numeric result column of a run.
 pub fn metric(row: &JobRow, name: &str) -> Option<f64> {
     row.result.get(name).and_then(Value::as_f64)
@@ -139,7 +134,7 @@ pub fn metric(row: &JobRow, name: &str) -> Option<f64> {
 pub fn settled_summary(runs: &[&JobRow], name: &str) -> Option<super::Summary> {
     let values: Vec<f64> = runs
         .iter()
-        .filter(|r| settled(r))
+        .filter(|r| r.settled())
         .filter_map(|r| metric(r, name))
         .collect();
     super::summarize(&values)

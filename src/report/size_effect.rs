@@ -3,7 +3,7 @@
 //! `alpha(N) = a + b exp(c N)`, and `N_side = (N_part / V_box)^(1/3) L_eta`.
 
 use super::fit::{FitError, SizeFit, fit_size_effect};
-use super::series::{LeftOut, left_out, metric, param, series_params, settled, split_rows};
+use super::series::{LeftOut, left_out, metric, param, series_params, split_rows};
 use crate::dem::shape::ClumpTemplate;
 use crate::run::Job;
 use crate::scene::DeviceGeometry;
@@ -49,7 +49,7 @@ pub fn size_series(campaign: &CampaignRow, rows: &[JobRow]) -> Vec<SizeSeries> {
         .map(|(label, group)| {
             let mut runs = Vec::new();
             let mut without_angle = 0;
-            for r in group.iter().filter(|r| settled(r)) {
+            for r in group.iter().filter(|r| r.settled()) {
                 let n = param(r, "n_part").or_else(|| metric(r, "n_part"));
                 match (n, metric(r, "aor_deg")) {
                     (Some(n_part), Some(alpha_deg)) => runs.push(SizeRun {

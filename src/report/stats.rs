@@ -12,6 +12,20 @@ pub struct Summary {
     pub max: f64,
 }
 
+impl Summary {
+    /// A measurement known by its mean, standard deviation and sample size (an
+    /// experiment's), for Welch's test against runs; it has no min or max (NaN).
+    pub fn measured(mean: f64, sd: f64, n: usize) -> Self {
+        Self {
+            n,
+            mean,
+            std: Some(sd),
+            min: f64::NAN,
+            max: f64::NAN,
+        }
+    }
+}
+
 /// `None` for no values.
 pub fn summarize(values: &[f64]) -> Option<Summary> {
     let n = values.len();

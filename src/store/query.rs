@@ -48,6 +48,13 @@ pub struct JobRow {
     pub result: Map<String, Value>,
 }
 
+impl JobRow {
+    /// Whether the run counts in statistics: done, and its result settled.
+    pub fn settled(&self) -> bool {
+        self.state == "done" && self.result.get("status").and_then(Value::as_str) == Some("settled")
+    }
+}
+
 /// A job that is running, interrupted, or out at Slurm, with its progress record as the
 /// local pool stored it (cluster jobs keep theirs in a file).
 #[derive(Clone, Debug)]

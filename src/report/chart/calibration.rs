@@ -22,7 +22,7 @@ pub fn figure(record: &CalibrationRecord) -> Figure {
     }
     let columns = if panels.len() > 1 { 2 } else { 1 };
     let rows = panels.len().div_ceil(columns) as u32;
-    let runs = record.runs() + record.validation.as_ref().map_or(0, |v| v.keys.len());
+    let runs = record.runs_in_all();
     let mut footer = vec![format!(
         "{runs} runs in {} rounds{}; error bars: posterior sd (convergence), standard error of the point mean (responses); band: the measurement's mean ± sd",
         record.rounds.len(),
@@ -60,7 +60,7 @@ fn convergence(record: &CalibrationRecord, i: usize, name: &str, tolerance: f64)
         marks,
         join: true,
     }];
-    if let Some(o) = &record.outcome {
+    if let Some(o) = record.outcome() {
         layers.push(Layer::Band {
             name: Some(format!("accepted ± tolerance {tolerance}")),
             color: 2,
@@ -200,7 +200,7 @@ fn posterior_map(record: &CalibrationRecord, grid: &PosteriorGrid) -> Panel {
             points: inner,
         },
     ];
-    if let Some(o) = &record.outcome {
+    if let Some(o) = record.outcome() {
         layers.push(Layer::Marks {
             name: Some("accepted".into()),
             color: 1,

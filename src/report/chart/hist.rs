@@ -4,7 +4,7 @@
 use super::SIZE;
 use super::figure::{Axis, Figure, Layer, Panel};
 use super::labels::{label, name};
-use crate::report::series::{LeftOut, left_out, metric, settled, split_rows};
+use crate::report::series::{LeftOut, left_out, metric, split_rows};
 use crate::report::stats::summarize;
 use crate::store::JobRow;
 
@@ -21,7 +21,7 @@ pub fn figure(
         .map(|(l, g)| {
             let v = g
                 .iter()
-                .filter(|r| settled(r))
+                .filter(|r| r.settled())
                 .filter_map(|r| metric(r, y))
                 .collect();
             (l, v, left_out(&g))

@@ -4,7 +4,7 @@
 use super::SIZE_TWO;
 use super::figure::{Axis, Figure, Layer, Mark, Panel};
 use super::labels::label;
-use crate::report::series::{LeftOut, left_out, metric, settled, split_rows};
+use crate::report::series::{LeftOut, left_out, metric, split_rows};
 use crate::store::{CampaignRow, JobRow};
 
 /// Critical-state line parameters.
@@ -30,7 +30,7 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], by: &[String], csl: Optio
     for (i, (name, group)) in split_rows(rows, by).into_iter().enumerate() {
         let l = left_out(&group);
         left.absorb(&l);
-        let runs: Vec<&&JobRow> = group.iter().filter(|r| settled(r)).collect();
+        let runs: Vec<&&JobRow> = group.iter().filter(|r| r.settled()).collect();
         let pts: Vec<(f64, f64)> = runs
             .iter()
             .filter_map(|r| Some((metric(r, "mean_stress_pa")?, metric(r, "void_ratio_final")?)))
