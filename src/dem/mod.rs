@@ -3,6 +3,7 @@
 //! elsewhere.
 
 pub mod bodies;
+pub mod contact;
 pub mod contact_law;
 pub mod distribution;
 pub mod energy;
@@ -10,6 +11,7 @@ pub mod error;
 pub mod material;
 pub mod neighbors;
 pub mod packing_scene;
+pub mod params;
 mod pieces;
 pub mod potential;
 mod rows;

@@ -6,25 +6,15 @@
 
 use super::minimax::{Minimax, NotConverged, Potential, Start, minimise_max};
 use super::shape::{Posed, bracketed_root};
+use crate::dem::contact::ContactGeometry;
 use nalgebra::Vector3;
-
-/// A touching contact's geometry.
-#[derive(Clone, Copy, Debug)]
-pub struct PairGeometry {
-    /// Unit normal from A toward B.
-    pub normal: Vector3<f64>,
-    /// Chord length between the surfaces along the normal, m (> 0).
-    pub overlap: f64,
-    /// Midpoint of the chord.
-    pub point: Vector3<f64>,
-}
 
 /// What detection found between two particles.
 #[derive(Clone, Copy, Debug)]
 pub struct Detection {
     pub minimax: Minimax,
     /// `None` when `max(f_A, f_B) >= 0` at the optimum: the particles are apart.
-    pub touch: Option<PairGeometry>,
+    pub touch: Option<ContactGeometry>,
 }
 
 /// Detects the contact of `a` and `b`, starting the solver at `start`.
@@ -47,7 +37,7 @@ pub fn detect(a: &Posed, b: &Posed, start: Start) -> Result<Detection, NotConver
     let s_b = exit_distance(b, &x, &(-normal), reach);
     Ok(Detection {
         minimax,
-        touch: Some(PairGeometry {
+        touch: Some(ContactGeometry {
             normal,
             overlap: s_a + s_b,
             point: x + normal * (0.5 * (s_a - s_b)),

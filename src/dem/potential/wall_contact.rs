@@ -11,9 +11,10 @@
 //! * A line contact (live edge, segment or circle) is at the edge point where `f` is least;
 //!   the normal is `-grad f` there and the overlap the distance to the surface along it.
 
-use super::contact::{PairGeometry, exit_distance};
+use super::contact::exit_distance;
 use super::minimax::{Minimax, NotConverged, Potential, Start, minimise_max};
 use super::shape::{Eval, Posed, bracketed_root};
+use crate::dem::contact::ContactGeometry;
 use crate::dem::walls::{Wall, WallShape};
 use nalgebra::{Matrix3, Vector3};
 
@@ -40,7 +41,7 @@ impl Potential for HalfSpace {
 /// A particle–wall contact: geometry (normal from the wall toward the particle) and the
 /// minimax state to warm-start from, when a face was solved.
 pub struct WallDetection {
-    pub touch: Option<PairGeometry>,
+    pub touch: Option<ContactGeometry>,
     pub minimax: Option<Minimax>,
 }
 
@@ -174,7 +175,7 @@ fn face(
     let surface = x - n * s_p;
     let overlap = s_p + s_w;
     let point = surface + n * (0.5 * overlap);
-    let touch = (overlap > 0.0 && inside(&point)).then_some(PairGeometry {
+    let touch = (overlap > 0.0 && inside(&point)).then_some(ContactGeometry {
         normal: n,
         overlap,
         point,
@@ -186,7 +187,7 @@ fn face(
 }
 
 /// The deepest of several edge contacts.
-fn deepest(hits: impl Iterator<Item = Option<PairGeometry>>) -> WallDetection {
+fn deepest(hits: impl Iterator<Item = Option<ContactGeometry>>) -> WallDetection {
     let touch = hits
         .flatten()
         .max_by(|a, b| a.overlap.total_cmp(&b.overlap));
@@ -198,7 +199,7 @@ fn deepest(hits: impl Iterator<Item = Option<PairGeometry>>) -> WallDetection {
 
 /// Line contact with the segment `[e0, e1]`: `f` is convex along it, so its least value is
 /// at an end or at the root of the derivative.
-fn segment(p: &Posed, e0: Vector3<f64>, e1: Vector3<f64>) -> Option<PairGeometry> {
+fn segment(p: &Posed, e0: Vector3<f64>, e1: Vector3<f64>) -> Option<ContactGeometry> {
     let len = (e1 - e0).norm();
     let d = (e1 - e0) / len;
     let slope = |s: f64| {
@@ -250,14 +251,14 @@ fn circle(
 }
 
 /// The contact at edge point `y` if it lies inside the particle.
-fn edge_touch(p: &Posed, y: Vector3<f64>) -> Option<PairGeometry> {
+fn edge_touch(p: &Posed, y: Vector3<f64>) -> Option<ContactGeometry> {
     let e = p.eval(&y);
     if e.f >= 0.0 {
         return None;
     }
     let out = e.grad.normalize();
     let overlap = exit_distance(p, &y, &out, 4.0 * p.shape.big_r);
-    Some(PairGeometry {
+    Some(ContactGeometry {
         normal: -out,
         overlap,
         point: y + out * (0.5 * overlap),

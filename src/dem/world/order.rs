@@ -68,10 +68,10 @@ impl World {
         // spheres' new indices, the order the merge with the next candidates needs.
         self.pairs.renumber_spheres(&new_sphere);
         // Wall slots are sorted by (wall, sphere key): only the index changes.
-        for w in &mut self.wall_slots {
-            w.sphere = new_sphere[w.sphere as usize];
+        for w in &mut self.sphere_walls.slots {
+            w.a = new_sphere[w.a as usize];
         }
-        self.build_adjacency();
+        self.index_bodies();
     }
 }
 

@@ -14,8 +14,9 @@
 //! rebuild (it may touch again), and is then closed: a parted state holds nothing the law
 //! reads again except the drawn properties, which are drawn again from the same seed.
 
-use super::{ContactOut, NO_FORCE};
 use crate::dem::bodies::{inverse, permute, renumber, retain_by};
+use crate::dem::contact::gather::{Adjacency, Outputs, entry};
+use crate::dem::contact::{ContactOut, NO_FORCE};
 use crate::dem::contact_law::{ContactState, Dissipation};
 use crate::dem::split::{CANDIDATE_PIECE, piece};
 use rayon::prelude::*;
@@ -53,6 +54,15 @@ pub(super) struct SpherePairs {
     /// Candidate block `b`'s contacts among the ordered ones:
     /// `block_first[b]..block_first[b + 1]`.
     block_first: Vec<u32>,
+    /// Each body's candidates, in candidate order (the gather's).
+    pub by_body: Adjacency,
+}
+
+impl Outputs for SpherePairs {
+    #[inline]
+    fn output(&self, k: usize) -> &ContactOut {
+        self.gather_out(k)
+    }
 }
 
 /// The contact pass's share of the pairs: the candidates, and for each block of them its
@@ -81,6 +91,17 @@ impl SpherePairs {
     #[inline]
     pub fn gather_out(&self, k: usize) -> &ContactOut {
         self.out.get(self.contact[k] as usize).unwrap_or(&NO_FORCE)
+    }
+
+    /// Each body's entries, in candidate order; `body` maps a sphere to its body.
+    pub fn index_bodies(&mut self, n_bodies: usize, body: impl Fn(u32) -> u32) {
+        let ab = &self.ab;
+        self.by_body = Adjacency::build(
+            n_bodies,
+            ab.iter()
+                .enumerate()
+                .flat_map(|(k, &(a, b))| [(body(a), entry(k, false)), (body(b), entry(k, true))]),
+        );
     }
 
     /// Candidate `k`'s contact state, if it has one.

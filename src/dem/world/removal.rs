@@ -32,21 +32,22 @@ impl World {
             ledger.contacts.close(p, k, Dissipation::default(), 0.0)
         });
 
-        let wall_keep: Vec<bool> = self
-            .wall_slots
+        let walls = &mut self.sphere_walls;
+        let wall_keep: Vec<bool> = walls
+            .slots
             .iter()
-            .map(|w| sphere_keep[w.sphere as usize])
+            .map(|w| sphere_keep[w.a as usize])
             .collect();
-        for (w, _) in self.wall_slots.iter().zip(&wall_keep).filter(|(_, k)| !**k) {
+        for (w, _) in walls.slots.iter().zip(&wall_keep).filter(|(_, k)| !**k) {
             self.ledger
                 .contacts
                 .close(&w.state, k, w.dissipated, w.work);
         }
-        retain_by(&mut self.wall_slots, &wall_keep);
-        retain_by(&mut self.wall_out, &wall_keep);
-        for w in &mut self.wall_slots {
-            w.sphere = new_sphere[w.sphere as usize];
+        retain_by(&mut walls.slots, &wall_keep);
+        retain_by(&mut walls.out, &wall_keep);
+        for w in &mut walls.slots {
+            w.a = new_sphere[w.a as usize];
         }
-        self.build_adjacency();
+        self.index_bodies();
     }
 }

@@ -12,14 +12,15 @@
 //! renumbering cycle), whether the lists are due, and the spheres' and walls' positions
 //! at the last rebuild, from which the restore builds the same candidate lists again, so
 //! the next rebuild comes at the same step; for potential particles, their contact set as
-//! it stands (`potential::set::saved`); the sleep counters. Not saved: wall contacts
+//! it stands (`potential::model::saved`); the sleep counters. Not saved: wall contacts
 //! parted since the last rebuild that keep no books (their properties are drawn again from
 //! the seed if they touch again); the stage times, which start again.
 
-use super::{ContactOut, Ledger, World};
+use super::{Ledger, World};
 use crate::codec::{Reader, Writer};
+use crate::dem::contact::ContactOut;
 use crate::dem::contact_law::{ContactState, Dissipation};
-use crate::dem::potential::PotentialSet;
+use crate::dem::potential::PotentialModel;
 use nalgebra::Vector3;
 use std::collections::HashMap;
 
@@ -119,21 +120,22 @@ impl World {
         w.u64(ordered as u64);
 
         // A wall contact keeps its own books while it is listed, parted or not.
-        let slots: Vec<usize> = (0..self.wall_slots.len())
+        let walls = &self.sphere_walls;
+        let slots: Vec<usize> = (0..walls.len())
             .filter(|&k| {
-                let s = &self.wall_slots[k];
+                let s = &walls.slots[k];
                 s.state.touching() || s.dissipated != Dissipation::default() || s.work != 0.0
             })
             .collect();
         w.u64(slots.len() as u64);
         for &k in &slots {
-            let s = &self.wall_slots[k];
-            w.u32(s.wall);
-            w.u64(s.key);
+            let s = &walls.slots[k];
+            w.u32(s.b);
+            w.u64(s.key.1);
             s.state.write(&mut w, k_springs);
             s.dissipated.write(&mut w);
             w.f64(s.work);
-            put_out(&mut w, &self.wall_out[k]);
+            put_out(&mut w, &walls.out[k]);
         }
 
         w.u64(self.rebuilds);
@@ -227,7 +229,7 @@ impl World {
         r: &mut Reader,
         bodies: usize,
         walls: usize,
-    ) -> Result<Option<Box<PotentialSet>>, String> {
+    ) -> Result<Option<Box<PotentialModel>>, String> {
         let saved_potential = r.u32()? == 1;
         let mut potential = self.potential.clone();
         match (&mut potential, saved_potential) {
@@ -302,10 +304,11 @@ impl World {
             .collect::<Result<Vec<_>, String>>()?;
         self.pairs.install_layout(pairs, contacts.ordered)?;
         let mut slots = contacts.walls;
-        for (k, slot) in self.wall_slots.iter_mut().enumerate() {
-            if let Some((state, dissipated, work, out)) = slots.remove(&(slot.wall, slot.key)) {
+        let walls = &mut self.sphere_walls;
+        for (slot, slot_out) in walls.slots.iter_mut().zip(walls.out.iter_mut()) {
+            if let Some((state, dissipated, work, out)) = slots.remove(&slot.key) {
                 (slot.state, slot.dissipated, slot.work) = (state, dissipated, work);
-                self.wall_out[k] = out;
+                *slot_out = out;
             }
         }
         // A parted wall contact that is no longer a candidate closes, as at a rebuild (in
@@ -341,7 +344,7 @@ struct Saved {
     built_spheres: Vec<Vector3<f64>>,
     built_walls: Vec<Vector3<f64>>,
     sleep_stats: super::SleepStats,
-    potential: Option<Box<PotentialSet>>,
+    potential: Option<Box<PotentialModel>>,
 }
 
 /// A wall contact's state, books, work and output, by (wall, sphere key).

@@ -10,32 +10,10 @@
 //! and wake requests are flags whose final set does not depend on the order they are set in.
 
 use super::World;
+pub use crate::dem::params::{SleepRule, is_calm};
 use crate::dem::split::{SLEEP_PIECE, piece};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
-
-/// The switch and its two thresholds.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SleepRule {
-    /// A body is calm while `v^2 + omega.L / m` (twice its kinetic energy per unit mass)
-    /// stays below `speed^2`, m/s.
-    pub speed: f64,
-    /// Steps a body, and every body it touches, must have been calm before it may sleep.
-    pub calm_steps: u32,
-}
-
-impl SleepRule {
-    /// Whether a body moving at `v` wakes a sleeping body it touches: above
-    /// [`WAKE_SPEED_FACTOR`] times the calm speed (a margin, so that grains creeping about
-    /// the calm speed do not wake and put their neighbours to sleep over and over).
-    #[inline]
-    pub fn wakes(&self, v: &nalgebra::Vector3<f64>) -> bool {
-        v.norm_squared() > (WAKE_SPEED_FACTOR * self.speed).powi(2)
-    }
-}
-
-/// The wake speed over the calm speed.
-pub const WAKE_SPEED_FACTOR: f64 = 3.0;
 
 /// Steps between two passes that put calm bodies to sleep (waking is immediate).
 pub const SLEEP_PASS_INTERVAL: u64 = 10;
@@ -62,19 +40,6 @@ impl SleepStats {
             self.asleep_body_steps as f64 / self.body_steps as f64
         }
     }
-}
-
-/// Whether a body of mass `m` with velocity `v`, angular velocity `w` and angular
-/// momentum `l` is calm by `rule`.
-#[inline]
-pub fn is_calm(
-    rule: &SleepRule,
-    v: &nalgebra::Vector3<f64>,
-    w: &nalgebra::Vector3<f64>,
-    l: &nalgebra::Vector3<f64>,
-    m: f64,
-) -> bool {
-    v.norm_squared() + w.dot(l) / m < rule.speed * rule.speed
 }
 
 /// Wake requests, one flag per body.
@@ -144,7 +109,11 @@ impl World {
             return;
         }
         let (pairs, spheres, walls) = (&self.pairs, &self.spheres, &self.walls);
-        let (adj_p, adj_w, slots) = (&self.body_pairs, &self.body_walls, &self.wall_slots);
+        let (adj_p, adj_w, slots) = (
+            &self.pairs.by_body,
+            &self.sphere_walls.by_body,
+            &self.sphere_walls.slots,
+        );
         let settled = |k: usize| b.asleep[k] || b.calm_steps[k] >= rule.calm_steps;
         let falling: Vec<usize> = (0..b.len())
             .into_par_iter()
@@ -162,9 +131,9 @@ impl World {
                     !touching || settled(spheres.body[other as usize] as usize)
                 });
                 let no_moving_wall = adj_w.of(k).iter().all(|&e| {
-                    let w = &slots[e as usize];
+                    let w = &slots[(e >> 1) as usize];
                     !w.state.touching()
-                        || walls[w.wall as usize].velocity == nalgebra::Vector3::zeros()
+                        || walls[w.b as usize].velocity == nalgebra::Vector3::zeros()
                 });
                 partners_settled && no_moving_wall
             })

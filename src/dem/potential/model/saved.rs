@@ -1,10 +1,12 @@
-//! A potential-particle set's state as words for a saved world: every listed slot in list
+//! A potential-particle model's state as words for a saved world: every listed slot in list
 //! order (state, books, warm start, output), the poses and wall positions of the last
 //! rebuild, the detection counters and the books of closed slots. Restored as it was, not
 //! rebuilt, so the restored world goes on bit for bit.
 
-use super::{PairSlot, PotentialSet, SlotOut, WallSlot, Warm};
+use super::{PotentialModel, Warm};
 use crate::codec::{Reader, Writer};
+use crate::dem::contact::ContactOut;
+use crate::dem::contact::list::Slot;
 use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
 
 fn put_slot_common(
@@ -38,13 +40,13 @@ fn read_slot_common(r: &mut Reader) -> Result<Common, String> {
     Ok((state, dissipated, has_warm.then_some(warm)))
 }
 
-fn put_out(w: &mut Writer, o: &SlotOut) {
+fn put_out(w: &mut Writer, o: &ContactOut) {
     w.vec3(&o.force);
     w.vec3(&o.point);
 }
 
-fn read_out(r: &mut Reader) -> Result<SlotOut, String> {
-    Ok(SlotOut {
+fn read_out(r: &mut Reader) -> Result<ContactOut, String> {
+    Ok(ContactOut {
         force: r.vec3()?,
         point: r.vec3()?,
     })
@@ -53,24 +55,24 @@ fn read_out(r: &mut Reader) -> Result<SlotOut, String> {
 /// Bytes of one slot's common part, for the reader's count checks.
 const COMMON: usize = 8 * 10 + 8 * 2 + 4 + 8 * 4;
 
-impl PotentialSet {
+impl PotentialModel {
     pub(crate) fn save(&self, w: &mut Writer, k: Stiffness) {
         w.u64(self.pairs.len() as u64);
-        for (s, out) in self.pairs.iter().zip(&self.pair_out) {
+        for (s, out) in self.pairs.slots.iter().zip(&self.pairs.out) {
             w.u32(s.a);
             w.u32(s.b);
             w.u32(s.key.0);
             w.u32(s.key.1);
-            put_slot_common(w, &s.state, &s.dissipated, &s.warm, k);
+            put_slot_common(w, &s.state, &s.dissipated, &s.extra, k);
             put_out(w, out);
         }
         w.u64(self.walls.len() as u64);
-        for (s, out) in self.walls.iter().zip(&self.wall_out) {
-            w.u32(s.body);
-            w.u32(s.wall);
+        for (s, out) in self.walls.slots.iter().zip(&self.walls.out) {
+            w.u32(s.a);
+            w.u32(s.b);
             w.u32(s.key.0);
             w.u32(s.key.1);
-            put_slot_common(w, &s.state, &s.dissipated, &s.warm, k);
+            put_slot_common(w, &s.state, &s.dissipated, &s.extra, k);
             w.f64(s.work);
             put_out(w, out);
         }
@@ -119,13 +121,14 @@ impl PotentialSet {
             let (a, b) = (body(r.u32()?)?, body(r.u32()?)?);
             let key = (r.u32()?, r.u32()?);
             let (state, dissipated, warm) = read_slot_common(r)?;
-            pairs.push(PairSlot {
+            pairs.push(Slot {
                 a,
                 b,
                 key,
                 state,
                 dissipated,
-                warm,
+                work: 0.0,
+                extra: warm,
             });
             pair_out.push(read_out(r)?);
         }
@@ -141,14 +144,14 @@ impl PotentialSet {
             }
             let key = (r.u32()?, r.u32()?);
             let (state, dissipated, warm) = read_slot_common(r)?;
-            walls.push(WallSlot {
-                body: b,
-                wall,
+            walls.push(Slot {
+                a: b,
+                b: wall,
                 key,
                 state,
                 dissipated,
-                warm,
                 work: r.f64()?,
+                extra: warm,
             });
             wall_out.push(read_out(r)?);
         }
@@ -178,9 +181,10 @@ impl PotentialSet {
         ] {
             *v = r.f64()?;
         }
-        (self.pairs, self.pair_out, self.walls, self.wall_out) = (pairs, pair_out, walls, wall_out);
+        (self.pairs.slots, self.pairs.out) = (pairs, pair_out);
+        (self.walls.slots, self.walls.out) = (walls, wall_out);
         (self.built, self.built_walls) = (built, built_walls);
-        self.build_adjacency(n_bodies);
+        self.index_bodies(n_bodies);
         Ok(())
     }
 }

@@ -1,0 +1,158 @@
+//! The contact store of the kinds that keep a slot per candidate (sphere–wall, potential
+//! particle pairs and walls; the sphere pairs keep state only where they touch, see
+//! `world::pairs`): slots sorted by their key, each with its state and books, the outputs
+//! the gather reads, and each body's entries.
+
+use super::ContactOut;
+use super::gather::{Adjacency, Outputs, entry};
+use super::view::{ContactView, Partner};
+use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
+use crate::dem::energy::{ClosedContacts, EnergyReport};
+use crate::dem::slots::merge;
+
+/// One candidate's contact. For a pair, `a` and `b` are its two partners (`b` takes the
+/// output's force); for a wall contact, `a` is the sphere or body and `b` the wall.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Slot<K, X> {
+    pub a: u32,
+    pub b: u32,
+    /// The contact's identity across rebuilds (stable keys, not indices).
+    pub key: K,
+    pub state: ContactState,
+    /// What this contact has dissipated, J.
+    pub dissipated: Dissipation,
+    /// Work a wall has done on the body, J (zero for a pair).
+    pub work: f64,
+    /// What a kind keeps besides (a potential contact's warm start).
+    pub extra: X,
+}
+
+#[derive(Clone, Debug, Default)]
+pub(crate) struct KeyedContacts<K, X = ()> {
+    pub slots: Vec<Slot<K, X>>,
+    pub out: Vec<ContactOut>,
+    pub by_body: Adjacency,
+}
+
+impl<K: Ord + Copy + Default, X: Default> KeyedContacts<K, X> {
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// Merges the new candidates `(key, a, b)`, sorted by key: a key that persists keeps its
+    /// slot (state, books and output), a new one starts afresh, and a slot whose key is gone
+    /// is booked into `closed`.
+    pub fn rebuild(&mut self, cand: &[(K, u32, u32)], closed: &mut ClosedContacts, k: Stiffness) {
+        merge(
+            &mut self.slots,
+            &mut self.out,
+            cand.len(),
+            |c| cand[c],
+            |_, s| s.key,
+            |key, a, b| Slot {
+                a,
+                b,
+                key,
+                ..Slot::default()
+            },
+            |s, a, b| (s.a, s.b) = (a, b),
+            |s| closed.close(&s.state, k, s.dissipated, s.work),
+        );
+    }
+}
+
+impl<K, X> KeyedContacts<K, X> {
+    /// Each body's entries of a pair store, in slot order; `body` maps a partner to its body.
+    pub fn index_pairs(&mut self, n_bodies: usize, body: impl Fn(u32) -> u32) {
+        let slots = &self.slots;
+        self.by_body = Adjacency::build(
+            n_bodies,
+            slots
+                .iter()
+                .enumerate()
+                .flat_map(|(s, c)| [(body(c.a), entry(s, false)), (body(c.b), entry(s, true))]),
+        );
+    }
+
+    /// Each body's entries of a wall store, in slot order.
+    pub fn index_walls(&mut self, n_bodies: usize, body: impl Fn(u32) -> u32) {
+        let slots = &self.slots;
+        self.by_body = Adjacency::build(
+            n_bodies,
+            slots
+                .iter()
+                .enumerate()
+                .map(|(s, c)| (body(c.a), entry(s, true))),
+        );
+    }
+
+    /// Every contact draws its properties again at its next touch (a new contact model).
+    pub fn redraw_properties(&mut self) {
+        for s in &mut self.slots {
+            s.state.forget_props();
+        }
+    }
+
+    /// Adds the contacts' springs and books to `r`, slot by slot.
+    pub fn add_energy(&self, r: &mut EnergyReport, k: Stiffness) {
+        for s in &self.slots {
+            r.add_springs(&s.state, k);
+            r.add_books(s.dissipated, s.work);
+        }
+    }
+
+    /// The touching contacts of a pair store; `who` maps a partner to its body and member.
+    pub fn pair_views(
+        &self,
+        k: Stiffness,
+        who: impl Fn(u32) -> (usize, u32),
+    ) -> impl Iterator<Item = ContactView> {
+        self.touching().map(move |(s, out)| {
+            let ((body_a, member_a), (index, member)) = (who(s.a), who(s.b));
+            ContactView {
+                body_a,
+                member_a,
+                other: Partner::Body { index, member },
+                point: out.point,
+                force_on_a: -out.force,
+                overlap: s.state.overlap(),
+                normal_force: s.state.normal_force(k),
+            }
+        })
+    }
+
+    /// The touching contacts of a wall store; `who` maps a sphere or body to its body and
+    /// member.
+    pub fn wall_views(
+        &self,
+        k: Stiffness,
+        who: impl Fn(u32) -> (usize, u32),
+    ) -> impl Iterator<Item = ContactView> {
+        self.touching().map(move |(s, out)| {
+            let (body_a, member_a) = who(s.a);
+            ContactView {
+                body_a,
+                member_a,
+                other: Partner::Wall(s.b as usize),
+                point: out.point,
+                force_on_a: out.force,
+                overlap: s.state.overlap(),
+                normal_force: s.state.normal_force(k),
+            }
+        })
+    }
+
+    fn touching(&self) -> impl Iterator<Item = (&Slot<K, X>, &ContactOut)> {
+        self.slots
+            .iter()
+            .zip(&self.out)
+            .filter(|(s, _)| s.state.touching())
+    }
+}
+
+impl<K, X> Outputs for KeyedContacts<K, X> {
+    #[inline]
+    fn output(&self, index: usize) -> &ContactOut {
+        &self.out[index]
+    }
+}

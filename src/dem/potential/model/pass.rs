@@ -1,0 +1,214 @@
+//! The potential particles' contact pass: per slot, the geometry from the minimax solver
+//! (warm-started from the slot's last point, cold on failure), then the one contact law.
+
+use super::super::contact::detect;
+use super::super::minimax::{Minimax, NotConverged, Start};
+use super::super::wall_contact::detect_wall;
+use super::{DetectionStats, PotentialModel, Warm, bound, posed};
+use crate::dem::bodies::{Bodies, Spheres};
+use crate::dem::contact::geometry::ContactGeometry;
+use crate::dem::contact::id::Worst;
+use crate::dem::contact::law::{Motion, against_wall, between_bodies, draw_once, effective_mass};
+use crate::dem::contact::list::Slot;
+use crate::dem::contact::{ContactId, ContactOut};
+use crate::dem::material::{pair_identity, wall_identity};
+use crate::dem::params::Params;
+use crate::dem::potential::PotentialGrain;
+use crate::dem::split::{POTENTIAL_PIECE, piece};
+use crate::dem::walls::Wall;
+use rayon::prelude::*;
+
+type PotentialSlot = Slot<(u32, u32), Option<Warm>>;
+
+impl PotentialModel {
+    /// Detection and contact law over every candidate (after a rebuild when one is due);
+    /// returns the largest overlap over the smaller rounding radius and where it is.
+    pub(crate) fn contact_pass(
+        &mut self,
+        bodies: &Bodies,
+        walls: &[Wall],
+        params: &Params,
+    ) -> Worst {
+        if self.needs_rebuild(bodies, walls) {
+            let skin = self.skin_for(params.skin_fraction);
+            self.rebuild(bodies, walls, skin, params.contact.stiffness());
+        }
+        let grains = &self.grains;
+        let (worst_p, stats_p) = (self.pairs.slots.par_iter_mut())
+            .zip(self.pairs.out.par_iter_mut())
+            .enumerate()
+            .with_min_len(piece(POTENTIAL_PIECE))
+            .map(|(s, (slot, out))| {
+                let (ratio, stats) = pair_contact(grains, bodies, params, slot, out);
+                let at = ContactId::PotentialPair(s as u32);
+                (Worst { ratio, at }, stats)
+            })
+            .reduce(
+                || (Worst::none(ContactId::PotentialPair(0)), Default::default()),
+                |a, b| (a.0.max(b.0), a.1.add(b.1)),
+            );
+        let (worst_w, stats_w) = (self.walls.slots.par_iter_mut())
+            .zip(self.walls.out.par_iter_mut())
+            .enumerate()
+            .with_min_len(piece(POTENTIAL_PIECE))
+            .map(|(s, (slot, out))| {
+                let (ratio, stats) = wall_contact(grains, bodies, walls, params, slot, out);
+                let at = ContactId::PotentialWall(s as u32);
+                (Worst { ratio, at }, stats)
+            })
+            .reduce(
+                || (Worst::none(ContactId::PotentialWall(0)), Default::default()),
+                |a, b| (a.0.max(b.0), a.1.add(b.1)),
+            );
+        self.stats = self.stats.add(stats_p).add(stats_w);
+        worst_p.max(worst_w)
+    }
+}
+
+/// One pair: returns its overlap over the smaller rounding radius (0 apart) and the solver's
+/// counters.
+fn pair_contact(
+    grains: &[PotentialGrain],
+    b: &Bodies,
+    p: &Params,
+    slot: &mut PotentialSlot,
+    out: &mut ContactOut,
+) -> (f64, DetectionStats) {
+    let (ka, kb) = (slot.a as usize, slot.b as usize);
+    let (pa, pb) = (posed(grains, b, ka), posed(grains, b, kb));
+    let mut stats = DetectionStats::default();
+    let reach = bound(grains, b, ka) + bound(grains, b, kb);
+    let touch = if (pb.center - pa.center).norm() >= reach {
+        Ok(None)
+    } else {
+        let cold = Start {
+            point: pa.center + (pb.center - pa.center) * (bound(grains, b, ka) / reach),
+            lambda_a: None,
+        };
+        let warm = slot.extra.map(|w| Start {
+            point: pa.center + pa.orientation * w.local,
+            lambda_a: Some(w.lambda_a),
+        });
+        solve(&mut stats, warm, cold, |s| {
+            detect(&pa, &pb, s).map(|d| (d.touch, Some(d.minimax)))
+        })
+        .map(|(touch, m)| {
+            let m = m.expect("a pair's detection has a minimax point");
+            slot.extra = Some(Warm {
+                local: pa.local(&m.point),
+                lambda_a: m.lambda_a,
+            });
+            touch
+        })
+    };
+    let Some(g) = settle(touch, slot, out, p.dt) else {
+        return (0.0, stats);
+    };
+    let (kya, kyb) = (
+        Spheres::key_of(slot.key.0, 0),
+        Spheres::key_of(slot.key.1, 0),
+    );
+    draw_once(&mut slot.state, p, pair_identity(kya, kyb), false, || {
+        effective_mass(b, ka, kb)
+    });
+    let (ma, mb) = (Motion::of(b, ka), Motion::of(b, kb));
+    let springs = p.contact.stiffness();
+    let (o, dissipated) = between_bodies(&mut slot.state, springs, &g, &ma, &mb, p.dt);
+    slot.dissipated += dissipated;
+    *out = o;
+    (g.overlap / pa.shape.r.min(pb.shape.r), stats)
+}
+
+/// One body against one wall, as [`pair_contact`].
+fn wall_contact(
+    grains: &[PotentialGrain],
+    b: &Bodies,
+    walls: &[Wall],
+    p: &Params,
+    slot: &mut PotentialSlot,
+    out: &mut ContactOut,
+) -> (f64, DetectionStats) {
+    let k = slot.a as usize;
+    let wall = &walls[slot.b as usize];
+    let posed = posed(grains, b, k);
+    let bound = bound(grains, b, k);
+    let mut stats = DetectionStats::default();
+    let warm = slot.extra.map(|w| Start {
+        point: posed.center + posed.orientation * w.local,
+        lambda_a: Some(w.lambda_a),
+    });
+    let cold = Start {
+        point: posed.center,
+        lambda_a: None,
+    };
+    let touch = solve(&mut stats, warm, cold, |s| {
+        // A cold start lets the face choose its own start point.
+        let start = s.lambda_a.is_some().then_some(s);
+        detect_wall(&posed, bound, wall, start).map(|d| (d.touch, d.minimax))
+    })
+    .map(|(touch, m)| {
+        slot.extra = m.map(|m| Warm {
+            local: posed.local(&m.point),
+            lambda_a: m.lambda_a,
+        });
+        touch
+    });
+    let Some(g) = settle(touch, slot, out, p.dt) else {
+        return (0.0, stats);
+    };
+    let key = Spheres::key_of(slot.key.1, 0);
+    draw_once(&mut slot.state, p, wall_identity(key, slot.b), true, || {
+        b.mass[k]
+    });
+    let springs = p.contact.stiffness();
+    let motion = Motion::of(b, k);
+    let (o, dissipated) = against_wall(&mut slot.state, springs, &g, &motion, &wall.velocity, p.dt);
+    slot.dissipated += dissipated;
+    slot.work += o.force.dot(&wall.velocity) * p.dt;
+    *out = o;
+    (g.overlap / posed.shape.r, stats)
+}
+
+/// The geometry of a touching contact; a contact found apart is released (its output
+/// zeroed, what its spring held booked), and one left unresolved keeps the previous step's
+/// force for this one (counted in the stats).
+fn settle(
+    touch: Result<Option<ContactGeometry>, ()>,
+    slot: &mut PotentialSlot,
+    out: &mut ContactOut,
+    dt: f64,
+) -> Option<ContactGeometry> {
+    match touch {
+        Ok(Some(g)) => Some(g),
+        Ok(None) => {
+            slot.dissipated += slot.state.release(out, dt);
+            None
+        }
+        Err(()) => None,
+    }
+}
+
+/// Runs `detect` from the warm start if any, then cold if that failed; counts both.
+/// `Err(())` when both failed (the caller keeps the previous force).
+fn solve<T>(
+    stats: &mut DetectionStats,
+    warm: Option<Start>,
+    cold: Start,
+    mut detect: impl FnMut(Start) -> Result<(T, Option<Minimax>), NotConverged>,
+) -> Result<(T, Option<Minimax>), ()> {
+    for start in warm.into_iter().chain(std::iter::once(cold)) {
+        stats.detections += 1;
+        match detect(start) {
+            Ok(v) => {
+                stats.iterations += v.1.map_or(0, |m| m.iterations) as u64;
+                return Ok(v);
+            }
+            Err(e) => {
+                stats.failures += 1;
+                stats.iterations += e.iterations as u64;
+            }
+        }
+    }
+    stats.unresolved += 1;
+    Err(())
+}
