@@ -35,143 +35,186 @@ pub fn candidate_pairs(
     if n < 2 {
         return Vec::new();
     }
-    let r_max = (radius.par_iter().copied())
-        .with_min_len(piece(SCAN_PIECE))
-        .reduce(|| 0.0, f64::max);
-    // Minima and maxima are exact in any order: the same box on any number of threads.
-    let empty = || {
-        (
-            Vector3::repeat(f64::INFINITY),
-            Vector3::repeat(f64::NEG_INFINITY),
-        )
-    };
-    let (lo, hi) = position
-        .par_iter()
-        .with_min_len(piece(SCAN_PIECE))
-        .fold(empty, |(lo, hi), p| (lo.inf(p), hi.sup(p)))
-        .reduce(empty, |a, b| (a.0.inf(&b.0), a.1.sup(&b.1)));
-    let extent = hi - lo;
-    // Cells at least one cut-off wide; coarser if a few far-flung spheres would make the
-    // grid much larger than the number of spheres.
-    let mut h = 2.0 * r_max + skin;
-    let cells_for =
-        |h: f64| -> [usize; 3] { [0, 1, 2].map(|k| ((extent[k] / h).floor() as usize + 1).max(1)) };
-    let mut dims = cells_for(h);
-    while (dims[0] * dims[1] * dims[2]) > 8 * n + 1024 {
-        h *= 1.5;
-        dims = cells_for(h);
-    }
-    let cell_of = |p: &Vector3<f64>| -> [usize; 3] {
-        [0, 1, 2].map(|k| (((p[k] - lo[k]) / h) as usize).min(dims[k] - 1))
-    };
-    // The grid has a layer of empty cells on every side, so that a cell's neighbours need no
-    // bounds test; in z-major order the cells dx = -1, 0, 1 of a row are consecutive, and so
-    // are their spheres in the packed copy.
-    let (nx, ny) = (dims[0] + 2, dims[1] + 2);
-    let linear = |c: [usize; 3]| ((c[2] + 1) * ny + c[1] + 1) * nx + c[0] + 1;
-    let n_cells = nx * ny * (dims[2] + 2);
-
-    // Counting sort of the spheres by cell, into a packed copy.
-    let cells: Vec<u32> = position
-        .par_iter()
-        .with_min_len(piece(SCAN_PIECE))
-        .map(|p| linear(cell_of(p)) as u32)
-        .collect();
-    let mut start = vec![0u32; n_cells + 1];
-    for &c in &cells {
-        start[c as usize + 1] += 1;
-    }
-    for c in 0..n_cells {
-        start[c + 1] += start[c];
-    }
-    let mut fill = start.clone();
-    let mut packed = vec![
-        Packed {
-            p: [0.0; 3],
-            r: 0.0,
-            body: 0,
-            id: 0
-        };
-        n
-    ];
-    for (i, &c) in cells.iter().enumerate() {
-        let p = &position[i];
-        packed[fill[c as usize] as usize] = Packed {
-            p: [p.x, p.y, p.z],
-            r: radius[i],
-            body: body[i],
-            id: i as u32,
-        };
-        fill[c as usize] += 1;
-    }
-    drop(fill);
-    drop(cells);
-
-    // The 13 forward neighbours as runs of consecutive cells: (+1, 0, 0), then the rows
-    // (dy, dz) = (1, 0), (-1, 1), (0, 1), (1, 1), each dx = -1..1.
-    let row = |dy: isize, dz: isize| dz * (nx * ny) as isize + dy * nx as isize - 1;
-    let runs: [(isize, usize); 5] = [
-        (1, 1),
-        (row(1, 0), 3),
-        (row(-1, 1), 3),
-        (row(0, 1), 3),
-        (row(1, 1), 3),
-    ];
-    let near = |a: &Packed, b: &Packed| {
-        let d = [b.p[0] - a.p[0], b.p[1] - a.p[1], b.p[2] - a.p[2]];
-        let cut = a.r + b.r + skin;
-        a.body != b.body && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut
-    };
-    let ordered = |a: u32, b: u32| if a < b { (a, b) } else { (b, a) };
-    let chunks: Vec<Vec<(u32, u32)>> = (0..n_cells.div_ceil(CELL_CHUNK))
+    let grid = Grid::over(position, radius, skin);
+    let (start, packed) = grid.pack(position, radius, body);
+    let chunks: Vec<Vec<(u32, u32)>> = (0..grid.n_cells.div_ceil(CELL_CHUNK))
         .into_par_iter()
-        .map(|chunk| {
-            let first = chunk * CELL_CHUNK;
-            let last = (first + CELL_CHUNK).min(n_cells);
-            // About 2 pairs per sphere in a dense packing: room for that, so that the
-            // list is not grown (and copied, and left behind) step by step.
-            let own_spheres = (start[last] - start[first]) as usize;
-            let mut out = Vec::with_capacity(3 * own_spheres);
-            let mut hits: Vec<u32> = Vec::new();
-            for cell in first..last {
-                let own = &packed[start[cell] as usize..start[cell + 1] as usize];
-                if own.is_empty() {
-                    continue;
-                }
-                for (k, a) in own.iter().enumerate() {
-                    for b in &own[k + 1..] {
-                        if near(a, b) {
-                            out.push(ordered(a.id, b.id));
-                        }
-                    }
-                }
-                for &(offset, count) in &runs {
-                    // Inside the padded grid: an occupied cell is never on its border.
-                    let c0 = (cell as isize + offset) as usize;
-                    let theirs = &packed[start[c0] as usize..start[c0 + count] as usize];
-                    if hits.len() < theirs.len() {
-                        hits.resize(theirs.len(), 0);
-                    }
-                    for a in own {
-                        // Branch-free: most tests fail, and unpredictably.
-                        let mut m = 0;
-                        for b in theirs {
-                            hits[m] = b.id;
-                            m += near(a, b) as usize;
-                        }
-                        out.extend(hits[..m].iter().map(|&j| ordered(a.id, j)));
+        .map(|chunk| grid.scan(chunk, &start, &packed, skin))
+        .collect();
+    drop(packed);
+    sort_rows(n, chunks)
+}
+
+/// The cell grid: cells at least one cut-off wide, with a layer of empty cells on every
+/// side, so that a cell's neighbours need no bounds test; in z-major order the cells
+/// dx = -1, 0, 1 of a row are consecutive, and so are their spheres in the packed copy.
+struct Grid {
+    lo: Vector3<f64>,
+    h: f64,
+    dims: [usize; 3],
+    nx: usize,
+    ny: usize,
+    n_cells: usize,
+}
+
+impl Grid {
+    fn over(position: &[Vector3<f64>], radius: &[f64], skin: f64) -> Self {
+        let n = position.len();
+        let r_max = (radius.par_iter().copied())
+            .with_min_len(piece(SCAN_PIECE))
+            .reduce(|| 0.0, f64::max);
+        // Minima and maxima are exact in any order: the same box on any number of threads.
+        let empty = || {
+            (
+                Vector3::repeat(f64::INFINITY),
+                Vector3::repeat(f64::NEG_INFINITY),
+            )
+        };
+        let (lo, hi) = position
+            .par_iter()
+            .with_min_len(piece(SCAN_PIECE))
+            .fold(empty, |(lo, hi), p| (lo.inf(p), hi.sup(p)))
+            .reduce(empty, |a, b| (a.0.inf(&b.0), a.1.sup(&b.1)));
+        let extent = hi - lo;
+        // Coarser than the cut-off if a few far-flung spheres would make the grid much
+        // larger than the number of spheres.
+        let mut h = 2.0 * r_max + skin;
+        let cells_for = |h: f64| -> [usize; 3] {
+            [0, 1, 2].map(|k| ((extent[k] / h).floor() as usize + 1).max(1))
+        };
+        let mut dims = cells_for(h);
+        while (dims[0] * dims[1] * dims[2]) > 8 * n + 1024 {
+            h *= 1.5;
+            dims = cells_for(h);
+        }
+        let (nx, ny) = (dims[0] + 2, dims[1] + 2);
+        Self {
+            lo,
+            h,
+            dims,
+            nx,
+            ny,
+            n_cells: nx * ny * (dims[2] + 2),
+        }
+    }
+
+    /// The padded linear index of the cell holding `p`.
+    #[inline]
+    fn cell(&self, p: &Vector3<f64>) -> usize {
+        let c = [0, 1, 2].map(|k| (((p[k] - self.lo[k]) / self.h) as usize).min(self.dims[k] - 1));
+        ((c[2] + 1) * self.ny + c[1] + 1) * self.nx + c[0] + 1
+    }
+
+    /// Counting sort of the spheres by cell: each cell's first packed sphere, and the
+    /// packed copy.
+    fn pack(
+        &self,
+        position: &[Vector3<f64>],
+        radius: &[f64],
+        body: &[u32],
+    ) -> (Vec<u32>, Vec<Packed>) {
+        let cells: Vec<u32> = position
+            .par_iter()
+            .with_min_len(piece(SCAN_PIECE))
+            .map(|p| self.cell(p) as u32)
+            .collect();
+        let mut start = vec![0u32; self.n_cells + 1];
+        for &c in &cells {
+            start[c as usize + 1] += 1;
+        }
+        for c in 0..self.n_cells {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut packed = vec![
+            Packed {
+                p: [0.0; 3],
+                r: 0.0,
+                body: 0,
+                id: 0
+            };
+            position.len()
+        ];
+        for (i, &c) in cells.iter().enumerate() {
+            let p = &position[i];
+            packed[fill[c as usize] as usize] = Packed {
+                p: [p.x, p.y, p.z],
+                r: radius[i],
+                body: body[i],
+                id: i as u32,
+            };
+            fill[c as usize] += 1;
+        }
+        (start, packed)
+    }
+
+    /// The pairs of one chunk of cells: each cell with itself and its 13 forward neighbours.
+    fn scan(&self, chunk: usize, start: &[u32], packed: &[Packed], skin: f64) -> Vec<(u32, u32)> {
+        let (nx, ny) = (self.nx, self.ny);
+        // The 13 forward neighbours as runs of consecutive cells: (+1, 0, 0), then the rows
+        // (dy, dz) = (1, 0), (-1, 1), (0, 1), (1, 1), each dx = -1..1.
+        let row = |dy: isize, dz: isize| dz * (nx * ny) as isize + dy * nx as isize - 1;
+        let runs: [(isize, usize); 5] = [
+            (1, 1),
+            (row(1, 0), 3),
+            (row(-1, 1), 3),
+            (row(0, 1), 3),
+            (row(1, 1), 3),
+        ];
+        let near = |a: &Packed, b: &Packed| {
+            let d = [b.p[0] - a.p[0], b.p[1] - a.p[1], b.p[2] - a.p[2]];
+            let cut = a.r + b.r + skin;
+            a.body != b.body && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < cut * cut
+        };
+        let ordered = |a: u32, b: u32| if a < b { (a, b) } else { (b, a) };
+        let first = chunk * CELL_CHUNK;
+        let last = (first + CELL_CHUNK).min(self.n_cells);
+        // About 2 pairs per sphere in a dense packing: room for that, so that the list is
+        // not grown (and copied, and left behind) step by step.
+        let own_spheres = (start[last] - start[first]) as usize;
+        let mut out = Vec::with_capacity(3 * own_spheres);
+        let mut hits: Vec<u32> = Vec::new();
+        for cell in first..last {
+            let own = &packed[start[cell] as usize..start[cell + 1] as usize];
+            if own.is_empty() {
+                continue;
+            }
+            for (k, a) in own.iter().enumerate() {
+                for b in &own[k + 1..] {
+                    if near(a, b) {
+                        out.push(ordered(a.id, b.id));
                     }
                 }
             }
-            out
-        })
-        .collect();
-    // Counting sort by the first sphere (linear, where a comparison sort of all pairs was a
-    // third of the broad phase), then each short row by the second.
+            for &(offset, count) in &runs {
+                // Inside the padded grid: an occupied cell is never on its border.
+                let c0 = (cell as isize + offset) as usize;
+                let theirs = &packed[start[c0] as usize..start[c0 + count] as usize];
+                if hits.len() < theirs.len() {
+                    hits.resize(theirs.len(), 0);
+                }
+                for a in own {
+                    // Branch-free: most tests fail, and unpredictably.
+                    let mut m = 0;
+                    for b in theirs {
+                        hits[m] = b.id;
+                        m += near(a, b) as usize;
+                    }
+                    out.extend(hits[..m].iter().map(|&j| ordered(a.id, j)));
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The chunks' pairs sorted by `(i, j)`: a counting sort by the first sphere (linear, where
+/// a comparison sort of all pairs was a third of the broad phase), then each short row by
+/// the second; the rows sorted and laid out in parallel, in fixed blocks of rows (the same
+/// list on any number of threads).
+fn sort_rows(n: usize, chunks: Vec<Vec<(u32, u32)>>) -> Vec<(u32, u32)> {
     let (start, second) = csr(n, chunks.iter().flatten().copied());
     drop(chunks);
-    // The rows sorted and laid out in parallel, in fixed blocks of rows (the same list on
-    // any number of threads).
     const ROWS: usize = 4096;
     let mut sorted = vec![(0u32, 0u32); second.len()];
     let mut blocks = Vec::with_capacity(n.div_ceil(ROWS));

@@ -148,23 +148,7 @@ fn solve(
                 iterations: it,
             });
         }
-        // Newton system in (dx, dt, dlambda_a, dlambda_b).
-        let mut m = SMatrix::<f64, 6, 6>::zeros();
-        let h = fa.hess * lam[0] + fb.hess * lam[1];
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&h);
-        for (c, (e, l, gi)) in [(&fa, lam[0], g[0]), (&fb, lam[1], g[1])]
-            .into_iter()
-            .enumerate()
-        {
-            // Column of Dg^T and row of -diag(lambda) Dg; Dg_i = (grad f_i, -1).
-            m.fixed_view_mut::<3, 1>(0, 4 + c).copy_from(&e.grad);
-            m[(3, 4 + c)] = -1.0;
-            m.fixed_view_mut::<1, 3>(4 + c, 0)
-                .copy_from(&(-e.grad.transpose() * l));
-            m[(4 + c, 3)] = l;
-            m[(4 + c, 4 + c)] = -gi;
-        }
-        let Some(step) = m.lu().solve(&(-r)) else {
+        let Some(step) = newton_matrix(&fa, &fb, &lam, &g).lu().solve(&(-r)) else {
             return Err((last, stopped(&xi, &lam)));
         };
         let (dx, dt) = (step.fixed_rows::<3>(0).into_owned(), step[3]);
@@ -179,28 +163,55 @@ fn solve(
         }
         s *= 0.99;
         let r_norm = r.norm();
-        let mut accepted = false;
-        for _ in 0..60 {
+        let trial = |s: f64| {
             let xi_n = xi + dx * s;
             let t_n = t + dt * s;
             let (fa_n, fb_n) = (ea(&xi_n), eb(&xi_n));
             let g_n = [fa_n.f - t_n, fb_n.f - t_n];
-            if g_n[0] < 0.0 && g_n[1] < 0.0 {
-                let lam_n = [lam[0] + dl[0] * s, lam[1] + dl[1] * s];
-                let r_n = residual(&fa_n, &fb_n, &lam_n, &g_n, tau);
-                if r_n.norm() <= (1.0 - 0.01 * s) * r_norm {
-                    (xi, t, fa, fb, lam) = (xi_n, t_n, fa_n, fb_n, lam_n);
-                    accepted = true;
-                    break;
-                }
+            if !(g_n[0] < 0.0 && g_n[1] < 0.0) {
+                return None;
             }
-            s *= 0.5;
-        }
-        if !accepted {
+            let lam_n = [lam[0] + dl[0] * s, lam[1] + dl[1] * s];
+            let r_n = residual(&fa_n, &fb_n, &lam_n, &g_n, tau);
+            (r_n.norm() <= (1.0 - 0.01 * s) * r_norm).then_some((xi_n, t_n, fa_n, fb_n, lam_n))
+        };
+        let Some(next) = backtrack(s, trial) else {
             return Err((last, stopped(&xi, &lam)));
-        }
+        };
+        (xi, t, fa, fb, lam) = next;
     }
     Err((last, stopped(&xi, &lam)))
+}
+
+/// The Newton system's matrix in `(dx, dt, dlambda_a, dlambda_b)`.
+fn newton_matrix(fa: &Eval, fb: &Eval, lam: &[f64; 2], g: &[f64; 2]) -> SMatrix<f64, 6, 6> {
+    let mut m = SMatrix::<f64, 6, 6>::zeros();
+    let h = fa.hess * lam[0] + fb.hess * lam[1];
+    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&h);
+    for (c, (e, l, gi)) in [(fa, lam[0], g[0]), (fb, lam[1], g[1])]
+        .into_iter()
+        .enumerate()
+    {
+        // Column of Dg^T and row of -diag(lambda) Dg; Dg_i = (grad f_i, -1).
+        m.fixed_view_mut::<3, 1>(0, 4 + c).copy_from(&e.grad);
+        m[(3, 4 + c)] = -1.0;
+        m.fixed_view_mut::<1, 3>(4 + c, 0)
+            .copy_from(&(-e.grad.transpose() * l));
+        m[(4 + c, 3)] = l;
+        m[(4 + c, 4 + c)] = -gi;
+    }
+    m
+}
+
+/// The first of `trial(s)`, `trial(s / 2)`, … (60 halvings at most) that is accepted.
+fn backtrack<T>(mut s: f64, trial: impl Fn(f64) -> Option<T>) -> Option<T> {
+    for _ in 0..60 {
+        if let Some(next) = trial(s) {
+            return Some(next);
+        }
+        s *= 0.5;
+    }
+    None
 }
 
 /// `[grad t + sum lambda_i grad g_i; -lambda_i g_i - 1/tau]`.

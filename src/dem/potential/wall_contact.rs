@@ -60,7 +60,6 @@ pub fn detect_wall(
     if !wall.active || wall.support_distance(&p.center) > bound {
         return Ok(NONE);
     }
-    let c = p.center - wall.position;
     match &wall.shape {
         WallShape::Plane { normal } => face(p, *normal, wall.position, start, |_| true),
         WallShape::Rect {
@@ -69,74 +68,105 @@ pub fn detect_wall(
             half_u,
             half_v,
             edges,
-        } => {
-            let v = normal.cross(u);
-            let inside = |x: &Vector3<f64>| {
-                let d = x - wall.position;
-                d.dot(u).abs() <= *half_u && d.dot(&v).abs() <= *half_v
-            };
-            let hit = face(p, *normal, wall.position, start, inside)?;
-            if hit.touch.is_some() {
-                return Ok(hit);
-            }
-            let corners = |a: f64, b: f64| wall.position + u * a + v * b;
-            let (hu, hv) = (*half_u, *half_v);
-            let segments = [
-                (edges[0], corners(-hu, -hv), corners(-hu, hv)),
-                (edges[1], corners(hu, -hv), corners(hu, hv)),
-                (edges[2], corners(-hu, -hv), corners(hu, -hv)),
-                (edges[3], corners(-hu, hv), corners(hu, hv)),
-            ];
-            Ok(deepest(
-                segments
-                    .iter()
-                    .filter(|s| s.0)
-                    .map(|s| segment(p, s.1, s.2)),
-            ))
-        }
+        } => rect(p, wall, (normal, u), (*half_u, *half_v), edges, start),
         WallShape::Disc {
             normal,
             radius,
             edge,
-        } => {
-            let inside = |x: &Vector3<f64>| {
-                let d = x - wall.position;
-                (d - normal * d.dot(normal)).norm() <= *radius
-            };
-            let hit = face(p, *normal, wall.position, start, inside)?;
-            if hit.touch.is_some() || !edge {
-                return Ok(hit);
-            }
-            Ok(circle(p, wall.position, *normal, *radius, bound))
-        }
+        } => disc(p, bound, wall, normal, *radius, *edge, start),
         WallShape::Cylinder {
             radius,
             height,
             top_edge,
-        } => {
-            let rho = (c.x * c.x + c.y * c.y).sqrt();
-            if rho == 0.0 {
-                return Ok(NONE);
-            }
-            let radial = Vector3::new(c.x / rho, c.y / rho, 0.0);
-            if c.z <= *height && rho < *radius {
-                let at = wall.position + radial * *radius + Vector3::z() * c.z;
-                let inside = |x: &Vector3<f64>| {
-                    let z = x.z - wall.position.z;
-                    (0.0..=*height).contains(&z)
-                };
-                let hit = face(p, -radial, at, start, inside)?;
-                if hit.touch.is_some() {
-                    return Ok(hit);
-                }
-            }
-            if !top_edge {
-                return Ok(NONE);
-            }
-            let top = wall.position + Vector3::z() * *height;
-            Ok(circle(p, top, Vector3::z(), *radius, bound))
+        } => cylinder(p, bound, wall, (*radius, *height), *top_edge, start),
+    }
+}
+
+/// A rectangle (normal and first axis; half sides), then its edges that are marked.
+fn rect(
+    p: &Posed,
+    wall: &Wall,
+    (normal, u): (&Vector3<f64>, &Vector3<f64>),
+    (hu, hv): (f64, f64),
+    edges: &[bool; 4],
+    start: Option<Start>,
+) -> Result<WallDetection, NotConverged> {
+    let v = normal.cross(u);
+    let inside = |x: &Vector3<f64>| {
+        let d = x - wall.position;
+        d.dot(u).abs() <= hu && d.dot(&v).abs() <= hv
+    };
+    let hit = face(p, *normal, wall.position, start, inside)?;
+    if hit.touch.is_some() {
+        return Ok(hit);
+    }
+    let corners = |a: f64, b: f64| wall.position + u * a + v * b;
+    let segments = [
+        (edges[0], corners(-hu, -hv), corners(-hu, hv)),
+        (edges[1], corners(hu, -hv), corners(hu, hv)),
+        (edges[2], corners(-hu, -hv), corners(hu, -hv)),
+        (edges[3], corners(-hu, hv), corners(hu, hv)),
+    ];
+    Ok(deepest(
+        segments
+            .iter()
+            .filter(|s| s.0)
+            .map(|s| segment(p, s.1, s.2)),
+    ))
+}
+
+/// A disc, then its rim when it has one.
+fn disc(
+    p: &Posed,
+    bound: f64,
+    wall: &Wall,
+    normal: &Vector3<f64>,
+    radius: f64,
+    edge: bool,
+    start: Option<Start>,
+) -> Result<WallDetection, NotConverged> {
+    let inside = |x: &Vector3<f64>| {
+        let d = x - wall.position;
+        (d - normal * d.dot(normal)).norm() <= radius
+    };
+    let hit = face(p, *normal, wall.position, start, inside)?;
+    if hit.touch.is_some() || !edge {
+        return Ok(hit);
+    }
+    Ok(circle(p, wall.position, *normal, radius, bound))
+}
+
+/// The inside of a vertical cylinder (radius, height), then its top rim when it has one.
+fn cylinder(
+    p: &Posed,
+    bound: f64,
+    wall: &Wall,
+    (radius, height): (f64, f64),
+    top_edge: bool,
+    start: Option<Start>,
+) -> Result<WallDetection, NotConverged> {
+    let c = p.center - wall.position;
+    let rho = (c.x * c.x + c.y * c.y).sqrt();
+    if rho == 0.0 {
+        return Ok(NONE);
+    }
+    let radial = Vector3::new(c.x / rho, c.y / rho, 0.0);
+    if c.z <= height && rho < radius {
+        let at = wall.position + radial * radius + Vector3::z() * c.z;
+        let inside = |x: &Vector3<f64>| {
+            let z = x.z - wall.position.z;
+            (0.0..=height).contains(&z)
+        };
+        let hit = face(p, -radial, at, start, inside)?;
+        if hit.touch.is_some() {
+            return Ok(hit);
         }
     }
+    if !top_edge {
+        return Ok(NONE);
+    }
+    let top = wall.position + Vector3::z() * height;
+    Ok(circle(p, top, Vector3::z(), radius, bound))
 }
 
 /// A one-sided face through `at` with inward normal `n`; `inside` tells whether a contact

@@ -74,29 +74,7 @@ impl World {
         w.u32(ledger.baseline.is_some() as u32);
         w.f64(ledger.baseline.unwrap_or(0.0));
 
-        let b = &self.bodies;
-        w.u64(b.len() as u64);
-        for k in 0..b.len() {
-            w.u32(b.uid[k]);
-            w.u32(b.template[k]);
-            w.vec3(&b.position[k]);
-            w.quat(&b.orientation[k]);
-            for v in [
-                &b.velocity[k],
-                &b.angular_momentum[k],
-                &b.angular_velocity[k],
-                &b.inertia[k],
-                &b.force[k],
-            ] {
-                w.vec3(v);
-            }
-            w.f64(b.mass[k]);
-            w.f64(b.kinetic_at_step[k]);
-            w.f64(b.damping_dissipated[k]);
-            w.u32(b.asleep[k] as u32);
-            w.u32(b.calm_steps[k]);
-        }
-
+        put_bodies(&mut w, &self.bodies);
         w.u64(self.walls.len() as u64);
         for wall in &self.walls {
             w.vec3(&wall.position);
@@ -104,18 +82,38 @@ impl World {
             w.u32(wall.active as u32);
         }
 
+        self.put_contacts(&mut w);
+        w.u64(self.rebuilds);
+        w.u32(self.lists_stale as u32);
+        w.u64(self.built_sphere_pos.len() as u64);
+        self.built_sphere_pos.iter().for_each(|p| w.vec3(p));
+        w.u64(self.built_wall_pos.len() as u64);
+        self.built_wall_pos.iter().for_each(|p| w.vec3(p));
+        let s = &self.sleep_stats;
+        [s.asleep_body_steps, s.body_steps, s.fell_asleep, s.woken]
+            .into_iter()
+            .for_each(|v| w.u64(v));
+        w.u32(self.potential.is_some() as u32);
+        if let Some(pm) = &self.potential {
+            pm.save(&mut w, self.params.contact.stiffness());
+        }
+        Ok(w.bytes)
+    }
+
+    /// Every sphere-pair contact and the wall contacts that keep books (see the module note).
+    fn put_contacts(&self, w: &mut Writer) {
+        let k_springs = self.params.contact.stiffness();
         // Every sphere-pair contact in its order, parted ones too: the contact pass sums
         // what its blocks dissipate in that order.
         let (p, key) = (&self.pairs, &self.spheres.key);
-        let k_springs = self.params.contact.stiffness();
         let (owner, ordered) = p.layout();
         w.u64(owner.len() as u64);
         for (c, &k) in owner.iter().enumerate() {
             let (a, b) = p.ab[k as usize];
             w.u64(key[a as usize]);
             w.u64(key[b as usize]);
-            p.state[c].write(&mut w, k_springs);
-            put_out(&mut w, &p.out[c]);
+            p.state[c].write(w, k_springs);
+            put_out(w, &p.out[c]);
         }
         w.u64(ordered as u64);
 
@@ -132,27 +130,11 @@ impl World {
             let s = &walls.slots[k];
             w.u32(s.b);
             w.u64(s.key.1);
-            s.state.write(&mut w, k_springs);
-            s.dissipated.write(&mut w);
+            s.state.write(w, k_springs);
+            s.dissipated.write(w);
             w.f64(s.work);
-            put_out(&mut w, &walls.out[k]);
+            put_out(w, &walls.out[k]);
         }
-
-        w.u64(self.rebuilds);
-        w.u32(self.lists_stale as u32);
-        w.u64(self.built_sphere_pos.len() as u64);
-        self.built_sphere_pos.iter().for_each(|p| w.vec3(p));
-        w.u64(self.built_wall_pos.len() as u64);
-        self.built_wall_pos.iter().for_each(|p| w.vec3(p));
-        let s = &self.sleep_stats;
-        [s.asleep_body_steps, s.body_steps, s.fell_asleep, s.woken]
-            .into_iter()
-            .for_each(|v| w.u64(v));
-        w.u32(self.potential.is_some() as u32);
-        if let Some(pp) = &self.potential {
-            pp.save(&mut w, k_springs);
-        }
-        Ok(w.bytes)
     }
 
     /// Restores a state [`Self::save_state`] gave into this world, which must be built the
@@ -347,6 +329,31 @@ struct Saved {
     potential: Option<Box<PotentialModel>>,
 }
 
+/// Every per-body column, body by body.
+fn put_bodies(w: &mut Writer, b: &super::Bodies) {
+    w.u64(b.len() as u64);
+    for k in 0..b.len() {
+        w.u32(b.uid[k]);
+        w.u32(b.template[k]);
+        w.vec3(&b.position[k]);
+        w.quat(&b.orientation[k]);
+        for v in [
+            &b.velocity[k],
+            &b.angular_momentum[k],
+            &b.angular_velocity[k],
+            &b.inertia[k],
+            &b.force[k],
+        ] {
+            w.vec3(v);
+        }
+        w.f64(b.mass[k]);
+        w.f64(b.kinetic_at_step[k]);
+        w.f64(b.damping_dissipated[k]);
+        w.u32(b.asleep[k] as u32);
+        w.u32(b.calm_steps[k]);
+    }
+}
+
 /// A wall contact's state, books, work and output, by (wall, sphere key).
 type WallContact = (ContactState, Dissipation, f64, ContactOut);
 
@@ -410,209 +417,4 @@ fn read_contacts(r: &mut Reader) -> Result<SavedContacts, String> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::dem::packing_scene::Lattice;
-    use crate::dem::{ClumpTemplate, walls::open_box};
-
-    /// 120 grains thrown about a box of 4 cm: contacts open, slide and part, lists rebuild.
-    fn shaken_box() -> World {
-        let mut w = World::new(
-            crate::dem::packing_scene::packing_params(5),
-            vec![ClumpTemplate::jgs_tetra()],
-        );
-        for wall in open_box(0.04) {
-            w.add_wall(wall);
-        }
-        w
-    }
-
-    fn thrown() -> World {
-        let mut w = shaken_box();
-        let lattice = Lattice {
-            per_side: 3,
-            spacing: 0.0115,
-            z0: 0.001,
-            jitter: 1e-3,
-            speed: 0.3,
-        };
-        lattice.fill(&mut w, 120, crate::dem::packing_scene::RHO, 9);
-        w
-    }
-
-    /// The same bodies in the same order with the same bits, the same rebuild count and
-    /// the same energy balance.
-    fn same_bits(a: &World, b: &World) {
-        assert_eq!(a.rebuild_count(), b.rebuild_count());
-        let (ba, bb) = (a.bodies(), b.bodies());
-        assert_eq!(ba.uid, bb.uid);
-        assert_eq!(ba.position, bb.position);
-        assert_eq!(ba.orientation, bb.orientation);
-        assert_eq!(ba.velocity, bb.velocity);
-        assert_eq!(ba.angular_momentum, bb.angular_momentum);
-        let (ea, eb) = (a.energy(), b.energy());
-        assert_eq!(
-            ea.total.to_bits(),
-            eb.total.to_bits(),
-            "{} {}",
-            ea.total,
-            eb.total
-        );
-        assert_eq!(ea.error.to_bits(), eb.error.to_bits());
-    }
-
-    /// The restored world goes on bit for bit as the saved one: every body's pose and
-    /// velocities after 1,500 more steps (through rebuilds, contacts opening and parting, at
-    /// the walls too), with its lists rebuilt at the same steps.
-    #[test]
-    fn a_restored_world_goes_on_bit_for_bit() {
-        let mut a = thrown();
-        a.run(4000).unwrap();
-        let on_walls =
-            |c: &super::super::ContactView| matches!(c.other, super::super::Partner::Wall(_));
-        let pair_contacts = a.contacts().filter(|c| !on_walls(c)).count();
-        let wall_contacts = a.contacts().count() - pair_contacts;
-        assert!(
-            pair_contacts > 50 && wall_contacts > 20,
-            "{pair_contacts} {wall_contacts}"
-        );
-        let bytes = a.save_state().unwrap();
-        let mut b = shaken_box();
-        b.restore_state(&bytes).unwrap();
-        assert_eq!(b.step_count(), a.step_count());
-        let rebuilds = a.rebuild_count();
-        a.run(1500).unwrap();
-        b.run(1500).unwrap();
-        assert!(
-            a.rebuild_count() > rebuilds,
-            "no rebuild in the steps compared"
-        );
-        same_bits(&a, &b);
-        assert_eq!(a.contacts().count(), b.contacts().count());
-    }
-
-    /// A world large enough to be renumbered every 50 rebuilds, saved between two
-    /// renumberings, renumbers at the same rebuild after its restore and goes on bit for
-    /// bit (8,200 grains thrown into a box, a few hundred steps).
-    #[test]
-    fn a_restored_large_world_renumbers_on_schedule() {
-        use super::super::order::{REORDER_INTERVAL, REORDER_MIN_BODIES};
-        let n = REORDER_MIN_BODIES + 8;
-        let lattice = Lattice {
-            per_side: (crate::dem::packing_scene::box_side(n) / 0.0115) as usize,
-            spacing: 0.0115,
-            z0: 0.001,
-            jitter: 1e-3,
-            speed: 0.3,
-        };
-        let mut a = crate::dem::packing_scene::packing_box(n, 3);
-        lattice.fill(&mut a, n, crate::dem::packing_scene::RHO, 4);
-        while a.rebuild_count() < REORDER_INTERVAL
-            || a.rebuild_count() % REORDER_INTERVAL != REORDER_INTERVAL / 2
-        {
-            a.step().unwrap();
-        }
-        let mut b = crate::dem::packing_scene::packing_box(n, 3);
-        b.restore_state(&a.save_state().unwrap()).unwrap();
-        let order = a.bodies().uid.clone();
-        let next = (a.rebuild_count() / REORDER_INTERVAL + 1) * REORDER_INTERVAL + 3;
-        while a.rebuild_count() < next {
-            a.step().unwrap();
-            b.step().unwrap();
-        }
-        assert_ne!(a.bodies().uid, order, "a renumbering in the steps compared");
-        same_bits(&a, &b);
-    }
-
-    /// 27 potential particles dropped into a 3 cm box (the verification scene).
-    fn potential_box() -> World {
-        use crate::dem::potential::PotentialGrain;
-        let grain = PotentialGrain::jgs_tetra_pp();
-        let t_ref = (crate::dem::packing_scene::RHO * grain.mass.volume / 58_250.0).sqrt();
-        let params = crate::dem::Params {
-            dt: 0.3 * t_ref,
-            seed: 5,
-            ..crate::dem::Params::default()
-        };
-        let mut w = World::potential(params, vec![grain]);
-        for wall in open_box(0.03) {
-            w.add_wall(wall);
-        }
-        w
-    }
-
-    #[test]
-    fn a_restored_potential_world_goes_on_bit_for_bit() {
-        let mut a = potential_box();
-        for k in 0..27 {
-            let (i, j, l) = (k % 3, (k / 3) % 3, k / 9);
-            let x = nalgebra::Vector3::new(
-                0.006 + 0.009 * i as f64,
-                0.006 + 0.009 * j as f64,
-                0.006 + 0.0105 * l as f64,
-            );
-            let q = nalgebra::UnitQuaternion::from_scaled_axis(nalgebra::Vector3::new(
-                0.3 * k as f64,
-                1.1,
-                -0.7 * k as f64,
-            ));
-            let v = nalgebra::Vector3::new(0.1, -0.05, 0.0);
-            a.add_body(
-                0,
-                crate::dem::packing_scene::RHO,
-                x,
-                q,
-                v,
-                nalgebra::Vector3::zeros(),
-            );
-        }
-        a.run(1500).unwrap();
-        assert!(a.contacts().count() > 20, "contacts when saved");
-        let bytes = a.save_state().unwrap();
-        let mut b = potential_box();
-        b.restore_state(&bytes).unwrap();
-        let rebuilds = a.rebuild_count();
-        a.run(1500).unwrap();
-        b.run(1500).unwrap();
-        assert!(
-            a.rebuild_count() > rebuilds,
-            "no rebuild in the steps compared"
-        );
-        same_bits(&a, &b);
-        assert_eq!(a.potential_stats(), b.potential_stats());
-        // A potential state goes into a potential world only.
-        let why = shaken_box().restore_state(&bytes).unwrap_err();
-        assert!(why.contains("potential-particle world"), "{why}");
-    }
-
-    #[test]
-    fn a_state_goes_only_into_an_empty_world_built_the_same_way() {
-        let mut a = thrown();
-        a.run(50).unwrap();
-        let bytes = a.save_state().unwrap();
-        assert!(a.restore_state(&bytes).unwrap_err().contains("empty"));
-        let mut bare = World::new(
-            crate::dem::packing_scene::packing_params(5),
-            vec![ClumpTemplate::jgs_tetra()],
-        );
-        assert!(bare.restore_state(&bytes).unwrap_err().contains("5 walls"));
-        let cut = &bytes[..bytes.len() - 3];
-        let why = shaken_box().restore_state(cut).unwrap_err();
-        assert!(why.contains("the file"), "{why}");
-        assert!(
-            shaken_box()
-                .restore_state(b"AORSMPL\0")
-                .unwrap_err()
-                .contains("not a saved")
-        );
-        let mut unstepped = thrown();
-        assert!(
-            unstepped
-                .save_state()
-                .unwrap_err()
-                .contains("step it first")
-        );
-        unstepped.run(1).unwrap();
-        assert!(unstepped.save_state().is_ok());
-    }
-}
+mod tests;

@@ -7,6 +7,8 @@ use super::{PotentialModel, Warm};
 use crate::codec::{Reader, Writer};
 use crate::dem::contact::ContactOut;
 use crate::dem::contact::list::Slot;
+
+type PotentialSlot = Slot<(u32, u32), Option<Warm>>;
 use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
 
 fn put_slot_common(
@@ -115,46 +117,8 @@ impl PotentialModel {
                 Err(format!("a contact of body {k}; the world has {n_bodies}"))
             }
         };
-        let n = r.count(4 * 4 + COMMON + 8 * 6)?;
-        let (mut pairs, mut pair_out) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        for _ in 0..n {
-            let (a, b) = (body(r.u32()?)?, body(r.u32()?)?);
-            let key = (r.u32()?, r.u32()?);
-            let (state, dissipated, warm) = read_slot_common(r)?;
-            pairs.push(Slot {
-                a,
-                b,
-                key,
-                state,
-                dissipated,
-                work: 0.0,
-                extra: warm,
-            });
-            pair_out.push(read_out(r)?);
-        }
-        let n = r.count(4 * 4 + COMMON + 8 + 8 * 6)?;
-        let (mut walls, mut wall_out) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        for _ in 0..n {
-            let b = body(r.u32()?)?;
-            let wall = r.u32()?;
-            if wall as usize >= n_walls {
-                return Err(format!(
-                    "a contact with wall {wall}; the world has {n_walls}"
-                ));
-            }
-            let key = (r.u32()?, r.u32()?);
-            let (state, dissipated, warm) = read_slot_common(r)?;
-            walls.push(Slot {
-                a: b,
-                b: wall,
-                key,
-                state,
-                dissipated,
-                work: r.f64()?,
-                extra: warm,
-            });
-            wall_out.push(read_out(r)?);
-        }
+        let (pairs, pair_out) = read_pairs(r, &body)?;
+        let (walls, wall_out) = read_walls(r, &body, n_walls)?;
         let n = r.count(8 * 7)?;
         let built = (0..n)
             .map(|_| Ok((r.vec3()?, r.quat()?)))
@@ -187,4 +151,61 @@ impl PotentialModel {
         self.index_bodies(n_bodies);
         Ok(())
     }
+}
+
+/// The pair slots and their outputs.
+fn read_pairs(
+    r: &mut Reader,
+    body: &impl Fn(u32) -> Result<u32, String>,
+) -> Result<(Vec<PotentialSlot>, Vec<ContactOut>), String> {
+    let n = r.count(4 * 4 + COMMON + 8 * 6)?;
+    let (mut pairs, mut pair_out) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for _ in 0..n {
+        let (a, b) = (body(r.u32()?)?, body(r.u32()?)?);
+        let key = (r.u32()?, r.u32()?);
+        let (state, dissipated, warm) = read_slot_common(r)?;
+        pairs.push(Slot {
+            a,
+            b,
+            key,
+            state,
+            dissipated,
+            work: 0.0,
+            extra: warm,
+        });
+        pair_out.push(read_out(r)?);
+    }
+    Ok((pairs, pair_out))
+}
+
+/// The wall slots and their outputs (each naming a wall of the `n_walls`).
+fn read_walls(
+    r: &mut Reader,
+    body: &impl Fn(u32) -> Result<u32, String>,
+    n_walls: usize,
+) -> Result<(Vec<PotentialSlot>, Vec<ContactOut>), String> {
+    let n = r.count(4 * 4 + COMMON + 8 + 8 * 6)?;
+    let (mut walls, mut wall_out) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for _ in 0..n {
+        let b = body(r.u32()?)?;
+        let wall = r.u32()?;
+        if wall as usize >= n_walls {
+            return Err(format!(
+                "a contact with wall {wall}; the world has {n_walls}"
+            ));
+        }
+        let key = (r.u32()?, r.u32()?);
+        let (state, dissipated, warm) = read_slot_common(r)?;
+        walls.push(Slot {
+            a: b,
+            b: wall,
+            key,
+            state,
+            dissipated,
+            work: r.f64()?,
+            extra: warm,
+        });
+        wall_out.push(read_out(r)?);
+    }
+    Ok((walls, wall_out))
 }
