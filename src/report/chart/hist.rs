@@ -16,17 +16,7 @@ pub fn figure(
     y: &str,
     bins: Option<usize>,
 ) -> Figure {
-    let groups: Vec<(String, Vec<f64>, LeftOut)> = split_rows(rows, by)
-        .into_iter()
-        .map(|(l, g)| {
-            let v = g
-                .iter()
-                .filter(|r| r.settled())
-                .filter_map(|r| metric(r, y))
-                .collect();
-            (l, v, left_out(&g))
-        })
-        .collect();
+    let groups = settled_values(rows, by, y);
     let all: Vec<f64> = groups.iter().flat_map(|g| g.1.iter().copied()).collect();
     let largest = groups.iter().map(|g| g.1.len()).max().unwrap_or(0);
     let k = bins
@@ -43,28 +33,9 @@ pub fn figure(
     let mut ns = Vec::new();
     for (i, (name, v, l)) in groups.iter().enumerate() {
         left.absorb(l);
-        let mut counts = vec![0usize; k];
-        for x in v {
-            let b = (((x - lo) / w).floor() as usize).min(k - 1);
-            counts[b] += 1;
-        }
-        let bars = counts
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| **c > 0)
-            .map(|(b, c)| (lo + w * b as f64, lo + w * (b + 1) as f64, *c as f64))
-            .collect();
-        let stats = summarize(v);
+        let bars = bin(v, lo, w, k);
         ns.push(v.len());
-        let text = match stats {
-            Some(s) => format!(
-                "{name} (n={}, {:.3} ± {:.3})",
-                s.n,
-                s.mean,
-                s.std.unwrap_or(0.0)
-            ),
-            None => format!("{name} (n=0)"),
-        };
+        let text = legend(name, v);
         layers.push(Layer::Bars {
             name: Some(text),
             color: i,
@@ -90,5 +61,49 @@ pub fn figure(
         )],
         columns: 1,
         size: SIZE,
+    }
+}
+
+/// Per group of `by`: its label, the settled runs' values of `y`, the runs left out.
+fn settled_values(rows: &[JobRow], by: &[String], y: &str) -> Vec<(String, Vec<f64>, LeftOut)> {
+    split_rows(rows, by)
+        .into_iter()
+        .map(|(l, g)| {
+            let v = g
+                .iter()
+                .filter(|r| r.settled())
+                .filter_map(|r| metric(r, y))
+                .collect();
+            (l, v, left_out(&g))
+        })
+        .collect()
+}
+
+/// The non-empty bins of `k` from `lo`, `w` wide, as (from, to, count); the last bin
+/// holds the maximum.
+fn bin(v: &[f64], lo: f64, w: f64, k: usize) -> Vec<(f64, f64, f64)> {
+    let mut counts = vec![0usize; k];
+    for x in v {
+        let b = (((x - lo) / w).floor() as usize).min(k - 1);
+        counts[b] += 1;
+    }
+    counts
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| **c > 0)
+        .map(|(b, c)| (lo + w * b as f64, lo + w * (b + 1) as f64, *c as f64))
+        .collect()
+}
+
+/// The group's legend entry: n, mean ± std.
+fn legend(name: &str, v: &[f64]) -> String {
+    match summarize(v) {
+        Some(s) => format!(
+            "{name} (n={}, {:.3} ± {:.3})",
+            s.n,
+            s.mean,
+            s.std.unwrap_or(0.0)
+        ),
+        None => format!("{name} (n=0)"),
     }
 }

@@ -5,7 +5,7 @@
 use super::SIZE_TWO;
 use super::figure::{Axis, Figure, Layer, Mark, Panel};
 use super::labels::{decades, label, name};
-use crate::report::series::{LeftOut, describe_n, series, series_params, value_text};
+use crate::report::series::{LeftOut, Series, describe_n, series, series_params, value_text};
 use crate::store::{CampaignRow, JobRow};
 use serde_json::Value;
 
@@ -13,42 +13,11 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], x: &str, y: &str) -> Figu
     let by = series_params(campaign, &[x]);
     let metrics = vec![y.to_string(), "wall_s_total".to_string()];
     let all = series(rows, &by, x, &metrics);
-    let mut left = LeftOut::default();
-    let mut ns = Vec::new();
-    let mut off_axis: Vec<String> = Vec::new();
+    let mut seen = Seen::default();
     let mut top = Vec::new();
     let mut bottom = Vec::new();
-    let mut xs = Vec::new();
     for (i, s) in all.iter().enumerate() {
-        let mut m_y = Vec::new();
-        let mut m_t = Vec::new();
-        for p in &s.points {
-            left.add(&p.group);
-            let Some(xv) = p.x.as_f64() else {
-                if !off_axis.contains(&value_text(&p.x)) && p.x != Value::Null {
-                    off_axis.push(value_text(&p.x));
-                }
-                continue;
-            };
-            if let Some(st) = &p.group.stats[0] {
-                ns.push(st.n);
-                xs.push(xv);
-                m_y.push(Mark {
-                    x: xv,
-                    y: st.mean,
-                    err: st.std,
-                    label: Some(format!("n={}", st.n)),
-                });
-            }
-            if let Some(st) = &p.group.stats[1] {
-                m_t.push(Mark {
-                    x: xv,
-                    y: st.mean,
-                    err: st.std,
-                    label: None,
-                });
-            }
-        }
+        let (m_y, m_t) = series_marks(s, &mut seen);
         top.push(Layer::Marks {
             name: Some(s.label.clone()),
             color: i,
@@ -62,6 +31,12 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], x: &str, y: &str) -> Figu
             join: true,
         });
     }
+    let Seen {
+        left,
+        ns,
+        off_axis,
+        xs,
+    } = seen;
     if ns.iter().min() == ns.iter().max() {
         // Even counts: the footer says n once, no label beside each point.
         for layer in &mut top {
@@ -75,10 +50,6 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], x: &str, y: &str) -> Figu
     } else {
         Axis::auto(label(x), xs.iter().copied())
     };
-    let costs: Vec<f64> = bottom
-        .iter()
-        .flat_map(|l| l.extent().into_iter().map(|e| e.1))
-        .collect();
     let mut footer = vec![format!(
         "campaign {}: {}; {}; error bars ±1 std",
         campaign.name,
@@ -93,29 +64,82 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], x: &str, y: &str) -> Figu
     }
     Figure {
         title: format!("{} against {}", name(y), name(x)),
-        panels: vec![
-            Panel {
-                caption: None,
-                x: x_axis.clone(),
-                y: Axis::linear(label(y)),
-                layers: top,
-                legend_low: false,
-                secondary: None,
-            },
-            Panel {
-                caption: None,
-                x: x_axis,
-                y: Axis::auto(
-                    label("wall_s_total"),
-                    costs.into_iter().filter(|v| *v > 0.0),
-                ),
-                layers: bottom,
-                legend_low: false,
-                secondary: None,
-            },
-        ],
+        panels: panels(x_axis, y, top, bottom),
         footer,
         columns: 1,
         size: SIZE_TWO,
     }
+}
+
+/// What the series' points add up to: the runs left out, the run count and x of each
+/// point with a value, and the x values that are not numbers.
+#[derive(Default)]
+struct Seen {
+    left: LeftOut,
+    ns: Vec<usize>,
+    off_axis: Vec<String>,
+    xs: Vec<f64>,
+}
+
+/// One series' marks: the metric (labelled with its run count) and the wall time.
+fn series_marks(s: &Series, seen: &mut Seen) -> (Vec<Mark>, Vec<Mark>) {
+    let mut m_y = Vec::new();
+    let mut m_t = Vec::new();
+    for p in &s.points {
+        seen.left.add(&p.group);
+        let Some(xv) = p.x.as_f64() else {
+            if !seen.off_axis.contains(&value_text(&p.x)) && p.x != Value::Null {
+                seen.off_axis.push(value_text(&p.x));
+            }
+            continue;
+        };
+        if let Some(st) = &p.group.stats[0] {
+            seen.ns.push(st.n);
+            seen.xs.push(xv);
+            m_y.push(Mark {
+                x: xv,
+                y: st.mean,
+                err: st.std,
+                label: Some(format!("n={}", st.n)),
+            });
+        }
+        if let Some(st) = &p.group.stats[1] {
+            m_t.push(Mark {
+                x: xv,
+                y: st.mean,
+                err: st.std,
+                label: None,
+            });
+        }
+    }
+    (m_y, m_t)
+}
+
+/// The metric's panel above the wall time's, on the same x axis.
+fn panels(x_axis: Axis, y: &str, top: Vec<Layer>, bottom: Vec<Layer>) -> Vec<Panel> {
+    let costs: Vec<f64> = bottom
+        .iter()
+        .flat_map(|l| l.extent().into_iter().map(|e| e.1))
+        .collect();
+    vec![
+        Panel {
+            caption: None,
+            x: x_axis.clone(),
+            y: Axis::linear(label(y)),
+            layers: top,
+            legend_low: false,
+            secondary: None,
+        },
+        Panel {
+            caption: None,
+            x: x_axis,
+            y: Axis::auto(
+                label("wall_s_total"),
+                costs.into_iter().filter(|v| *v > 0.0),
+            ),
+            layers: bottom,
+            legend_low: false,
+            secondary: None,
+        },
+    ]
 }

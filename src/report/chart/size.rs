@@ -20,44 +20,20 @@ pub fn figure(campaign: &str, all: &[SizeSeries]) -> Figure {
         left.absorb(&s.left_out);
         without_angle += s.without_angle;
         let sizes = distinct(s.runs.iter().map(|r| r.n_part));
-        let mut marks_n = Vec::new();
-        let mut marks_side = Vec::new();
-        for &n in &sizes {
-            let at: Vec<&SizeRun> = s.runs.iter().filter(|r| r.n_part == n).collect();
-            let a: Vec<f64> = at.iter().map(|r| r.alpha_deg).collect();
-            let st = summarize(&a).expect("one run at least");
-            ns.push(st.n);
-            marks_n.push(Mark {
-                x: n,
-                y: st.mean,
-                err: st.std,
-                label: None,
-            });
-            let sides: Vec<f64> = at.iter().filter_map(|r| r.n_side).collect();
-            if let Some(side) = summarize(&sides) {
-                marks_side.push(Mark {
-                    x: side.mean,
-                    y: st.mean,
-                    err: st.std,
-                    label: None,
-                });
-            }
-        }
-        let runs: Vec<(f64, f64)> = s.runs.iter().map(|r| (r.n_part, r.alpha_deg)).collect();
-        let runs_side: Vec<(f64, f64)> = s
-            .runs
-            .iter()
-            .filter_map(|r| Some((r.n_side?, r.alpha_deg)))
-            .collect();
+        let (marks_n, marks_side) = size_marks(&s.runs, &sizes, &mut ns);
         top.push(Layer::Scatter {
             name: None,
             color: i,
-            points: runs,
+            points: s.runs.iter().map(|r| (r.n_part, r.alpha_deg)).collect(),
         });
         bottom.push(Layer::Scatter {
             name: None,
             color: i,
-            points: runs_side,
+            points: s
+                .runs
+                .iter()
+                .filter_map(|r| Some((r.n_side?, r.alpha_deg)))
+                .collect(),
         });
         top.push(Layer::Marks {
             name: Some(s.label.clone()),
@@ -73,29 +49,9 @@ pub fn figure(campaign: &str, all: &[SizeSeries]) -> Figure {
         });
         match &s.fit {
             Ok(fit) => {
-                let (lo, hi) = (sizes[0], sizes[sizes.len() - 1]);
-                let curve: Vec<(f64, f64)> = (0..=60)
-                    .map(|k| lo + (hi - lo) * f64::from(k) / 60.0)
-                    .map(|n| (n, fit.eval(n)))
-                    .collect();
-                top.push(Layer::Curve {
-                    name: Some(fit_text(fit)),
-                    color: i,
-                    points: curve.clone(),
-                    dashed: false,
-                });
-                // N_side against N through the sizes' mean N_side (piecewise linear, so the
-                // curve meets the points whatever e_0 does with the size).
-                let knots: Vec<(f64, f64)> = marks_side_knots(&s.runs, &sizes);
-                if knots.len() == sizes.len() {
-                    let mapped = curve.iter().map(|&(n, a)| (interp(&knots, n), a)).collect();
-                    bottom.push(Layer::Curve {
-                        name: None,
-                        color: i,
-                        points: mapped,
-                        dashed: false,
-                    });
-                }
+                let (on_n, on_side) = fit_curves(fit, &s.runs, &sizes, i);
+                top.push(on_n);
+                bottom.extend(on_side);
             }
             Err(e) => footer.push(format!("{}: no fit: {e}", s.label)),
         }
@@ -125,30 +81,94 @@ pub fn figure(campaign: &str, all: &[SizeSeries]) -> Figure {
     );
     Figure {
         title: "size effect: α(N) = a + b exp(c N)".into(),
-        panels: vec![
-            Panel {
-                caption: None,
-                x: Axis::linear(label("n_part")),
-                y: Axis::linear(label("aor_deg")),
-                layers: top,
-                legend_low: false,
-                secondary: None,
-            },
-            Panel {
-                caption: None,
-                x: Axis::linear(
-                    "particles along one side of the base N_side = (N/V_box)^(1/3) L_η (–)",
-                ),
-                y: Axis::linear(label("aor_deg")),
-                layers: bottom,
-                legend_low: false,
-                secondary: None,
-            },
-        ],
+        panels: panels(top, bottom),
         footer,
         columns: 1,
         size: SIZE_TWO,
     }
+}
+
+/// Mean ± std of the angle per size, against `n_part` and against the size's mean
+/// `N_side` (where its runs have one); each size's run count goes to `ns`.
+fn size_marks(runs: &[SizeRun], sizes: &[f64], ns: &mut Vec<usize>) -> (Vec<Mark>, Vec<Mark>) {
+    let mut marks_n = Vec::new();
+    let mut marks_side = Vec::new();
+    for &n in sizes {
+        let at: Vec<&SizeRun> = runs.iter().filter(|r| r.n_part == n).collect();
+        let a: Vec<f64> = at.iter().map(|r| r.alpha_deg).collect();
+        let st = summarize(&a).expect("one run at least");
+        ns.push(st.n);
+        marks_n.push(Mark {
+            x: n,
+            y: st.mean,
+            err: st.std,
+            label: None,
+        });
+        let sides: Vec<f64> = at.iter().filter_map(|r| r.n_side).collect();
+        if let Some(side) = summarize(&sides) {
+            marks_side.push(Mark {
+                x: side.mean,
+                y: st.mean,
+                err: st.std,
+                label: None,
+            });
+        }
+    }
+    (marks_n, marks_side)
+}
+
+/// The fitted curve over the series' sizes, named by its parameters, and the same
+/// against `N_side` where every size has one: mapped through the sizes' mean `N_side`
+/// (piecewise linear, so the curve meets the points whatever e_0 does with the size).
+fn fit_curves(
+    fit: &SizeFit,
+    runs: &[SizeRun],
+    sizes: &[f64],
+    color: usize,
+) -> (Layer, Option<Layer>) {
+    let (lo, hi) = (sizes[0], sizes[sizes.len() - 1]);
+    let curve: Vec<(f64, f64)> = (0..=60)
+        .map(|k| lo + (hi - lo) * f64::from(k) / 60.0)
+        .map(|n| (n, fit.eval(n)))
+        .collect();
+    let knots: Vec<(f64, f64)> = marks_side_knots(runs, sizes);
+    let on_side = (knots.len() == sizes.len()).then(|| Layer::Curve {
+        name: None,
+        color,
+        points: curve.iter().map(|&(n, a)| (interp(&knots, n), a)).collect(),
+        dashed: false,
+    });
+    let on_n = Layer::Curve {
+        name: Some(fit_text(fit)),
+        color,
+        points: curve,
+        dashed: false,
+    };
+    (on_n, on_side)
+}
+
+/// The panel against `n_part` above the one against `N_side`.
+fn panels(top: Vec<Layer>, bottom: Vec<Layer>) -> Vec<Panel> {
+    vec![
+        Panel {
+            caption: None,
+            x: Axis::linear(label("n_part")),
+            y: Axis::linear(label("aor_deg")),
+            layers: top,
+            legend_low: false,
+            secondary: None,
+        },
+        Panel {
+            caption: None,
+            x: Axis::linear(
+                "particles along one side of the base N_side = (N/V_box)^(1/3) L_η (–)",
+            ),
+            y: Axis::linear(label("aor_deg")),
+            layers: bottom,
+            legend_low: false,
+            secondary: None,
+        },
+    ]
 }
 
 /// The fit's parameters with their standard errors, and `alpha(inf)`.

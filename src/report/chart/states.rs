@@ -67,24 +67,7 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], by: &[String], csl: Optio
     }
     let log_p = crate::report::chart::figure::spans_decades(all_p.iter().copied());
     if let Some(c) = csl {
-        let (lo, hi) = all_p
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(a, b), &p| (a.min(p), b.max(p)));
-        if lo.is_finite() && hi > 0.0 {
-            let curve = (0..=60)
-                .map(|k| lo * (hi / lo).powf(f64::from(k) / 60.0))
-                .map(|p| (p, c.void_ratio(p)))
-                .collect();
-            ep.push(Layer::Curve {
-                name: Some(format!(
-                    "CSL e = {} − {} (p/100 kPa)^{}",
-                    c.e_ref, c.lambda, c.xi
-                )),
-                color: 6,
-                points: curve,
-                dashed: true,
-            });
-        }
+        ep.extend(csl_curve(c, &all_p));
     }
     let p_axis = if log_p {
         Axis::log(label("mean_stress_pa"))
@@ -103,26 +86,54 @@ pub fn figure(campaign: &CampaignRow, rows: &[JobRow], by: &[String], csl: Optio
     }
     Figure {
         title: "heap states: (e, p) and α against φ_mob".into(),
-        panels: vec![
-            Panel {
-                caption: None,
-                x: p_axis,
-                y: Axis::linear(label("void_ratio_final")),
-                layers: ep,
-                legend_low: false,
-                secondary: None,
-            },
-            Panel {
-                caption: None,
-                x: Axis::linear(label("phi_mob_deg")),
-                y: Axis::linear(label("aor_deg")),
-                layers: aphi,
-                legend_low: true,
-                secondary: None,
-            },
-        ],
+        panels: panels(p_axis, ep, aphi),
         footer,
         columns: 1,
         size: SIZE_TWO,
     }
+}
+
+/// The critical-state line over the runs' range of mean stress, log-spaced.
+fn csl_curve(c: Csl, all_p: &[f64]) -> Option<Layer> {
+    let (lo, hi) = all_p
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &p| (a.min(p), b.max(p)));
+    if !(lo.is_finite() && hi > 0.0) {
+        return None;
+    }
+    let curve = (0..=60)
+        .map(|k| lo * (hi / lo).powf(f64::from(k) / 60.0))
+        .map(|p| (p, c.void_ratio(p)))
+        .collect();
+    Some(Layer::Curve {
+        name: Some(format!(
+            "CSL e = {} − {} (p/100 kPa)^{}",
+            c.e_ref, c.lambda, c.xi
+        )),
+        color: 6,
+        points: curve,
+        dashed: true,
+    })
+}
+
+/// The `(e, p)` panel above the angle against `phi_mob`.
+fn panels(p_axis: Axis, ep: Vec<Layer>, aphi: Vec<Layer>) -> Vec<Panel> {
+    vec![
+        Panel {
+            caption: None,
+            x: p_axis,
+            y: Axis::linear(label("void_ratio_final")),
+            layers: ep,
+            legend_low: false,
+            secondary: None,
+        },
+        Panel {
+            caption: None,
+            x: Axis::linear(label("phi_mob_deg")),
+            y: Axis::linear(label("aor_deg")),
+            layers: aphi,
+            legend_low: true,
+            secondary: None,
+        },
+    ]
 }

@@ -8,7 +8,7 @@ use super::figure::{Axis, Figure, Layer, Mark, Panel};
 use super::labels::{label, name};
 use crate::report::format::plain;
 use crate::report::series::value_text;
-use crate::report::series::{LeftOut, describe_n, series, series_params};
+use crate::report::series::{LeftOut, Series, describe_n, series, series_params};
 use crate::store::{CampaignRow, JobRow};
 use serde_json::Value;
 
@@ -32,39 +32,14 @@ pub fn figure(
     let mut ns = Vec::new();
     let mut refs = Vec::new();
     for (i, s) in series(rows, &by, x, &metrics).iter().enumerate() {
-        // (value, aor summary, mean wall time)
-        let pts: Vec<(&Value, _, f64)> = s
-            .points
-            .iter()
-            .inspect(|p| left.add(&p.group))
-            .filter_map(|p| Some((&p.x, p.group.stats[0]?, p.group.stats[1]?.mean)))
-            .collect();
-        let reference = match faithful {
-            Some(f) => pts.iter().find(|p| same(p.0, f)),
-            None => pts.iter().max_by(|a, b| a.2.total_cmp(&b.2)),
-        };
-        let Some(&(ref_x, ref_s, _)) = reference else {
+        let Some(f) = against_faithful(s, faithful, deviation, &mut left, &mut ns) else {
             continue;
         };
-        refs.push((s.label.clone(), value_text(ref_x)));
-        let shift = if deviation { ref_s.mean } else { 0.0 };
-        let spread = ref_s.std.unwrap_or(0.0);
-        let marks = pts
-            .iter()
-            .map(|(v, st, t)| {
-                ns.push(st.n);
-                Mark {
-                    x: *t,
-                    y: st.mean - shift,
-                    err: st.std,
-                    label: Some(value_text(v)),
-                }
-            })
-            .collect();
+        refs.push((s.label.clone(), f.value));
         layers.push(Layer::Marks {
             name: Some(s.label.clone()),
             color: i,
-            marks,
+            marks: f.marks,
             join: false,
         });
         bands.push(Layer::Band {
@@ -72,8 +47,8 @@ pub fn figure(
                 .is_empty()
                 .then(|| "faithful setting ± 1 std".to_string()),
             color: i,
-            lo: ref_s.mean - shift - spread,
-            hi: ref_s.mean - shift + spread,
+            lo: f.lo,
+            hi: f.hi,
         });
     }
     bands.extend(layers);
@@ -104,6 +79,58 @@ pub fn figure(
         columns: 1,
         size: SIZE,
     }
+}
+
+/// One series against its faithful setting: the marks (wall time, angle or its
+/// deviation, labelled with the value), the faithful value and its band of ± one std.
+struct Faithful {
+    marks: Vec<Mark>,
+    value: String,
+    lo: f64,
+    hi: f64,
+}
+
+/// `None` when the series has no point at the faithful setting; every point's runs
+/// left out count in `left`, and each plotted point's run count goes to `ns`.
+fn against_faithful(
+    s: &Series,
+    faithful: Option<&str>,
+    deviation: bool,
+    left: &mut LeftOut,
+    ns: &mut Vec<usize>,
+) -> Option<Faithful> {
+    // (value, aor summary, mean wall time)
+    let pts: Vec<(&Value, _, f64)> = s
+        .points
+        .iter()
+        .inspect(|p| left.add(&p.group))
+        .filter_map(|p| Some((&p.x, p.group.stats[0]?, p.group.stats[1]?.mean)))
+        .collect();
+    let reference = match faithful {
+        Some(f) => pts.iter().find(|p| same(p.0, f)),
+        None => pts.iter().max_by(|a, b| a.2.total_cmp(&b.2)),
+    };
+    let &(ref_x, ref_s, _) = reference?;
+    let shift = if deviation { ref_s.mean } else { 0.0 };
+    let spread = ref_s.std.unwrap_or(0.0);
+    let marks = pts
+        .iter()
+        .map(|(v, st, t)| {
+            ns.push(st.n);
+            Mark {
+                x: *t,
+                y: st.mean - shift,
+                err: st.std,
+                label: Some(value_text(v)),
+            }
+        })
+        .collect();
+    Some(Faithful {
+        marks,
+        value: value_text(ref_x),
+        lo: ref_s.mean - shift - spread,
+        hi: ref_s.mean - shift + spread,
+    })
 }
 
 /// A parameter value against its text: equal as text or as numbers.
