@@ -1,10 +1,13 @@
 //! The status page's HTML (maud): a small stylesheet, a few lines of script for the
 //! auto-refresh, sorting and filtering of tables, and the confirmations of the controls.
 
-use super::view::{CampaignLine, CampaignView, RunView};
-use crate::store::JobRow;
+mod campaign;
+
+use super::view::{CampaignLine, RunView};
 use maud::{DOCTYPE, Markup, PreEscaped, html};
 use serde_json::Value;
+
+pub use campaign::campaign;
 
 const STYLE: &str = "
 body { font-family: 'DejaVu Sans', Arial, sans-serif; margin: 1.5em; color: #222; }
@@ -196,140 +199,6 @@ pub fn campaigns(list: &[CampaignLine], token: &str) -> String {
         }
     };
     layout("campaigns", token, body)
-}
-
-/// A run's status cell text: the job state, or its result's status when done.
-fn run_status(r: &JobRow) -> String {
-    match r.result.get("status").and_then(Value::as_str) {
-        Some(s) if r.state == "done" => s.to_string(),
-        _ => r.state.clone(),
-    }
-}
-
-pub fn campaign(c: &CampaignView, token: &str) -> String {
-    let name = &c.line.row.name;
-    let n = &c.line.counts;
-    let id_of = |key: &str| c.rows.iter().find(|r| r.key == key).map(|r| r.id);
-    let params: Vec<&String> = c.line.row.varying.iter().collect();
-    let finished = c.rows.iter().filter(|r| r.state == "done").count();
-    let body = html! {
-        h1 { "Campaign " (name) }
-        p.muted { (c.line.row.description) }
-        p #counts {
-            span #run-count data-runs=(finished) { (finished) " runs done" } " of " (c.line.total) ": "
-            (n.pending) " pending, " (n.running) " running, " (n.interrupted) " interrupted, "
-            (n.failed) " failed, " (n.cancelled) " cancelled; "
-            (c.line.per_hour.map_or("no job finished yet".into(), |r| format!("{r:.1} jobs/h")))
-            @if n.left() == 0 { ", complete" }
-            @else if let Some(t) = c.line.left_s { ", about " (crate::plan::human(t)) " left" }
-        }
-        @if n.pending > 0 {
-            form method="post" action={ "/campaign/" (url_part(name)) "/cancel?token=" (token) }
-                onsubmit={ "return confirm('Cancel the " (n.pending) " pending job(s) of " (name) "? They will not run (resume --retry-cancelled brings them back).');" } {
-                button type="submit" { "Cancel the pending jobs" }
-            }
-        }
-        @if !c.progress.is_empty() {
-            h2 { "Running and interrupted jobs" }
-            table #progress {
-                thead { tr { th.l { "job" } th.l { "state" } th.l { "phase" } th { "run step" }
-                    th { "simulated, s" } th { "expected end, s" } th { "done" } th { "checkpoint age, s" } th { "resumes" } } }
-                tbody {
-                    @for p in &c.progress {
-                        tr {
-                            td.l {
-                                @match id_of(&p.key) {
-                                    Some(id) => a href={ "/run/" (id) "?token=" (token) } { (&p.key[..12]) },
-                                    None => (&p.key[..12]),
-                                }
-                            }
-                            (state_cell(&p.state))
-                            @match &p.record {
-                                Some(r) => {
-                                    td.l { (r.phase) } td { (r.run_steps) } td { (format!("{:.3}", r.sim_time_s)) }
-                                    td { (r.expected_end_s.map_or("–".into(), |e| format!("{e:.3}"))) }
-                                    td { (r.percent().map_or("–".into(), |p| format!("{p:.0} %"))) }
-                                    td { (r.checkpoint_age_s(crate::store::now()).map_or("none yet".into(), |a| format!("{a:.0}"))) }
-                                    td { (r.resumed_from_steps.len()) }
-                                }
-                                None => { td.l colspan="7" { "no progress record yet" } }
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        h2 { "Report" }
-        @match &c.report {
-            None => p.muted { "No runs yet." },
-            Some(rep) => {
-                p.muted { "Settled runs only: mean ± standard deviation, [95 % confidence interval of the mean]; n per group and metric." }
-                div.wide { table.sortable #report {
-                    thead { tr {
-                        @for b in &rep.by { th.l { (crate::report::chart::labels::name(b)) } }
-                        th.l { "runs" }
-                        @for m in &rep.metrics { th { (crate::report::chart::labels::label(m)) } }
-                    } }
-                    tbody {
-                        @for (g, ci) in rep.groups.iter().zip(&c.intervals) {
-                            tr {
-                                @for v in &g.values { td.l.stat { (plain(v)) } }
-                                td.l { (run_counts(g)) }
-                                @for (s, i) in g.stats.iter().zip(ci) {
-                                    @match s {
-                                        None => td { "–" },
-                                        Some(s) => td.stat data-v=(s.mean) {
-                                            (format!("{:.3}", s.mean))
-                                            @if let Some(sd) = s.std { " ± " (format!("{sd:.3}")) }
-                                            @if let Some((lo, hi)) = i { br; span.muted { "[" (format!("{lo:.3}, {hi:.3}")) "]" } }
-                                            " " span.muted { "n " (s.n) }
-                                        },
-                                    }
-                                }
-                            }
-                        }
-                    }
-                } }
-            }
-        }
-        h2 { "Charts" }
-        div.charts {
-            @for (title, svg) in &c.charts {
-                figure { (PreEscaped(svg)) figcaption { (title) } }
-            }
-        }
-        h2 { "Runs" }
-        p {
-            input #filter type="search" placeholder="filter runs";
-            " export: "
-            a href={ "/campaign/" (url_part(name)) "/runs.csv?token=" (token) } { "CSV" } " · "
-            a href={ "/campaign/" (url_part(name)) "/runs.json?token=" (token) } { "JSON" }
-        }
-        div.wide { table.sortable #runs {
-            thead { tr {
-                th { "id" }
-                @for p in &params { th.l { (p) } }
-                th { "seed" } th.l { "status" } th { "wall time, s" } th { "AOR, °" } th { "AOR (JGS), °" }
-                th { "e final" } th { "Z final" }
-            } }
-            tbody {
-                @for r in &c.rows {
-                    tr {
-                        td { a href={ "/run/" (r.id) "?token=" (token) } { (r.id) } }
-                        @for p in &params { td.l { (r.params.get(*p).map_or("–".into(), plain)) } }
-                        td { (r.seed) }
-                        (state_cell(&run_status(r)))
-                        td { (num(r.result.get("wall_s_total"), 1)) }
-                        td { (num(r.result.get("aor_deg"), 2)) }
-                        td { (num(r.result.get("aor_jgs_deg"), 2)) }
-                        td { (num(r.result.get("void_ratio_final"), 3)) }
-                        td { (num(r.result.get("coordination_final"), 2)) }
-                    }
-                }
-            }
-        } }
-    };
-    layout(name, token, body)
 }
 
 pub fn run(r: &RunView, token: &str) -> String {
