@@ -3,6 +3,7 @@
 
 pub mod checkpoint_cost;
 pub mod compare;
+pub mod compare_rounds;
 pub mod kernel_rounds;
 pub mod packings;
 
