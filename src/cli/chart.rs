@@ -221,86 +221,96 @@ fn write(mut fig: Figure, out: &Output) -> anyhow::Result<ExitCode> {
 }
 
 pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
-    match cmd {
-        ChartCommand::Param(a) => {
-            check_metrics(std::slice::from_ref(&a.y)).map_err(anyhow::Error::msg)?;
-            let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
-            write(chart::param::figure(&c, &rows, &a.x, &a.y), &a.c.out)
-        }
-        ChartCommand::Size(a) => {
-            let (c, rows) = crate::report::campaign_rows(&open(&a.db)?, &a.campaign)?;
-            write(
-                chart::size::figure(&c.name, &size_series(&c, &rows)),
-                &a.out,
-            )
-        }
-        ChartCommand::Hist(a) => {
-            check_metrics(std::slice::from_ref(&a.y)).map_err(anyhow::Error::msg)?;
-            let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
-            write(
-                chart::hist::figure(&c.name, &rows, &a.by, &a.y, a.bins),
-                &a.c.out,
-            )
-        }
-        ChartCommand::Tradeoff(a) => {
-            let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
-            check_metrics(std::slice::from_ref(&a.time)).map_err(anyhow::Error::msg)?;
-            let fig = chart::tradeoff::figure(
-                &c,
-                &rows,
-                &a.x,
-                a.faithful.as_deref(),
-                a.deviation,
-                &a.time,
-            );
-            write(fig, &a.c.out)
-        }
-        ChartCommand::Stability(a) => {
-            check_metrics(std::slice::from_ref(&a.cost)).map_err(anyhow::Error::msg)?;
-            let store = open(&a.c.db)?;
-            let (c, rows) = crate::report::campaign_rows(&store, &a.c.campaign)?;
-            let relaxed = match &a.relaxed {
-                Some(name) => Some(crate::report::campaign_rows(&store, name)?.1),
-                None => None,
-            };
-            write(
-                chart::stability::figure(&c, &rows, &a.x, relaxed.as_deref(), &a.cost),
-                &a.c.out,
-            )
-        }
-        ChartCommand::Window(a) => {
-            let s = read_state(&a.state)?;
-            let name = file_name(&a.state);
-            let fig = chart::window::figure(
-                &name,
-                &s,
-                &MeasureSettings::default(),
-                &up_to_one(a.from, a.steps),
-            );
-            write(fig, &a.out)
-        }
-        ChartCommand::Subvolume(a) => {
-            let s = read_state(&a.state)?;
-            let name = file_name(&a.state);
-            let cs = up_to_one(a.from, a.steps);
-            let fig = chart::subvolume::figure(
-                &name,
-                &s,
-                a.kind,
-                &MeasureSettings::default(),
-                &cs,
-                &a.n_mc,
-            );
-            write(fig, &a.out)
-        }
-        ChartCommand::Calibration(a) => {
-            let store = open(&a.db)?;
-            let record = super::calibrate::stored_record(&store, &a.calibration, &a.db.db)?;
-            write(chart::calibration::figure(&record), &a.out)
-        }
-        ChartCommand::States(a) => {
-            let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
-            write(chart::states::figure(&c, &rows, &a.by, a.csl), &a.c.out)
-        }
-    }
+    let (fig, out) = match cmd {
+        ChartCommand::Param(a) => (param(a)?, &a.c.out),
+        ChartCommand::Size(a) => (size(a)?, &a.out),
+        ChartCommand::Hist(a) => (hist(a)?, &a.c.out),
+        ChartCommand::Tradeoff(a) => (tradeoff(a)?, &a.c.out),
+        ChartCommand::Stability(a) => (stability(a)?, &a.c.out),
+        ChartCommand::Window(a) => (window(a)?, &a.out),
+        ChartCommand::Subvolume(a) => (subvolume(a)?, &a.out),
+        ChartCommand::Calibration(a) => (calibration(a)?, &a.out),
+        ChartCommand::States(a) => (states(a)?, &a.c.out),
+    };
+    write(fig, out)
+}
+
+fn param(a: &ParamArgs) -> anyhow::Result<Figure> {
+    check_metrics(std::slice::from_ref(&a.y)).map_err(anyhow::Error::msg)?;
+    let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
+    Ok(chart::param::figure(&c, &rows, &a.x, &a.y))
+}
+
+fn size(a: &CampaignArgs) -> anyhow::Result<Figure> {
+    let (c, rows) = crate::report::campaign_rows(&open(&a.db)?, &a.campaign)?;
+    Ok(chart::size::figure(&c.name, &size_series(&c, &rows)))
+}
+
+fn hist(a: &HistArgs) -> anyhow::Result<Figure> {
+    check_metrics(std::slice::from_ref(&a.y)).map_err(anyhow::Error::msg)?;
+    let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
+    Ok(chart::hist::figure(&c.name, &rows, &a.by, &a.y, a.bins))
+}
+
+fn tradeoff(a: &TradeoffArgs) -> anyhow::Result<Figure> {
+    let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
+    check_metrics(std::slice::from_ref(&a.time)).map_err(anyhow::Error::msg)?;
+    Ok(chart::tradeoff::figure(
+        &c,
+        &rows,
+        &a.x,
+        a.faithful.as_deref(),
+        a.deviation,
+        &a.time,
+    ))
+}
+
+fn stability(a: &StabilityArgs) -> anyhow::Result<Figure> {
+    check_metrics(std::slice::from_ref(&a.cost)).map_err(anyhow::Error::msg)?;
+    let store = open(&a.c.db)?;
+    let (c, rows) = crate::report::campaign_rows(&store, &a.c.campaign)?;
+    let relaxed = match &a.relaxed {
+        Some(name) => Some(crate::report::campaign_rows(&store, name)?.1),
+        None => None,
+    };
+    Ok(chart::stability::figure(
+        &c,
+        &rows,
+        &a.x,
+        relaxed.as_deref(),
+        &a.cost,
+    ))
+}
+
+fn window(a: &WindowArgs) -> anyhow::Result<Figure> {
+    let s = read_state(&a.state)?;
+    Ok(chart::window::figure(
+        &file_name(&a.state),
+        &s,
+        &MeasureSettings::default(),
+        &up_to_one(a.from, a.steps),
+    ))
+}
+
+fn subvolume(a: &SubvolumeArgs) -> anyhow::Result<Figure> {
+    let s = read_state(&a.state)?;
+    Ok(chart::subvolume::figure(
+        &file_name(&a.state),
+        &s,
+        a.kind,
+        &MeasureSettings::default(),
+        &up_to_one(a.from, a.steps),
+        &a.n_mc,
+    ))
+}
+
+fn calibration(a: &CalibrationArgs) -> anyhow::Result<Figure> {
+    let store = open(&a.db)?;
+    let record = super::calibrate::stored_record(&store, &a.calibration, &a.db.db)?;
+    Ok(chart::calibration::figure(&record))
+}
+
+fn states(a: &StatesArgs) -> anyhow::Result<Figure> {
+    let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
+    Ok(chart::states::figure(&c, &rows, &a.by, a.csl))
 }

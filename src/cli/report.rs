@@ -72,60 +72,13 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         return measured(&store, args);
     }
     if let Some(file) = &args.equivalence {
-        let spec = EquivalenceSpec::load(file).map_err(anyhow::Error::msg)?;
-        let (_, rows) = crate::report::campaign_rows(&store, &spec.campaign)?;
-        let list =
-            equivalence(&rows, &spec).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
-        print!(
-            "{}",
-            analysis_format::equivalence(&spec, &list, args.format)
-        );
-        return Ok(ExitCode::SUCCESS);
+        return equivalence_report(&store, file, args.format);
     }
     if let Some(sel) = &args.compare {
-        if sel.len() != 2 {
-            anyhow::bail!("--compare takes two selectors A,B, got {}", sel.len());
-        }
-        let metrics: Vec<String> = match &args.metrics {
-            Some(m) => m.clone(),
-            None => vec!["aor_deg".into(), "wall_s_total".into()],
-        };
-        check_metrics(&metrics).map_err(anyhow::Error::msg)?;
-        let known = store.campaigns()?;
-        for s in sel {
-            if !known.iter().any(|c| c.name == s.campaign) {
-                anyhow::bail!(
-                    "--compare: no campaign \"{}\" in {}",
-                    s.campaign,
-                    args.db.db.display()
-                );
-            }
-        }
-        let rows = crate::report::job_rows(&store, None)?;
-        let list = compare(&rows, &sel[0], &sel[1], &metrics);
-        print!(
-            "{}",
-            analysis_format::compare(&sel[0], &sel[1], &list, args.format)
-        );
-        return Ok(ExitCode::SUCCESS);
+        return compare_report(&store, sel, args);
     }
     if args.fits {
-        let campaigns: Vec<_> = store
-            .campaigns()?
-            .into_iter()
-            .filter(|c| args.campaign.as_deref().is_none_or(|n| n == c.name))
-            .collect();
-        if campaigns.is_empty() {
-            anyhow::bail!("no campaign to fit in {}", args.db.db.display());
-        }
-        for c in campaigns {
-            let rows = crate::report::job_rows(&store, Some(&c.name))?;
-            print!(
-                "{}",
-                analysis_format::fits(&c.name, &size_series(&c, &rows), args.format)
-            );
-        }
-        return Ok(ExitCode::SUCCESS);
+        return fits(&store, args);
     }
     let reports = build(
         &store,
@@ -134,6 +87,68 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
         args.metrics.as_deref(),
     )?;
     print!("{}", render(&reports, args.format));
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--equivalence FILE`: each step against the reference value, by two one-sided tests.
+fn equivalence_report(
+    store: &Store,
+    file: &std::path::Path,
+    format: crate::report::Format,
+) -> anyhow::Result<ExitCode> {
+    let spec = EquivalenceSpec::load(file).map_err(anyhow::Error::msg)?;
+    let (_, rows) = crate::report::campaign_rows(store, &spec.campaign)?;
+    let list = equivalence(&rows, &spec).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    print!("{}", analysis_format::equivalence(&spec, &list, format));
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--compare A,B`: the difference of means per device and metric, by Welch.
+fn compare_report(store: &Store, sel: &[Selector], args: &ReportArgs) -> anyhow::Result<ExitCode> {
+    if sel.len() != 2 {
+        anyhow::bail!("--compare takes two selectors A,B, got {}", sel.len());
+    }
+    let metrics: Vec<String> = match &args.metrics {
+        Some(m) => m.clone(),
+        None => vec!["aor_deg".into(), "wall_s_total".into()],
+    };
+    check_metrics(&metrics).map_err(anyhow::Error::msg)?;
+    let known = store.campaigns()?;
+    for s in sel {
+        if !known.iter().any(|c| c.name == s.campaign) {
+            anyhow::bail!(
+                "--compare: no campaign \"{}\" in {}",
+                s.campaign,
+                args.db.db.display()
+            );
+        }
+    }
+    let rows = crate::report::job_rows(store, None)?;
+    let list = compare(&rows, &sel[0], &sel[1], &metrics);
+    print!(
+        "{}",
+        analysis_format::compare(&sel[0], &sel[1], &list, args.format)
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--fits`: the size-effect fit of each campaign (or of the one asked for).
+fn fits(store: &Store, args: &ReportArgs) -> anyhow::Result<ExitCode> {
+    let campaigns: Vec<_> = store
+        .campaigns()?
+        .into_iter()
+        .filter(|c| args.campaign.as_deref().is_none_or(|n| n == c.name))
+        .collect();
+    if campaigns.is_empty() {
+        anyhow::bail!("no campaign to fit in {}", args.db.db.display());
+    }
+    for c in campaigns {
+        let rows = crate::report::job_rows(store, Some(&c.name))?;
+        print!(
+            "{}",
+            analysis_format::fits(&c.name, &size_series(&c, &rows), args.format)
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 

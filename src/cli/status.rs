@@ -61,17 +61,35 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
     }
     super::collect::collect_first(&args.db.db, None)?;
     let store = Store::open(&args.db.db)?;
+    let list = statuses(&store, &args.db.db)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&list)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    if list.is_empty() {
+        println!("no campaign in {}", args.db.db.display());
+    }
+    for s in &list {
+        for line in text(s, now()) {
+            println!("{line}");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Every campaign's status, the Slurm queue asked once for all.
+fn statuses(store: &Store, db: &std::path::Path) -> anyhow::Result<Vec<CampaignStatus>> {
     let mut queue: Option<Result<Queue, String>> = None;
     let mut list = Vec::new();
     for c in store.campaigns()? {
-        let slurm = slurm_status(&store, &c.name, &mut queue)?;
+        let slurm = slurm_status(store, &c.name, &mut queue)?;
         let counts = store.counts(&c.name)?;
         let finished = counts.done + counts.failed;
         let left = counts.left();
-        let progress = job_progress(&store, &args.db.db, &c.name)?;
+        let progress = job_progress(store, db, &c.name)?;
         let (jobs_per_hour, time_left_s) = counts.pace(now());
         let plan = (left > 0)
-            .then(|| plan_summary(&store, &args.db.db, &c.name))
+            .then(|| plan_summary(store, db, &c.name))
             .flatten();
         list.push(CampaignStatus {
             plan,
@@ -84,71 +102,65 @@ pub fn run(args: &StatusArgs) -> anyhow::Result<ExitCode> {
             slurm,
         });
     }
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&list)?);
-        return Ok(ExitCode::SUCCESS);
+    Ok(list)
+}
+
+/// A campaign's status as text: the counts, pace and time left; the plan; each job's
+/// progress (ages at `t`); the Slurm arrays.
+fn text(s: &CampaignStatus, t: f64) -> Vec<String> {
+    let c = &s.counts;
+    let mut lines = vec![format!(
+        "{}: {} jobs: {} done, {} running, {} pending, {} failed{}; {}; {}",
+        s.campaign,
+        s.total,
+        c.done,
+        c.running,
+        c.pending,
+        c.failed,
+        if c.interrupted > 0 {
+            format!(
+                ", {} interrupted (resume goes on from their checkpoints)",
+                c.interrupted
+            )
+        } else {
+            String::new()
+        },
+        s.jobs_per_hour
+            .map_or("no job finished yet".into(), |r| format!("{r:.1} jobs/h")),
+        match s.time_left_s {
+            _ if c.pending + c.running + c.interrupted == 0 => "complete".to_string(),
+            Some(t) => format!("about {} left", crate::plan::human(t)),
+            None => "time left unknown".into(),
+        }
+    )];
+    if let Some(p) = &s.plan {
+        lines.push(format!("  {}", p.line));
     }
-    if list.is_empty() {
-        println!("no campaign in {}", args.db.db.display());
+    for j in &s.progress {
+        match &j.record {
+            Some(r) => lines.push(format!("  job {}: {}", &j.key[..12], r.line(t))),
+            None if j.state != "pending" => lines.push(format!(
+                "  job {}: {}, no progress record yet",
+                &j.key[..12],
+                j.state
+            )),
+            None => {}
+        }
     }
-    for s in &list {
-        let c = &s.counts;
-        println!(
-            "{}: {} jobs: {} done, {} running, {} pending, {} failed{}; {}; {}",
-            s.campaign,
-            s.total,
-            c.done,
-            c.running,
-            c.pending,
-            c.failed,
-            if c.interrupted > 0 {
-                format!(
-                    ", {} interrupted (resume goes on from their checkpoints)",
-                    c.interrupted
-                )
-            } else {
-                String::new()
-            },
-            s.jobs_per_hour
-                .map_or("no job finished yet".into(), |r| format!("{r:.1} jobs/h")),
-            match s.time_left_s {
-                _ if c.pending + c.running + c.interrupted == 0 => "complete".to_string(),
-                Some(t) => format!("about {} left", crate::plan::human(t)),
-                None => "time left unknown".into(),
+    if let Some(q) = &s.slurm {
+        lines.push(format!(
+            "  slurm array(s) {}: {}",
+            q.arrays.join(", "),
+            match &q.queue_error {
+                Some(e) => format!("queue unknown ({e})"),
+                None => format!(
+                    "{} job(s) queued, {} running, {} neither (resume --executor slurm submits those again)",
+                    q.queued, q.running, q.not_in_queue
+                ),
             }
-        );
-        if let Some(p) = &s.plan {
-            println!("  {}", p.line);
-        }
-        let t = now();
-        for j in &s.progress {
-            match &j.record {
-                Some(r) => println!("  job {}: {}", &j.key[..12], r.line(t)),
-                None if j.state != "pending" => {
-                    println!(
-                        "  job {}: {}, no progress record yet",
-                        &j.key[..12],
-                        j.state
-                    )
-                }
-                None => {}
-            }
-        }
-        if let Some(q) = &s.slurm {
-            println!(
-                "  slurm array(s) {}: {}",
-                q.arrays.join(", "),
-                match &q.queue_error {
-                    Some(e) => format!("queue unknown ({e})"),
-                    None => format!(
-                        "{} job(s) queued, {} running, {} neither (resume --executor slurm submits those again)",
-                        q.queued, q.running, q.not_in_queue
-                    ),
-                }
-            );
-        }
+        ));
     }
-    Ok(ExitCode::SUCCESS)
+    lines
 }
 
 /// The plan of the jobs left, priced without running a calibration (`None` when neither
