@@ -9,14 +9,14 @@
 use super::progress::Progress;
 use super::run_one::JobOutcome;
 use super::work_dir::WorkDir;
-use super::worker::{Request, WorkerSetup, work};
+use super::worker::{Finished, Request, WorkerSetup, work};
 use crate::run::checkpoint::{self, StopFlag};
 use crate::store::{Claim, Owner, Store};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::time::Duration;
 use tokio::signal::unix::{SignalKind, signal};
-use tokio::sync::mpsc;
+use tokio::sync::{mpsc, oneshot};
 
 /// Renewal period of the leases (they expire after `store::lease::LEASE_S`).
 const HEARTBEAT: Duration = Duration::from_secs(5);
@@ -62,31 +62,11 @@ pub fn run_pool(options: &PoolOptions) -> anyhow::Result<PoolSummary> {
 }
 
 async fn coordinate(options: &PoolOptions) -> anyhow::Result<PoolSummary> {
-    let owner = Owner::this_process();
-    let mut store = Store::open(&options.db)?;
-    let campaign = options.campaign.as_deref();
-    let reclaimed = store.reclaim(campaign)?;
-    let (total, finished, failed) = scope_counts(&store, campaign)?;
-    let mut progress = Progress::new(total, finished, failed);
-    if reclaimed.expired + reclaimed.dead_owner > 0 {
-        progress.say(&format!(
-            "reclaimed {} job(s) of a stopped worker ({} expired lease(s), {} gone process(es))",
-            reclaimed.expired + reclaimed.dead_owner,
-            reclaimed.expired,
-            reclaimed.dead_owner
-        ));
-    }
+    let mut c = Coordinator::open(options)?;
     let (requests, mut incoming) = mpsc::channel::<Request>(options.workers.max(1) * 2);
-    let setup = WorkerSetup {
-        db: options.db.clone(),
-        cache_dir: options.cache_dir.clone(),
-        checkpoint_interval_s: options.checkpoint_interval_s,
-        stop: StopFlag::default(),
-        records: Default::default(),
-    };
     for i in 0..options.workers.max(1) {
         let requests = requests.clone();
-        let setup = setup.clone();
+        let setup = c.setup.clone();
         std::thread::Builder::new()
             .name(format!("worker-{i}"))
             .spawn(move || work(requests, setup))?;
@@ -95,87 +75,159 @@ async fn coordinate(options: &PoolOptions) -> anyhow::Result<PoolSummary> {
     let mut interrupt = signal(SignalKind::interrupt())?;
     let mut terminate = signal(SignalKind::terminate())?;
     let mut heartbeat = tokio::time::interval(HEARTBEAT);
-    // Sample key of each running job: jobs that share a sample wait for each other.
-    let mut running: HashMap<i64, String> = HashMap::new();
-    let mut summary = PoolSummary::default();
     loop {
         let stop = tokio::select! {
             request = incoming.recv() => match request {
                 None => break,
                 Some(Request::Claim(reply)) => {
-                    let claim = if summary.interrupted {
-                        Claim::Empty
-                    } else {
-                        let busy: Vec<String> = running.values().cloned().collect();
-                        store.claim(&owner, campaign, &busy)?
-                    };
-                    if let Claim::Job(job) = &claim {
-                        running.insert(job.id, job.sample_key.clone());
-                    }
-                    // A worker that is gone simply leaves its claim to the heartbeat's end.
-                    let _ = reply.send(claim);
+                    c.claim(reply)?;
                     false
                 }
                 Some(Request::Finished(f)) => {
-                    running.remove(&f.job.id);
-                    let stored = match &f.outcome {
-                        JobOutcome::Done(result) => {
-                            let json = serde_json::to_value(result).expect("plain data");
-                            store.complete(f.job.id, &owner, &json)?
-                        }
-                        JobOutcome::Failed(e) => store.fail(f.job.id, &owner, e)?,
-                        JobOutcome::Interrupted(why) => {
-                            let record = f.record.as_ref().map(|r| serde_json::to_string(r).expect("plain data"));
-                            store.interrupt(f.job.id, &owner, why, record.as_deref())?
-                        }
-                    };
-                    match (&f.outcome, stored) {
-                        (JobOutcome::Done(_), true) => {
-                            let work = WorkDir::for_campaign(&options.db, &f.job.campaign);
-                            checkpoint::remove(&work.checkpoints(), &f.job.key);
-                            summary.done += 1;
-                        }
-                        (JobOutcome::Failed(_), true) => summary.failed += 1,
-                        (JobOutcome::Interrupted(_), true) => summary.checkpointed += 1,
-                        _ => {}
-                    }
-                    progress.finished(&f, stored);
+                    c.finished(&f)?;
                     false
                 }
             },
             _ = heartbeat.tick() => {
-                store.heartbeat(&owner, &records_json(&setup))?;
+                c.store.heartbeat(&c.owner, &records_json(&c.setup))?;
                 false
             }
             _ = interrupt.recv() => true,
             _ = terminate.recv() => true,
         };
-        if stop {
-            if setup.stop.is_raised() {
-                let released = store.release(&owner)?;
-                progress.say(&format!(
-                    "abandoned {released} running job(s): they are pending again, and go on from their last checkpoints"
-                ));
-                summary.abandoned = true;
-                break;
-            }
-            if summary.interrupted {
-                setup.stop.raise();
-                progress.say(&format!(
-                    "stopping {} running job(s) at their next check with a checkpoint (Ctrl-C again abandons them)",
-                    running.len()
-                ));
-                continue;
-            }
-            summary.interrupted = true;
-            progress.say(&format!(
-                "stopping: no new job is claimed; waiting for {} running job(s) (Ctrl-C again stops them with a checkpoint)",
-                running.len()
-            ));
+        if stop && c.stop()? {
+            break;
         }
     }
-    progress.finish();
-    Ok(summary)
+    c.progress.finish();
+    Ok(c.summary)
+}
+
+/// What the coordinator owns: the store connection, the running jobs, the tally and the
+/// progress bar.
+struct Coordinator<'o> {
+    options: &'o PoolOptions,
+    owner: Owner,
+    store: Store,
+    setup: WorkerSetup,
+    progress: Progress,
+    /// Sample key of each running job: jobs that share a sample wait for each other.
+    running: HashMap<i64, String>,
+    summary: PoolSummary,
+}
+
+impl<'o> Coordinator<'o> {
+    /// Opens the store and takes back the jobs of stopped workers, saying so.
+    fn open(options: &'o PoolOptions) -> anyhow::Result<Self> {
+        let mut store = Store::open(&options.db)?;
+        let campaign = options.campaign.as_deref();
+        let reclaimed = store.reclaim(campaign)?;
+        let (total, finished, failed) = scope_counts(&store, campaign)?;
+        let progress = Progress::new(total, finished, failed);
+        if reclaimed.expired + reclaimed.dead_owner > 0 {
+            progress.say(&format!(
+                "reclaimed {} job(s) of a stopped worker ({} expired lease(s), {} gone process(es))",
+                reclaimed.expired + reclaimed.dead_owner,
+                reclaimed.expired,
+                reclaimed.dead_owner
+            ));
+        }
+        let setup = WorkerSetup {
+            db: options.db.clone(),
+            cache_dir: options.cache_dir.clone(),
+            checkpoint_interval_s: options.checkpoint_interval_s,
+            stop: StopFlag::default(),
+            records: Default::default(),
+        };
+        Ok(Coordinator {
+            options,
+            owner: Owner::this_process(),
+            store,
+            setup,
+            progress,
+            running: HashMap::new(),
+            summary: PoolSummary::default(),
+        })
+    }
+
+    /// A worker asks for a job: none once stopping, else one whose sample no running job
+    /// shares.
+    fn claim(&mut self, reply: oneshot::Sender<Claim>) -> anyhow::Result<()> {
+        let claim = if self.summary.interrupted {
+            Claim::Empty
+        } else {
+            let busy: Vec<String> = self.running.values().cloned().collect();
+            self.store
+                .claim(&self.owner, self.options.campaign.as_deref(), &busy)?
+        };
+        if let Claim::Job(job) = &claim {
+            self.running.insert(job.id, job.sample_key.clone());
+        }
+        // A worker that is gone simply leaves its claim to the heartbeat's end.
+        let _ = reply.send(claim);
+        Ok(())
+    }
+
+    /// A worker is done with a job: its outcome goes to the store (a done job's
+    /// checkpoints are removed) and to the tally.
+    fn finished(&mut self, f: &Finished) -> anyhow::Result<()> {
+        self.running.remove(&f.job.id);
+        let owner = &self.owner;
+        let stored = match &f.outcome {
+            JobOutcome::Done(result) => {
+                let json = serde_json::to_value(result).expect("plain data");
+                self.store.complete(f.job.id, owner, &json)?
+            }
+            JobOutcome::Failed(e) => self.store.fail(f.job.id, owner, e)?,
+            JobOutcome::Interrupted(why) => {
+                let record = f
+                    .record
+                    .as_ref()
+                    .map(|r| serde_json::to_string(r).expect("plain data"));
+                self.store
+                    .interrupt(f.job.id, owner, why, record.as_deref())?
+            }
+        };
+        match (&f.outcome, stored) {
+            (JobOutcome::Done(_), true) => {
+                let work = WorkDir::for_campaign(&self.options.db, &f.job.campaign);
+                checkpoint::remove(&work.checkpoints(), &f.job.key);
+                self.summary.done += 1;
+            }
+            (JobOutcome::Failed(_), true) => self.summary.failed += 1,
+            (JobOutcome::Interrupted(_), true) => self.summary.checkpointed += 1,
+            _ => {}
+        }
+        self.progress.finished(f, stored);
+        Ok(())
+    }
+
+    /// A Ctrl-C or SIGTERM: the first stops the claiming, the second has the running jobs
+    /// checkpoint and stop, the third abandons them. True when the pool stops now.
+    fn stop(&mut self) -> anyhow::Result<bool> {
+        if self.setup.stop.is_raised() {
+            let released = self.store.release(&self.owner)?;
+            self.progress.say(&format!(
+                "abandoned {released} running job(s): they are pending again, and go on from their last checkpoints"
+            ));
+            self.summary.abandoned = true;
+            return Ok(true);
+        }
+        if self.summary.interrupted {
+            self.setup.stop.raise();
+            self.progress.say(&format!(
+                "stopping {} running job(s) at their next check with a checkpoint (Ctrl-C again abandons them)",
+                self.running.len()
+            ));
+            return Ok(false);
+        }
+        self.summary.interrupted = true;
+        self.progress.say(&format!(
+            "stopping: no new job is claimed; waiting for {} running job(s) (Ctrl-C again stops them with a checkpoint)",
+            self.running.len()
+        ));
+        Ok(false)
+    }
 }
 
 /// The running jobs' progress records, as JSON, for the heartbeat.
