@@ -8,6 +8,7 @@
 use super::manifest::Manifest;
 use crate::campaign::result_file::{self, FileStatus, ResultFile, host_name};
 use crate::campaign::run_one::{JobOutcome, run_one, single_thread_pool};
+use crate::campaign::work_dir::WorkDir;
 use crate::run::RunOptions;
 use crate::run::checkpoint::{self, Checkpointing, StopFlag};
 use crate::run::record::ProgressSink;
@@ -46,9 +47,15 @@ pub fn run_task(
     let stop = StopFlag::default();
     crate::campaign::signals::stop_on_signals(stop.clone())
         .context("installing the signal handlers")?;
-    let work = m.work_dir();
-    let host = host_name();
-    let array = std::env::var("SLURM_ARRAY_JOB_ID").ok();
+    let t = Task {
+        work: m.work_dir(),
+        host: host_name(),
+        array: std::env::var("SLURM_ARRAY_JOB_ID").ok(),
+        m: &m,
+        task,
+        checkpoint_interval_s,
+        stop,
+    };
     let mut summary = TaskSummary::default();
     for key in keys {
         if has_done_file(&m, key) {
@@ -56,58 +63,17 @@ pub fn run_task(
             summary.skipped += 1;
             continue;
         }
-        let job_path = m.jobs_dir.join(format!("{key}.json"));
         let started_at = now();
-        let options = RunOptions {
-            cache_dir: Some(m.cache_dir.clone()),
-            checkpoint: Some(Checkpointing {
-                dir: work.checkpoints(),
-                job_key: key.clone(),
-                interval_s: checkpoint_interval_s,
-                stop: stop.clone(),
-            }),
-            record: Some(ProgressSink::File(
-                work.progress().join(format!("{key}.json")),
-            )),
-            ..RunOptions::default()
-        };
-        let outcome = match std::fs::read_to_string(&job_path) {
-            Ok(json) => run_one(&pool, &json, &options),
-            Err(e) => JobOutcome::Failed(format!(
-                "cannot read the job file {}: {e}",
-                job_path.display()
-            )),
-        };
+        let outcome = t.run(&pool, key);
         let finished_at = now();
-        let (status, result, error) = match &outcome {
-            JobOutcome::Done(r) => (
-                FileStatus::Done,
-                Some(serde_json::to_value(r).expect("plain data")),
-                None,
-            ),
-            JobOutcome::Failed(e) => (FileStatus::Failed, None, Some(e.clone())),
-            JobOutcome::Interrupted(e) => (FileStatus::Interrupted, None, Some(e.clone())),
-        };
-        let file = ResultFile {
-            format: result_file::FORMAT.into(),
-            campaign: m.campaign.clone(),
-            key: key.clone(),
-            status,
-            error,
-            result,
-            started_at,
-            finished_at,
-            host: host.clone(),
-            slurm_array_id: array.clone(),
-            slurm_task: Some(task as u32),
-        };
+        let file = t.result_file(key, &outcome, started_at, finished_at);
         let path = result_file::write(&m.results_dir, &file)
             .with_context(|| format!("writing the result of job {key}"))?;
         match &outcome {
             JobOutcome::Done(r) => {
                 summary.done += 1;
-                checkpoint::remove(&work.checkpoints(), key);
-                let _ = std::fs::remove_file(work.progress().join(format!("{key}.json")));
+                checkpoint::remove(&t.work.checkpoints(), key);
+                let _ = std::fs::remove_file(t.work.progress().join(format!("{key}.json")));
                 eprintln!(
                     "job {key}: {:?} in {:.1} s -> {}",
                     r.status,
@@ -127,6 +93,78 @@ pub fn run_task(
         }
     }
     Ok(summary)
+}
+
+/// What every job of the task shares: the task list, its work folder, where it runs and
+/// the stop flag its signals raise.
+struct Task<'m> {
+    m: &'m Manifest,
+    work: WorkDir,
+    host: String,
+    array: Option<String>,
+    task: usize,
+    checkpoint_interval_s: f64,
+    stop: StopFlag,
+}
+
+impl Task<'_> {
+    /// Runs job `key` from its job file, checkpointing and leaving its progress record in
+    /// the work folder.
+    fn run(&self, pool: &rayon::ThreadPool, key: &str) -> JobOutcome {
+        let job_path = self.m.jobs_dir.join(format!("{key}.json"));
+        let options = RunOptions {
+            cache_dir: Some(self.m.cache_dir.clone()),
+            checkpoint: Some(Checkpointing {
+                dir: self.work.checkpoints(),
+                job_key: key.to_string(),
+                interval_s: self.checkpoint_interval_s,
+                stop: self.stop.clone(),
+            }),
+            record: Some(ProgressSink::File(
+                self.work.progress().join(format!("{key}.json")),
+            )),
+            ..RunOptions::default()
+        };
+        match std::fs::read_to_string(&job_path) {
+            Ok(json) => run_one(pool, &json, &options),
+            Err(e) => JobOutcome::Failed(format!(
+                "cannot read the job file {}: {e}",
+                job_path.display()
+            )),
+        }
+    }
+
+    /// The result file of job `key`.
+    fn result_file(
+        &self,
+        key: &str,
+        outcome: &JobOutcome,
+        started_at: f64,
+        finished_at: f64,
+    ) -> ResultFile {
+        let (status, result, error) = match outcome {
+            JobOutcome::Done(r) => (
+                FileStatus::Done,
+                Some(serde_json::to_value(r).expect("plain data")),
+                None,
+            ),
+            JobOutcome::Failed(e) => (FileStatus::Failed, None, Some(e.clone())),
+            JobOutcome::Interrupted(e) => (FileStatus::Interrupted, None, Some(e.clone())),
+        };
+        ResultFile {
+            format: result_file::FORMAT.into(),
+            campaign: self.m.campaign.clone(),
+            key: key.to_string(),
+            status,
+            error,
+            result,
+            started_at,
+            finished_at,
+            host: self.host.clone(),
+            slurm_array_id: self.array.clone(),
+            slurm_task: Some(self.task as u32),
+        }
+    }
 }
 
 fn has_done_file(m: &Manifest, key: &str) -> bool {
