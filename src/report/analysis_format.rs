@@ -2,7 +2,7 @@
 //! (or Markdown) with the runs counted and left out, or JSON.
 
 use super::compare::{Comparison, Selector};
-use super::equivalence::{DeviceEquivalence, EquivalenceSpec};
+use super::equivalence::{DeviceEquivalence, EquivalenceSpec, MetricTest};
 use super::format::{Format, grid, short};
 use super::size_effect::SizeSeries;
 use serde_json::json;
@@ -151,7 +151,6 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
     .iter()
     .map(|s| s.to_string())
     .collect();
-    let cell = |v: Option<f64>| v.map_or("-".to_string(), short);
     let mut rows = Vec::new();
     let mut notes = Vec::new();
     for d in list {
@@ -165,28 +164,7 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
             ));
         }
         for s in &d.steps {
-            for t in &s.tests {
-                let verdict = match t.tost {
-                    Some(x) if x.equivalent => "equivalent",
-                    Some(_) => "not shown",
-                    None => "too few runs",
-                };
-                rows.push(vec![
-                    d.device.clone(),
-                    s.x.to_string(),
-                    t.metric.clone(),
-                    t.step.map_or(0, |v| v.n).to_string(),
-                    t.reference.map_or(0, |v| v.n).to_string(),
-                    cell(t.step.map(|v| v.mean)),
-                    cell(t.reference.map(|v| v.mean)),
-                    cell(t.tost.map(|x| x.diff)),
-                    cell(t.tost.map(|x| x.lo)),
-                    cell(t.tost.map(|x| x.hi)),
-                    t.tost.map_or("-".into(), |x| short(x.margin)),
-                    cell(t.tost.map(|x| x.p)),
-                    verdict.to_string(),
-                ]);
-            }
+            rows.extend(s.tests.iter().map(|t| test_row(&d.device, s.x, t)));
             if s.left_out.total() > 0 {
                 notes.push(format!(
                     "{} {} = {}: {} (a step with runs left out is not free)",
@@ -217,4 +195,30 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
         grid(&header, &rows, format == Format::Markdown),
         notes.iter().map(|n| format!("{n}\n")).collect::<String>()
     )
+}
+
+/// One metric's test at one step: the counts, means, difference with its interval, the
+/// margin, p and the verdict.
+fn test_row(device: &str, x: f64, t: &MetricTest) -> Vec<String> {
+    let cell = |v: Option<f64>| v.map_or("-".to_string(), short);
+    let verdict = match t.tost {
+        Some(x) if x.equivalent => "equivalent",
+        Some(_) => "not shown",
+        None => "too few runs",
+    };
+    vec![
+        device.to_string(),
+        x.to_string(),
+        t.metric.clone(),
+        t.step.map_or(0, |v| v.n).to_string(),
+        t.reference.map_or(0, |v| v.n).to_string(),
+        cell(t.step.map(|v| v.mean)),
+        cell(t.reference.map(|v| v.mean)),
+        cell(t.tost.map(|x| x.diff)),
+        cell(t.tost.map(|x| x.lo)),
+        cell(t.tost.map(|x| x.hi)),
+        t.tost.map_or("-".into(), |x| short(x.margin)),
+        cell(t.tost.map(|x| x.p)),
+        verdict.to_string(),
+    ]
 }
