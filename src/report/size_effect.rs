@@ -1,22 +1,19 @@
 //! The size effect of a campaign (docs/physics.md#analyses): the settled runs' `(N, alpha)`
 //! per series (the other varying parameters, device included), the fit
-//! `alpha(N) = a + b exp(c N)`, and `N_side = (N_part / V_box)^(1/3) L_eta`.
+//! `alpha(N) = a + b exp(c N)`, and each run's `N_side = (N_part / V_box)^(1/3) L_eta` as
+//! the run stored it.
 
 use super::fit::{FitError, SizeFit, fit_size_effect};
 use super::series::{LeftOut, left_out, metric, param, series_params, split_rows};
-use crate::dem::shape::ClumpTemplate;
-use crate::run::Job;
-use crate::scene::DeviceGeometry;
 use crate::store::{CampaignRow, JobRow};
 use serde::Serialize;
-use std::sync::OnceLock;
 
 /// One run of a size series.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SizeRun {
     pub n_part: f64,
     pub alpha_deg: f64,
-    /// `None` without an initial void ratio.
+    /// `None` where the stored row has none ([`n_side`]).
     pub n_side: Option<f64>,
 }
 
@@ -72,28 +69,8 @@ pub fn size_series(campaign: &CampaignRow, rows: &[JobRow]) -> Vec<SizeSeries> {
         .collect()
 }
 
-/// `N_side = (N_part / V_box)^(1/3) L_eta`, with `L_eta` the container's `L_par` or
-/// `R_cyl` and `V_box = N_part v_grain (1 + e_0)` the volume the sample fills (its
-/// container up to the sample's height): `e_0` the reference (bounding-box) initial void
-/// ratio where there is one, the sub-volume one otherwise; `v_grain` the clump's volume.
-/// `None` for another shape model (its grain volume is not the clump's).
+/// The run's stored `N_side` (`RunResult::n_side`); `None` for a row stored before runs
+/// computed it, and where the run has none (no initial void ratio, potential particles).
 pub fn n_side(row: &JobRow) -> Option<f64> {
-    if row
-        .job
-        .get("model")
-        .and_then(|m| m.as_str())
-        .is_some_and(|m| m != "clump")
-    {
-        return None;
-    }
-    let job = Job::from_json(&row.job.to_string()).ok()?;
-    let l_eta = match job.device_geometry() {
-        DeviceGeometry::PlaneStrain { l_par, .. } => l_par,
-        DeviceGeometry::Axisymmetric { r_cyl, .. } => r_cyl,
-    };
-    let e0 = metric(row, "void_ratio_initial_reference")
-        .or_else(|| metric(row, "void_ratio_initial"))?;
-    static GRAIN: OnceLock<f64> = OnceLock::new();
-    let v = *GRAIN.get_or_init(|| ClumpTemplate::jgs_tetra().volume);
-    Some(l_eta / (v * (1.0 + e0)).cbrt())
+    metric(row, "n_side")
 }

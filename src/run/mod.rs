@@ -309,6 +309,7 @@ pub(crate) fn fresh_result(job: &Job, warnings: Vec<String>) -> RunResult {
         lost_particles: 0,
         remaining_particles: 0,
         heap_formed: false,
+        n_side: None,
         sample_from_cache: false,
         sample_file: None,
         diagnostics: Diagnostics {
@@ -610,11 +611,26 @@ fn measurement_phase(
         r.notes
             .push("no grain left the container: the heap may not have formed".into());
     }
+    r.n_side = n_side(job, &r.measurements);
     r.wall_s_measure += started.elapsed().as_secs_f64();
     if let Some(path) = &opts.save_state {
         write_snapshot(path, &end, "the end state")?;
     }
     Ok(())
+}
+
+/// `N_side = L_eta / (v_grain (1 + e_0))^(1/3)` ([`RunResult::n_side`]).
+fn n_side(job: &Job, m: &Measurements) -> Option<f64> {
+    if job.model != Model::Clump {
+        return None;
+    }
+    let l_eta = match job.device_geometry() {
+        DeviceGeometry::PlaneStrain { l_par, .. } => l_par,
+        DeviceGeometry::Axisymmetric { r_cyl, .. } => r_cyl,
+    };
+    let e0 = m.void_ratio_initial_reference.or(m.void_ratio_initial)?;
+    let v = job.model.grain_model().template().volume;
+    Some(l_eta / (v * (1.0 + e0)).cbrt())
 }
 
 fn write_snapshot(

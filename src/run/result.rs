@@ -42,6 +42,14 @@ pub struct RunResult {
     pub remaining_particles: usize,
     /// Whether the moving wall opened and the grains could flow out to form a heap.
     pub heap_formed: bool,
+    /// Grains along one side of the base, `N_side = (N_part / V_box)^(1/3) L_eta`
+    /// (docs/physics.md#analyses): `L_eta` the container's `L_par` or `R_cyl`,
+    /// `V_box = N_part v_grain (1 + e_0)` the volume the sample fills, `e_0` the reference
+    /// (bounding-box) initial void ratio where there is one, the sub-volume one otherwise,
+    /// `v_grain` the clump's volume. `None` without an initial void ratio, and for
+    /// potential particles (their grain volume is not the clump's).
+    #[serde(default)]
+    pub n_side: Option<f64>,
     pub sample_from_cache: bool,
     pub sample_file: Option<String>,
     pub diagnostics: Diagnostics,

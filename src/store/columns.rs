@@ -50,6 +50,7 @@ pub const SCALAR_COLUMNS: &[&str] = &[
     "mean_stress_pa",
     "phi_mob_deg",
     "rebuilds_collapse",
+    "n_side",
 ];
 
 /// Structured fields, stored as JSON text in a column of the same name.

@@ -56,6 +56,7 @@ const MIGRATIONS: &[M<'static>] = &[
     M::up(include_str!("../../migrations/0003_kernel_counters.sql")),
     M::up(include_str!("../../migrations/0004_checkpoints.sql")).foreign_key_check(),
     M::up(include_str!("../../migrations/0005_calibrations.sql")),
+    M::up(include_str!("../../migrations/0006_n_side.sql")),
 ];
 
 /// A connection to the database file. One per thread or process; SQLite's WAL lets
