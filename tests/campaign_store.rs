@@ -211,9 +211,9 @@ fn only_the_lease_holder_records_and_the_result_comes_with_done() {
     let row = rows.iter().find(|r| r.id == job.id).unwrap();
     assert_eq!(row.state, "done");
     // Every scalar field of the result has its column, with the result's value.
-    for c in aor_campaign::store::columns::SCALAR_COLUMNS {
-        let expected = &json[*c];
-        let got = &row.result[*c];
+    for c in aor_campaign::store::columns::scalar_columns() {
+        let expected = &json[c];
+        let got = &row.result[c];
         let same = match (expected, got) {
             (serde_json::Value::Bool(b), g) => g.as_i64() == Some(i64::from(*b)),
             (e, g) if e.is_number() => e.as_f64() == g.as_f64(),
@@ -222,13 +222,9 @@ fn only_the_lease_holder_records_and_the_result_comes_with_done() {
         assert!(same, "{c}: {expected} vs {got}");
     }
     // Every field of a run result has its column (the job is in the jobs table).
-    use aor_campaign::store::columns::{JSON_COLUMNS, SCALAR_COLUMNS};
+    let columns = aor_campaign::store::columns::result_columns();
     for k in json.as_object().unwrap().keys().filter(|k| *k != "job") {
-        let k = k.as_str();
-        assert!(
-            SCALAR_COLUMNS.contains(&k) || JSON_COLUMNS.contains(&k),
-            "no column for {k}"
-        );
+        assert!(columns.iter().any(|c| c.name == *k), "no column for {k}");
     }
     assert_eq!(row.result["diagnostics"], json["diagnostics"]);
     // A job that could not run is failed with its error, and retried on demand.
@@ -239,31 +235,63 @@ fn only_the_lease_holder_records_and_the_result_comes_with_done() {
     assert_eq!(store.counts("tiny").unwrap().failed, 0);
 }
 
-/// The result's declaration, the store's column lists and the migrated table agree both
-/// ways: every listed column is a field of a run result (those left out of the JSON while
-/// empty are named) and a column of the table, and the table has no other column.
+/// The result's declaration, the store's column list and the migrated table agree both
+/// ways: every property of the result's JSON Schema is a column of the table, and the table
+/// has no other column; the store's list (`src/store/result_columns.json`) is the schema's
+/// columns in the table's order, rewritten under `AOR_UPDATE_COLUMNS=1`; and every column is
+/// a field of a real result's JSON (those left out while empty are named).
 #[test]
 fn the_results_table_holds_exactly_the_result_fields() {
-    use aor_campaign::store::columns::{JSON_COLUMNS, SCALAR_COLUMNS};
-    use std::collections::BTreeSet;
+    use aor_campaign::store::columns::{Column, columns_from_schema, result_columns};
     let dir = temp_dir("store-columns");
     let db = dir.join("aor.sqlite");
     drop(Store::open(&db).unwrap());
     let conn = rusqlite::Connection::open(&db).unwrap();
     let mut stmt = conn.prepare("PRAGMA table_xinfo(results)").unwrap();
-    let table: BTreeSet<String> = stmt
+    let bookkeeping = ["job_id", "result_json", "recorded_at", "wall_s_total"];
+    let table: Vec<String> = stmt
         .query_map([], |r| r.get::<_, String>(1))
         .unwrap()
         .map(Result::unwrap)
+        .filter(|c| !bookkeeping.contains(&c.as_str()))
         .collect();
-    let bookkeeping = ["job_id", "result_json", "recorded_at", "wall_s_total"];
-    let listed: BTreeSet<String> = SCALAR_COLUMNS
-        .iter()
-        .chain(JSON_COLUMNS)
-        .chain(&bookkeeping)
-        .map(|s| s.to_string())
-        .collect();
-    assert_eq!(table, listed, "the results table against the column lists");
+    let schema = serde_json::to_value(schemars::schema_for!(aor_campaign::run::RunResult)).unwrap();
+    let mut derived = columns_from_schema(&schema).unwrap();
+    for c in &derived {
+        assert!(
+            table.contains(&c.name),
+            "the result field {} has no column in migrations/",
+            c.name
+        );
+    }
+    for t in &table {
+        assert!(
+            derived.iter().any(|c| c.name == *t),
+            "the column {t} of the results table is no field of a run result"
+        );
+    }
+    derived.sort_by_key(|c| table.iter().position(|t| *t == c.name));
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/store/result_columns.json");
+    if std::env::var_os("AOR_UPDATE_COLUMNS").is_some_and(|v| v == "1") {
+        let lines: Vec<String> = derived
+            .iter()
+            .map(|c| serde_json::to_string(c).unwrap())
+            .collect();
+        std::fs::write(&path, format!("[\n{}\n]\n", lines.join(",\n"))).unwrap();
+    }
+    let kept: Vec<Column> = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(
+        kept,
+        derived,
+        "{} is stale: rewrite it with AOR_UPDATE_COLUMNS=1 cargo test --test campaign_store",
+        path.display()
+    );
+    assert_eq!(
+        result_columns(),
+        kept.as_slice(),
+        "the store's list is the file's"
+    );
     // A result of the tiny campaign's first job, with the fields that are skipped while
     // empty filled in.
     let campaign = expand("tiny.json", TINY).unwrap();
@@ -272,10 +300,11 @@ fn the_results_table_holds_exactly_the_result_fields() {
     result.checkpoints_set_aside = vec!["a reason".into()];
     let json = serde_json::to_value(&result).unwrap();
     let skipped_while_empty = ["sleep", "aor_profile"];
-    for c in SCALAR_COLUMNS.iter().chain(JSON_COLUMNS) {
+    for c in result_columns() {
         assert!(
-            json.get(*c).is_some() || skipped_while_empty.contains(c),
-            "column {c} is no field of a run result"
+            json.get(&c.name).is_some() || skipped_while_empty.contains(&c.name.as_str()),
+            "column {} is no field of a run result",
+            c.name
         );
     }
 }

@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// The linear fit `y~ = a1 x~ + b1` and the angle with its standard error.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct LinearFit {
     pub a1: f64,
     pub b1: f64,
@@ -19,7 +19,7 @@ pub struct LinearFit {
 }
 
 /// The second-degree fit `y~ = a2 x~^2 + b2 x~ + c2`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct QuadraticFit {
     pub a2: f64,
     pub b2: f64,
@@ -34,7 +34,7 @@ impl QuadraticFit {
 }
 
 /// The fit window `[x~_min, x~_max]`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Window {
     pub x_min: f64,
     pub x_max: f64,
@@ -142,7 +142,7 @@ pub fn quadratic_fit(points: &[(f64, f64)], window: Window) -> Result<QuadraticF
 }
 
 /// One window of the `x~_max` scan.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ScanEntry {
     pub x_max_frac: f64,
     pub x_max: f64,

@@ -21,7 +21,7 @@ use std::time::Instant;
 /// the `*_initial` fields for an initial sample and the others for a final heap;
 /// [`Measurements::merged`] joins the two. A method that fails leaves its fields `None` and
 /// says why in `errors`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Measurements {
     /// Linear-fit angle of repose, degrees.
     pub aor_deg: Option<f64>,

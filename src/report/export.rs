@@ -2,7 +2,7 @@
 
 use super::format::{csv_cell, plain};
 use crate::store::JobRow;
-use crate::store::columns::SCALAR_COLUMNS;
+use crate::store::columns::scalar_columns;
 use serde_json::{Value, json};
 
 /// CSV: campaign, key, state, attempts, seed, replicate, the varied parameters (union over
@@ -14,11 +14,8 @@ pub fn csv(rows: &[JobRow]) -> String {
             params.push(p.clone());
         }
     }
-    let columns: Vec<&str> = SCALAR_COLUMNS
-        .iter()
-        .copied()
-        .chain(["wall_s_total"])
-        .collect();
+    let mut columns = scalar_columns();
+    columns.push("wall_s_total");
     let mut header: Vec<String> = ["campaign", "key", "state", "attempts", "seed", "replicate"]
         .iter()
         .map(|s| s.to_string())

@@ -3,12 +3,14 @@
 use super::job::Job;
 use crate::measure::Measurements;
 use crate::scene::{DeviceKind, RunStatus};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// One run. The measurements (`aor_deg`, `aor_std_deg`, `aor_jgs_deg`,
 /// `void_ratio_initial`, ..., with their `errors` and per-method `wall_time_s`) are
-/// flattened into the top level.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// flattened into the top level. Its JSON Schema (`JsonSchema`) is where the store's
+/// result columns come from (`store::columns`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct RunResult {
     pub status: RunStatus,
     pub device: DeviceKind,
@@ -75,7 +77,8 @@ pub struct RunResult {
     pub warnings: Vec<String>,
     #[serde(flatten)]
     pub measurements: Measurements,
-    /// The filled job.
+    /// The filled job (kept in the jobs table, so no part of the schema).
+    #[schemars(skip)]
     pub job: Job,
 }
 
@@ -110,7 +113,7 @@ impl RunResult {
 }
 
 /// How each phase ended: enough to see why a run is `not_settled` or `unstable`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Diagnostics {
     /// The phase the run ended in: `generation` or `collapse`.
     pub phase: String,
@@ -142,7 +145,7 @@ pub struct Diagnostics {
 }
 
 /// What the sleep switch did in the collapse and repose.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct SleepReport {
     /// Share of the grain-steps spent asleep.
     pub asleep_fraction: f64,

@@ -1,94 +1,132 @@
 //! The results table's columns: each scalar field of a run result (by its JSON name) has
 //! its own column, the structured ones are JSON text, and the whole result is kept too.
+//! Which field is which comes from the result's declaration: [`columns_from_schema`]
+//! classifies the properties of its JSON Schema, and `result_columns.json` keeps that
+//! list in the table's order (`tests/campaign_store.rs` fails while it is stale and
+//! rewrites it under `AOR_UPDATE_COLUMNS=1`), so the store needs no run code.
 
 use rusqlite::Transaction;
 use rusqlite::types::Value as Sql;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use std::sync::LazyLock;
 
-/// The scalar fields of `RunResult` (measurements flattened), in the migration's order.
-pub const SCALAR_COLUMNS: &[&str] = &[
-    "status",
-    "device",
-    "n_part",
-    "seed",
-    "dt",
-    "dt_fraction",
-    "t_ref_s",
-    "rho",
-    "wall_speed_m_s",
-    "steps_generation",
-    "steps_collapse",
-    "sim_time_generation_s",
-    "sim_time_s",
-    "wall_s_generation",
-    "wall_s_collapse",
-    "wall_s_measure",
-    "steps_per_s",
-    "cundall_number",
-    "initial_particles",
-    "lost_particles",
-    "remaining_particles",
-    "heap_formed",
-    "sample_from_cache",
-    "sample_file",
-    "aor_deg",
-    "aor_std_deg",
-    "aor_jgs_deg",
-    "surface_points",
-    "void_ratio_initial",
-    "void_ratio_initial_reference",
-    "void_ratio_initial_tet",
-    "void_ratio_final",
-    "void_ratio_final_tet",
-    "coordination_initial",
-    "coordination_initial_pairs",
-    "coordination_initial_no_rattlers",
-    "coordination_final",
-    "coordination_final_pairs",
-    "coordination_final_no_rattlers",
-    "rattlers_final",
-    "mean_stress_pa",
-    "phi_mob_deg",
-    "rebuilds_collapse",
-    "n_side",
-];
+/// How a result field is kept.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ColumnKind {
+    /// A number (integer or real) in its own column.
+    Number,
+    /// A string in its own column.
+    Text,
+    /// A flag in its own column (0 or 1).
+    Bool,
+    /// A structured field (object, list, or a choice of them), as JSON text.
+    Json,
+}
 
-/// Structured fields, stored as JSON text in a column of the same name.
-pub const JSON_COLUMNS: &[&str] = &[
-    "aor_linear",
-    "aor_quad",
-    "aor_window",
-    "aor_scan",
-    "stress_tensor_pa",
-    "principal_stresses_pa",
-    "wall_time_s",
-    "diagnostics",
-    "notes",
-    "warnings",
-    "errors",
-    "stage_s_collapse",
-    "sleep",
-    "resumed_from_steps",
-    "checkpoints_set_aside",
-    "aor_profile",
-];
+/// One result field and how its column keeps it.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Column {
+    pub name: String,
+    pub kind: ColumnKind,
+}
 
-/// Numeric columns a report can average: the scalar ones that are numbers, and
-/// `wall_s_total` (a generated column: the three phases' wall times).
+/// Every result column, in the table's order.
+pub fn result_columns() -> &'static [Column] {
+    static COLUMNS: LazyLock<Vec<Column>> = LazyLock::new(|| {
+        serde_json::from_str(include_str!("result_columns.json")).expect("the column list")
+    });
+    &COLUMNS
+}
+
+/// The scalar columns (numbers, strings, flags), in the table's order.
+pub fn scalar_columns() -> Vec<&'static str> {
+    of_kind(|k| k != ColumnKind::Json)
+}
+
+/// The structured columns, stored as JSON text.
+pub fn json_columns() -> Vec<&'static str> {
+    of_kind(|k| k == ColumnKind::Json)
+}
+
+/// Numeric columns a report can average: the number columns, and `wall_s_total` (a
+/// generated column: the three phases' wall times).
 pub fn numeric_columns() -> Vec<&'static str> {
-    let text = [
-        "status",
-        "device",
-        "sample_file",
-        "heap_formed",
-        "sample_from_cache",
-    ];
-    SCALAR_COLUMNS
+    let mut out = of_kind(|k| k == ColumnKind::Number);
+    out.push("wall_s_total");
+    out
+}
+
+fn of_kind(keep: impl Fn(ColumnKind) -> bool) -> Vec<&'static str> {
+    result_columns()
         .iter()
-        .copied()
-        .filter(|c| !text.contains(c))
-        .chain(["wall_s_total"])
+        .filter(|c| keep(c.kind))
+        .map(|c| c.name.as_str())
         .collect()
+}
+
+/// The columns of a result's JSON Schema (as `schemars` writes it: `$defs` and `$ref`,
+/// a nullable field as a type list or an `anyOf` with `null`), in the schema's order:
+/// each top-level property, a number, string or flag when every value it may take is one
+/// (or null), structured otherwise.
+pub fn columns_from_schema(schema: &Value) -> Result<Vec<Column>, String> {
+    let props = schema
+        .get("properties")
+        .and_then(Value::as_object)
+        .ok_or("the schema has no properties")?;
+    props
+        .iter()
+        .map(|(name, s)| {
+            Ok(Column {
+                name: name.clone(),
+                kind: kind_of(schema, s).map_err(|e| format!("{name}: {e}"))?,
+            })
+        })
+        .collect()
+}
+
+/// The kind of the values `s` allows; `root` holds the definitions its references name.
+fn kind_of(root: &Value, s: &Value) -> Result<ColumnKind, String> {
+    if let Some(r) = s.get("$ref").and_then(Value::as_str) {
+        let name = r.strip_prefix("#/$defs/").ok_or(format!("reference {r}"))?;
+        let def = root
+            .pointer(&format!("/$defs/{name}"))
+            .ok_or(format!("no definition {name}"))?;
+        return kind_of(root, def);
+    }
+    for key in ["anyOf", "oneOf"] {
+        if let Some(alts) = s.get(key).and_then(Value::as_array) {
+            let kinds: Vec<ColumnKind> = alts
+                .iter()
+                .filter(|a| a.get("type").and_then(Value::as_str) != Some("null"))
+                .map(|a| kind_of(root, a))
+                .collect::<Result<_, _>>()?;
+            return Ok(match kinds.as_slice() {
+                [k, rest @ ..] if rest.iter().all(|r| r == k) => *k,
+                _ => ColumnKind::Json,
+            });
+        }
+    }
+    let types: Vec<&str> = match s.get("type") {
+        Some(Value::String(t)) => vec![t.as_str()],
+        Some(Value::Array(ts)) => ts.iter().filter_map(Value::as_str).collect(),
+        _ => return Ok(ColumnKind::Json),
+    };
+    let kinds: Vec<ColumnKind> = types
+        .into_iter()
+        .filter(|t| *t != "null")
+        .map(|t| match t {
+            "number" | "integer" => ColumnKind::Number,
+            "string" => ColumnKind::Text,
+            "boolean" => ColumnKind::Bool,
+            _ => ColumnKind::Json,
+        })
+        .collect();
+    Ok(match kinds.as_slice() {
+        [k] => *k,
+        _ => ColumnKind::Json,
+    })
 }
 
 /// Inserts a result from its JSON (as `simulate --json` prints it and a result file holds
@@ -101,13 +139,13 @@ pub(super) fn insert_result_json(
 ) -> rusqlite::Result<()> {
     let mut names = vec!["job_id"];
     let mut values = vec![Sql::Integer(job_id)];
-    for &c in SCALAR_COLUMNS {
-        names.push(c);
-        values.push(to_sql(json.get(c).unwrap_or(&Value::Null)));
-    }
-    for &c in JSON_COLUMNS {
-        names.push(c);
-        values.push(Sql::Text(json.get(c).unwrap_or(&Value::Null).to_string()));
+    for c in result_columns() {
+        let v = json.get(&c.name).unwrap_or(&Value::Null);
+        names.push(c.name.as_str());
+        values.push(match c.kind {
+            ColumnKind::Json => Sql::Text(v.to_string()),
+            _ => to_sql(v),
+        });
     }
     names.extend(["result_json", "recorded_at"]);
     values.push(Sql::Text(json.to_string()));
