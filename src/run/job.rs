@@ -327,7 +327,17 @@ impl Job {
     pub fn filled(&self) -> Result<(Job, Vec<String>), String> {
         let mut warnings = Vec::new();
         let mut job = self.clone();
-        let n_part = job.n_part.unwrap_or(job.device.reference_count());
+        job.fill_size_and_speeds(&mut warnings)?;
+        job.fill_time_step(&mut warnings)?;
+        job.fill_contact(&mut warnings)?;
+        job.fill_geometry()?;
+        job.check_rules()?;
+        Ok((job, warnings))
+    }
+
+    /// `n_part` (the device's reference count by default), `rho` and the wall speed.
+    fn fill_size_and_speeds(&mut self, warnings: &mut Vec<String>) -> Result<(), String> {
+        let n_part = self.n_part.unwrap_or(self.device.reference_count());
         if n_part == 0 {
             return Err("n_part must be at least 1, got 0".into());
         }
@@ -337,22 +347,22 @@ impl Job {
                 limits::MAX_GRAINS
             ));
         }
-        job.n_part = Some(n_part);
+        self.n_part = Some(n_part);
         let (rho_lo, rho_hi) = limits::RHO;
-        if !(job.rho.is_finite() && job.rho >= rho_lo && job.rho <= rho_hi) {
+        if !(self.rho.is_finite() && self.rho >= rho_lo && self.rho <= rho_hi) {
             return Err(format!(
                 "rho must lie in [{rho_lo}, {rho_hi:e}] kg/m^3, got {:?}",
-                job.rho
+                self.rho
             ));
         }
-        match job.wall_speed_factor {
+        match self.wall_speed_factor {
             WallSpeedFactor::Factor(f) if !(f.is_finite() && f > 0.0) => {
                 return Err(format!(
                     "wall_speed_factor must be positive or \"instant\", got {f}"
                 ));
             }
             WallSpeedFactor::Factor(f)
-                if job.device == DeviceKind::Axisymmetric && f > AXISYMMETRIC_FACTOR_LIMIT =>
+                if self.device == DeviceKind::Axisymmetric && f > AXISYMMETRIC_FACTOR_LIMIT =>
             {
                 warnings.push(format!(
                     "wall_speed_factor {f} is above {AXISYMMETRIC_FACTOR_LIMIT}: the study found the axisymmetric AOR dropping sharply between 10 and 100"
@@ -360,7 +370,12 @@ impl Job {
             }
             _ => {}
         }
-        match (job.dt, job.dt_fraction) {
+        Ok(())
+    }
+
+    /// `dt` or `dt_fraction` (by default [`DEFAULT_DT_FRACTION`]).
+    fn fill_time_step(&mut self, warnings: &mut Vec<String>) -> Result<(), String> {
+        match (self.dt, self.dt_fraction) {
             (Some(_), Some(_)) => {
                 return Err("give dt or dt_fraction, not both".into());
             }
@@ -370,47 +385,63 @@ impl Job {
             (None, Some(f)) if !(f.is_finite() && f > 0.0) => {
                 return Err(format!("dt_fraction must be positive, got {f}"));
             }
-            (None, None) => job.dt_fraction = Some(DEFAULT_DT_FRACTION),
+            (None, None) => self.dt_fraction = Some(DEFAULT_DT_FRACTION),
             _ => {}
         }
-        if let Some(f) = job.dt_fraction.filter(|&f| f > 1.0) {
+        if let Some(f) = self.dt_fraction.filter(|&f| f > 1.0) {
             warnings.push(format!(
                 "dt_fraction {f} is above 1: expect the kernel to stop the run as unstable"
             ));
         }
-        job.contact.validate()?;
-        if job.model == Model::Potential && job.contact.damping != DampingRecipe::Ratio {
+        Ok(())
+    }
+
+    /// The contact set, and the generation's friction (`phi_gen`, by default the mean of
+    /// `phi_pp`; `phi_gen_wall`).
+    fn fill_contact(&mut self, warnings: &mut Vec<String>) -> Result<(), String> {
+        self.contact.validate()?;
+        if self.model == Model::Potential && self.contact.damping != DampingRecipe::Ratio {
             warnings.push(
                 "model \"potential\" with contact.damping \"exact\": the study's potential-particle runs use \"ratio\" (docs/physics.md#damping-recipes)".into(),
             );
         }
-        let phi_gen = job.phi_gen.unwrap_or(job.contact.phi_pp.mean());
+        let phi_gen = self.phi_gen.unwrap_or(self.contact.phi_pp.mean());
         if !(phi_gen.is_finite() && (0.0..90.0).contains(&phi_gen)) {
             return Err(format!(
                 "phi_gen must lie in [0, 90) degrees, got {phi_gen}"
             ));
         }
-        job.phi_gen = Some(phi_gen);
-        if let Some(p) = job.phi_gen_wall
+        self.phi_gen = Some(phi_gen);
+        if let Some(p) = self.phi_gen_wall
             && !(p.is_finite() && (0.0..90.0).contains(&p))
         {
             return Err(format!("phi_gen_wall must lie in [0, 90) degrees, got {p}"));
         }
-        reject_other_device_lengths(job.device, &job.geometry)?;
-        let geometry = DeviceGeometry::resolve(job.device, n_part, &job.geometry);
+        Ok(())
+    }
+
+    /// The device's lengths for the filled `n_part`, as overrides.
+    fn fill_geometry(&mut self) -> Result<(), String> {
+        reject_other_device_lengths(self.device, &self.geometry)?;
+        let n_part = self.n_part.expect("filled above");
+        let geometry = DeviceGeometry::resolve(self.device, n_part, &self.geometry);
         validate_geometry(&geometry)?;
-        job.geometry = geometry.as_overrides();
-        job.stop.validate()?;
-        job.sleep.validate()?;
-        if job.sleep.enabled && job.model == Model::Potential {
+        self.geometry = geometry.as_overrides();
+        Ok(())
+    }
+
+    /// The stopping, sleep, measurement and stability rules, and the step count they give.
+    fn check_rules(&self) -> Result<(), String> {
+        self.stop.validate()?;
+        self.sleep.validate()?;
+        if self.sleep.enabled && self.model == Model::Potential {
             return Err(
                 "sleep.enabled is implemented for model \"clump\" only: potential-particle contacts cannot wake a sleeping grain yet".into(),
             );
         }
-        validate_measure(&job.measure)?;
-        job.stability.validate()?;
-        job.check_step_count()?;
-        Ok((job, warnings))
+        validate_measure(&self.measure)?;
+        self.stability.validate()?;
+        self.check_step_count()
     }
 
     /// The time step of a filled job and `t_ref = sqrt(m_min / K_n)`, s.
