@@ -33,96 +33,32 @@ pub fn device_walls(geom: &DeviceGeometry, height: f64, stage: Stage) -> Vec<Wal
     let run = stage == Stage::Run;
     match *geom {
         DeviceGeometry::PlaneStrain {
-            l_par: l,
-            w_par: w,
-            ridge_height: hr,
+            l_par,
+            w_par,
+            ridge_height,
             side_wall_extension,
             ridge_thickness,
             ..
         } => {
+            let device = PlaneStrainBox {
+                l: l_par,
+                w: w_par,
+                hr: ridge_height,
+                height,
+                run,
+            };
             // A ridge block (YADE's scene) in the run: its top face carries both line
             // contacts, the plate's own top edge goes quiet (one push per line).
             let block = ridge_thickness.filter(|&t| run && t > 0.0);
             // In the run the side walls may reach past the ridge (YADE's reference scene).
             let side_l = if run {
-                l + side_wall_extension.unwrap_or(0.0)
+                l_par + side_wall_extension.unwrap_or(0.0)
             } else {
-                l
+                l_par
             };
-            let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
-            // The side walls end at x = L. In the run their end edge (+u) is a line contact:
-            // a grain past the end (x > L, still before the loss line) that overlaps the
-            // side wall's plane is pushed off the edge, so a member sphere swinging back to
-            // x < L meets the face gradually instead of at a deep overlap (that jump once
-            // stopped a run as unstable).
-            let side = |name: &str, normal: Vector3<f64>, at_y: f64| {
-                let shape = WallShape::Rect {
-                    normal,
-                    u: x,
-                    half_u: side_l / 2.0,
-                    half_v: height / 2.0,
-                    edges: [false, run, false, false],
-                };
-                Wall::new(name, shape, Vector3::new(side_l / 2.0, at_y, height / 2.0))
-            };
-            let floor = WallShape::Rect {
-                normal: z,
-                u: x,
-                half_u: l / 2.0,
-                half_v: w / 2.0,
-                edges: [false; 4],
-            };
-            // In the plane x = L, facing -x; u = z, so edge -u is the lower edge and +u the
-            // top edge. Their line contacts are live only in the run: while the plate is
-            // closed the two plates meet flush and a live seam would push twice.
-            let ridge = WallShape::Rect {
-                normal: -x,
-                u: z,
-                half_u: hr / 2.0,
-                half_v: w / 2.0,
-                edges: [false, run && block.is_none(), false, false],
-            };
-            let plate_h = height - hr;
-            let plate = WallShape::Rect {
-                normal: -x,
-                u: z,
-                half_u: plate_h / 2.0,
-                half_v: w / 2.0,
-                edges: [run, false, false, false],
-            };
-            let mut walls = vec![
-                Wall::new("floor", floor, Vector3::new(l / 2.0, w / 2.0, 0.0)),
-                Wall::new("x0", WallShape::Plane { normal: x }, Vector3::zeros()),
-                side("y0", y, 0.0),
-                side("y1", -y, w),
-                Wall::new("ridge", ridge, Vector3::new(l, w / 2.0, hr / 2.0)),
-                Wall::new("plate", plate, Vector3::new(l, w / 2.0, hr + plate_h / 2.0)),
-            ];
+            let mut walls = device.walls(side_l, block.is_none());
             if let Some(t) = block {
-                let top = WallShape::Rect {
-                    normal: z,
-                    u: x,
-                    half_u: t / 2.0,
-                    half_v: w / 2.0,
-                    edges: [true, true, false, false],
-                };
-                let back = WallShape::Rect {
-                    normal: x,
-                    u: z,
-                    half_u: hr / 2.0,
-                    half_v: w / 2.0,
-                    edges: [false; 4],
-                };
-                walls.push(Wall::new(
-                    "ridge_top",
-                    top,
-                    Vector3::new(l + t / 2.0, w / 2.0, hr),
-                ));
-                walls.push(Wall::new(
-                    "ridge_back",
-                    back,
-                    Vector3::new(l + t, w / 2.0, hr / 2.0),
-                ));
+                walls.extend(device.ridge_block(t));
             }
             walls
         }
@@ -142,6 +78,101 @@ pub fn device_walls(geom: &DeviceGeometry, height: f64, stage: Stage) -> Vec<Wal
                 Wall::new("cylinder", cylinder, Vector3::zeros()),
             ]
         }
+    }
+}
+
+/// The plane-strain box: length `l` to the ridge, width `w`, ridge height `hr`, fixed walls
+/// up to `height`; `run`: the run's walls rather than the generation's.
+struct PlaneStrainBox {
+    l: f64,
+    w: f64,
+    hr: f64,
+    height: f64,
+    run: bool,
+}
+
+impl PlaneStrainBox {
+    /// Floor, back wall, side walls (`side_l` long), ridge and plate, in this order; the
+    /// ridge's top edge is a line contact in the run when `ridge_edge` (no ridge block).
+    fn walls(&self, side_l: f64, ridge_edge: bool) -> Vec<Wall> {
+        let (l, w, hr, run) = (self.l, self.w, self.hr, self.run);
+        let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+        let floor = WallShape::Rect {
+            normal: z,
+            u: x,
+            half_u: l / 2.0,
+            half_v: w / 2.0,
+            edges: [false; 4],
+        };
+        // In the plane x = L, facing -x; u = z, so edge -u is the lower edge and +u the
+        // top edge. Their line contacts are live only in the run: while the plate is
+        // closed the two plates meet flush and a live seam would push twice.
+        let ridge = WallShape::Rect {
+            normal: -x,
+            u: z,
+            half_u: hr / 2.0,
+            half_v: w / 2.0,
+            edges: [false, run && ridge_edge, false, false],
+        };
+        let plate_h = self.height - hr;
+        let plate = WallShape::Rect {
+            normal: -x,
+            u: z,
+            half_u: plate_h / 2.0,
+            half_v: w / 2.0,
+            edges: [run, false, false, false],
+        };
+        vec![
+            Wall::new("floor", floor, Vector3::new(l / 2.0, w / 2.0, 0.0)),
+            Wall::new("x0", WallShape::Plane { normal: x }, Vector3::zeros()),
+            self.side("y0", y, 0.0, side_l),
+            self.side("y1", -y, w, side_l),
+            Wall::new("ridge", ridge, Vector3::new(l, w / 2.0, hr / 2.0)),
+            Wall::new("plate", plate, Vector3::new(l, w / 2.0, hr + plate_h / 2.0)),
+        ]
+    }
+
+    /// A side wall from x = 0 to `side_l`. In the run its end edge (+u) is a line contact:
+    /// a grain past the end (x > L, still before the loss line) that overlaps the side
+    /// wall's plane is pushed off the edge, so a member sphere swinging back to x < L
+    /// meets the face gradually instead of at a deep overlap (that jump once stopped a run
+    /// as unstable).
+    fn side(&self, name: &str, normal: Vector3<f64>, at_y: f64, side_l: f64) -> Wall {
+        let shape = WallShape::Rect {
+            normal,
+            u: Vector3::x(),
+            half_u: side_l / 2.0,
+            half_v: self.height / 2.0,
+            edges: [false, self.run, false, false],
+        };
+        Wall::new(
+            name,
+            shape,
+            Vector3::new(side_l / 2.0, at_y, self.height / 2.0),
+        )
+    }
+
+    /// The ridge block `t` thick: its top face (both edges line contacts) and its back.
+    fn ridge_block(&self, t: f64) -> [Wall; 2] {
+        let (l, w, hr) = (self.l, self.w, self.hr);
+        let top = WallShape::Rect {
+            normal: Vector3::z(),
+            u: Vector3::x(),
+            half_u: t / 2.0,
+            half_v: w / 2.0,
+            edges: [true, true, false, false],
+        };
+        let back = WallShape::Rect {
+            normal: Vector3::x(),
+            u: Vector3::z(),
+            half_u: hr / 2.0,
+            half_v: w / 2.0,
+            edges: [false; 4],
+        };
+        [
+            Wall::new("ridge_top", top, Vector3::new(l + t / 2.0, w / 2.0, hr)),
+            Wall::new("ridge_back", back, Vector3::new(l + t, w / 2.0, hr / 2.0)),
+        ]
     }
 }
 
