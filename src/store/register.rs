@@ -3,7 +3,7 @@
 //! no longer has.
 
 use super::{Result, Store, now};
-use rusqlite::{OptionalExtension, params};
+use rusqlite::{OptionalExtension, Transaction, params};
 use serde_json::Value;
 use std::collections::{BTreeMap, HashMap, HashSet};
 
@@ -45,72 +45,21 @@ impl Store {
         let t = now();
         let sql = super::sql_error(&self.path);
         let tx = self.conn.transaction().map_err(&sql)?;
-        let known: Option<String> = tx
-            .query_row(
-                "SELECT file_hash FROM campaigns WHERE name = ?1",
-                [campaign.name],
-                |r| r.get(0),
-            )
-            .optional()
-            .map_err(&sql)?;
-        let varying = serde_json::to_string(&campaign.varying).expect("strings");
-        if known.is_none() {
-            tx.execute(
-                "INSERT INTO campaigns (name, description, file_path, file_hash, content, varying, created_at, updated_at)
-                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?7)",
-                params![campaign.name, campaign.description, file_path, campaign.file_hash, campaign.content, varying, t],
-            )
-            .map_err(&sql)?;
-        } else {
-            tx.execute(
-                "UPDATE campaigns SET description = ?2, file_path = ?3, file_hash = ?4, content = ?5, varying = ?6, updated_at = ?7
-                 WHERE name = ?1",
-                params![campaign.name, campaign.description, file_path, campaign.file_hash, campaign.content, varying, t],
-            )
-            .map_err(&sql)?;
-        }
-        let existing: HashMap<String, bool> = {
-            let mut stmt = tx
-                .prepare("SELECT key, current FROM jobs WHERE campaign = ?1")
-                .map_err(&sql)?;
-            stmt.query_map([campaign.name], |r| Ok((r.get(0)?, r.get(1)?)))
-                .map_err(&sql)?
-                .collect::<rusqlite::Result<_>>()
-                .map_err(&sql)?
-        };
-        let mut out = Registered::default();
+        upsert_campaign(&tx, campaign, file_path, t).map_err(&sql)?;
+        let existing = jobs_and_currency(&tx, campaign.name).map_err(&sql)?;
         tx.execute(
             "UPDATE jobs SET current = 0 WHERE campaign = ?1",
             [campaign.name],
         )
         .map_err(&sql)?;
+        let mut out = Registered::default();
         for job in &campaign.jobs {
-            let params_json = serde_json::to_string(&job.params).expect("plain data");
             if existing.contains_key(job.key) {
                 out.kept += 1;
-                tx.execute(
-                    "UPDATE jobs SET current = 1, position = ?3, params = ?4 WHERE campaign = ?1 AND key = ?2",
-                    params![campaign.name, job.key, job.position as i64, params_json],
-                )
-                .map_err(&sql)?;
+                keep_job(&tx, campaign.name, job).map_err(&sql)?;
             } else {
                 out.added += 1;
-                tx.execute(
-                    "INSERT INTO jobs (campaign, key, position, replicate, seed, sample_key, params, job, created_at)
-                     VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
-                    params![
-                        campaign.name,
-                        job.key,
-                        job.position as i64,
-                        job.replicate as i64,
-                        job.seed as i64,
-                        job.sample_key,
-                        params_json,
-                        job.job_json,
-                        t
-                    ],
-                )
-                .map_err(&sql)?;
+                insert_job(&tx, campaign.name, job, t).map_err(&sql)?;
             }
         }
         let now_keys: HashSet<&str> = campaign.jobs.iter().map(|j| j.key).collect();
@@ -121,4 +70,86 @@ impl Store {
         tx.commit().map_err(&sql)?;
         Ok(out)
     }
+}
+
+/// The campaign's row: inserted the first time, its file and description updated after.
+fn upsert_campaign(
+    tx: &Transaction<'_>,
+    campaign: &NewCampaign<'_>,
+    file_path: &str,
+    t: f64,
+) -> rusqlite::Result<()> {
+    let known: Option<String> = tx
+        .query_row(
+            "SELECT file_hash FROM campaigns WHERE name = ?1",
+            [campaign.name],
+            |r| r.get(0),
+        )
+        .optional()?;
+    let varying = serde_json::to_string(&campaign.varying).expect("strings");
+    let sql = if known.is_none() {
+        "INSERT INTO campaigns (name, description, file_path, file_hash, content, varying, created_at, updated_at)
+         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?7)"
+    } else {
+        "UPDATE campaigns SET description = ?2, file_path = ?3, file_hash = ?4, content = ?5, varying = ?6, updated_at = ?7
+         WHERE name = ?1"
+    };
+    tx.execute(
+        sql,
+        params![
+            campaign.name,
+            campaign.description,
+            file_path,
+            campaign.file_hash,
+            campaign.content,
+            varying,
+            t
+        ],
+    )?;
+    Ok(())
+}
+
+/// The campaign's job keys in the store, each with whether it is current.
+fn jobs_and_currency(
+    tx: &Transaction<'_>,
+    campaign: &str,
+) -> rusqlite::Result<HashMap<String, bool>> {
+    let mut stmt = tx.prepare("SELECT key, current FROM jobs WHERE campaign = ?1")?;
+    stmt.query_map([campaign], |r| Ok((r.get(0)?, r.get(1)?)))?
+        .collect()
+}
+
+/// A job already in the store, current again at its new place with its parameters.
+fn keep_job(tx: &Transaction<'_>, campaign: &str, job: &NewJob<'_>) -> rusqlite::Result<()> {
+    let params_json = serde_json::to_string(&job.params).expect("plain data");
+    tx.execute(
+        "UPDATE jobs SET current = 1, position = ?3, params = ?4 WHERE campaign = ?1 AND key = ?2",
+        params![campaign, job.key, job.position as i64, params_json],
+    )?;
+    Ok(())
+}
+
+fn insert_job(
+    tx: &Transaction<'_>,
+    campaign: &str,
+    job: &NewJob<'_>,
+    t: f64,
+) -> rusqlite::Result<()> {
+    let params_json = serde_json::to_string(&job.params).expect("plain data");
+    tx.execute(
+        "INSERT INTO jobs (campaign, key, position, replicate, seed, sample_key, params, job, created_at)
+         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
+        params![
+            campaign,
+            job.key,
+            job.position as i64,
+            job.replicate as i64,
+            job.seed as i64,
+            job.sample_key,
+            params_json,
+            job.job_json,
+            t
+        ],
+    )?;
+    Ok(())
 }
