@@ -14,7 +14,7 @@ pub use rates::{RateSource, Rates, StoredCost, calibrated};
 use crate::run::{Job, Model};
 use crate::scene::DeviceKind;
 use serde::Serialize;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashSet};
 
 /// One job to estimate.
 #[derive(Clone, Debug)]
@@ -90,71 +90,14 @@ pub fn plan(
     workers: usize,
     slurm_tasks: Option<usize>,
 ) -> Result<CampaignPlan, String> {
-    let mut order: Vec<&str> = Vec::new();
-    let mut by_group: BTreeMap<&str, Vec<&PlanJob>> = BTreeMap::new();
-    for j in jobs {
-        if !by_group.contains_key(j.group.as_str()) {
-            order.push(&j.group);
-        }
-        by_group.entry(&j.group).or_default().push(j);
-    }
     let mut groups = Vec::new();
     // Cost of each job left, for the wall time on N workers.
     let mut left_costs: Vec<f64> = Vec::new();
-    // Samples generated so far, by the jobs left and by all jobs.
-    let mut generated: std::collections::HashSet<&str> = std::collections::HashSet::new();
-    let mut generated_all: std::collections::HashSet<&str> = std::collections::HashSet::new();
-    for name in order {
-        let members = &by_group[name];
-        let job = &members[0].job;
-        let (dt, _) = job.time_step();
-        let grains = job.n_part();
-        let spheres = grains * job.model.grain_model().template().members.len();
+    let mut generated = Generated::default();
+    for (name, members) in groups_in_order(jobs) {
         let runs = stored.get(name).map(Vec::as_slice).unwrap_or(&[]);
-        let (times, times_source) = match mean_times(runs) {
-            Some(t) => (t, TimesSource::StoredRuns),
-            None => (PhaseTimes::model(job), TimesSource::Model),
-        };
-        let r = rates(job.device, job.model)?;
-        let steps_generation = (times.generation_s / dt).ceil();
-        let steps_collapse = (times.collapse_s() / dt).ceil();
-        let generation_s = steps_generation * grains as f64 * r.generation_s_per_grain_step;
-        let rest_s = steps_collapse * grains as f64 * r.collapse_s_per_grain_step
-            + grains as f64 * r.measure_s_per_grain;
-        let mut core_s = 0.0;
-        let mut core_s_left = 0.0;
-        let mut generations_left = 0;
-        for m in members {
-            // A sample is generated once per sample key, unless the cache already holds it.
-            let generates_all = generated_all.insert(&m.sample_key);
-            core_s += rest_s + if generates_all { generation_s } else { 0.0 };
-            if !m.finished {
-                let generates = !m.sample_cached && generated.insert(&m.sample_key);
-                let cost = rest_s + if generates { generation_s } else { 0.0 };
-                generations_left += usize::from(generates);
-                core_s_left += cost;
-                left_costs.push(cost);
-            }
-        }
-        groups.push(GroupPlan {
-            group: name.to_string(),
-            jobs: members.len(),
-            jobs_left: members.iter().filter(|m| !m.finished).count(),
-            device: job.device,
-            model: job.model,
-            grains,
-            spheres,
-            dt_s: dt,
-            times,
-            times_source,
-            steps_generation,
-            steps_collapse,
-            generations_left,
-            run_s: generation_s + rest_s,
-            core_hours: core_s / 3600.0,
-            core_hours_left: core_s_left / 3600.0,
-            rates: r,
-        });
+        let group = group_plan(name, &members, runs, rates, &mut generated, &mut left_costs)?;
+        groups.push(group);
     }
     let workers = workers.max(1);
     Ok(CampaignPlan {
@@ -167,6 +110,89 @@ pub fn plan(
         slurm_tasks,
         slurm_wall_s: slurm_tasks.map(|k| makespan(&left_costs, k.max(1))),
         groups,
+    })
+}
+
+/// The jobs by group, the groups in the order of their first job.
+fn groups_in_order(jobs: &[PlanJob]) -> Vec<(&str, Vec<&PlanJob>)> {
+    let mut order: Vec<&str> = Vec::new();
+    let mut by_group: BTreeMap<&str, Vec<&PlanJob>> = BTreeMap::new();
+    for j in jobs {
+        if !by_group.contains_key(j.group.as_str()) {
+            order.push(&j.group);
+        }
+        by_group.entry(&j.group).or_default().push(j);
+    }
+    order
+        .into_iter()
+        .map(|name| (name, by_group.remove(name).unwrap_or_default()))
+        .collect()
+}
+
+/// Samples generated so far, by the jobs left and by all jobs.
+#[derive(Default)]
+struct Generated<'a> {
+    left: HashSet<&'a str>,
+    all: HashSet<&'a str>,
+}
+
+/// One group's plan from its first job, its stored runs (or the model's times) and the
+/// rates; adds the cost of each of its jobs left to `left_costs`.
+fn group_plan<'a>(
+    name: &str,
+    members: &[&'a PlanJob],
+    runs: &[StoredCost],
+    rates: &mut dyn FnMut(DeviceKind, Model) -> Result<Rates, String>,
+    generated: &mut Generated<'a>,
+    left_costs: &mut Vec<f64>,
+) -> Result<GroupPlan, String> {
+    let job = &members[0].job;
+    let (dt, _) = job.time_step();
+    let grains = job.n_part();
+    let spheres = grains * job.model.grain_model().template().members.len();
+    let (times, times_source) = match mean_times(runs) {
+        Some(t) => (t, TimesSource::StoredRuns),
+        None => (PhaseTimes::model(job), TimesSource::Model),
+    };
+    let r = rates(job.device, job.model)?;
+    let steps_generation = (times.generation_s / dt).ceil();
+    let steps_collapse = (times.collapse_s() / dt).ceil();
+    let generation_s = steps_generation * grains as f64 * r.generation_s_per_grain_step;
+    let rest_s = steps_collapse * grains as f64 * r.collapse_s_per_grain_step
+        + grains as f64 * r.measure_s_per_grain;
+    let mut core_s = 0.0;
+    let mut core_s_left = 0.0;
+    let mut generations_left = 0;
+    for m in members {
+        // A sample is generated once per sample key, unless the cache already holds it.
+        let generates_all = generated.all.insert(&m.sample_key);
+        core_s += rest_s + if generates_all { generation_s } else { 0.0 };
+        if !m.finished {
+            let generates = !m.sample_cached && generated.left.insert(&m.sample_key);
+            let cost = rest_s + if generates { generation_s } else { 0.0 };
+            generations_left += usize::from(generates);
+            core_s_left += cost;
+            left_costs.push(cost);
+        }
+    }
+    Ok(GroupPlan {
+        group: name.to_string(),
+        jobs: members.len(),
+        jobs_left: members.iter().filter(|m| !m.finished).count(),
+        device: job.device,
+        model: job.model,
+        grains,
+        spheres,
+        dt_s: dt,
+        times,
+        times_source,
+        steps_generation,
+        steps_collapse,
+        generations_left,
+        run_s: generation_s + rest_s,
+        core_hours: core_s / 3600.0,
+        core_hours_left: core_s_left / 3600.0,
+        rates: r,
     })
 }
 
