@@ -74,3 +74,35 @@ pub fn size_series(campaign: &CampaignRow, rows: &[JobRow]) -> Vec<SizeSeries> {
 pub fn n_side(row: &JobRow) -> Option<f64> {
     metric(row, "n_side")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::{Map, Value, json};
+
+    fn row(result: Value) -> JobRow {
+        JobRow {
+            id: 1,
+            campaign: "c".into(),
+            key: "k".into(),
+            state: "done".into(),
+            attempts: 1,
+            seed: 1,
+            replicate: 0,
+            params: Map::new(),
+            job: json!({"device": "plane-strain", "n_part": 300}),
+            error: None,
+            result: result.as_object().cloned().unwrap_or_default(),
+        }
+    }
+
+    #[test]
+    fn n_side_is_the_stored_value_and_none_for_a_row_stored_without_it() {
+        let stored = row(json!({"n_side": 4.75, "void_ratio_initial": 0.6}));
+        assert_eq!(n_side(&stored), Some(4.75));
+        let older = row(json!({"void_ratio_initial": 0.6}));
+        assert_eq!(n_side(&older), None);
+        let none = row(json!({"n_side": null}));
+        assert_eq!(n_side(&none), None);
+    }
+}

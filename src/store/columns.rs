@@ -172,3 +172,58 @@ fn to_sql(v: &Value) -> Sql {
         other => Sql::Text(other.to_string()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn a_schemas_properties_are_classified_through_references_and_nullable_forms() {
+        let schema = json!({
+            "properties": {
+                "count": {"type": "integer"},
+                "angle": {"type": ["number", "null"]},
+                "name": {"type": ["string", "null"]},
+                "flag": {"type": "boolean"},
+                "status": {"$ref": "#/$defs/Status"},
+                "fit": {"anyOf": [{"$ref": "#/$defs/Fit"}, {"type": "null"}]},
+                "list": {"type": "array", "items": {"type": "number"}},
+                "map": {"type": "object", "additionalProperties": {"type": "number"}},
+                "either": {"anyOf": [{"type": "number"}, {"type": "string"}]},
+            },
+            "$defs": {
+                "Status": {"type": "string", "enum": ["settled", "unstable"]},
+                "Fit": {"type": "object", "properties": {"a": {"type": "number"}}},
+            }
+        });
+        let kinds: Vec<(String, ColumnKind)> = columns_from_schema(&schema)
+            .unwrap()
+            .into_iter()
+            .map(|c| (c.name, c.kind))
+            .collect();
+        let kind = |n: &str| kinds.iter().find(|(k, _)| k == n).map(|(_, k)| *k);
+        assert_eq!(kind("count"), Some(ColumnKind::Number));
+        assert_eq!(kind("angle"), Some(ColumnKind::Number));
+        assert_eq!(kind("name"), Some(ColumnKind::Text));
+        assert_eq!(kind("flag"), Some(ColumnKind::Bool));
+        assert_eq!(kind("status"), Some(ColumnKind::Text));
+        assert_eq!(kind("fit"), Some(ColumnKind::Json));
+        assert_eq!(kind("list"), Some(ColumnKind::Json));
+        assert_eq!(kind("map"), Some(ColumnKind::Json));
+        assert_eq!(kind("either"), Some(ColumnKind::Json));
+        assert!(columns_from_schema(&json!({"type": "object"})).is_err());
+    }
+
+    #[test]
+    fn the_kept_list_has_the_run_results_columns() {
+        let numeric = numeric_columns();
+        assert!(numeric.contains(&"n_side") && numeric.contains(&"wall_s_total"));
+        assert!(!numeric.contains(&"status") && !numeric.contains(&"heap_formed"));
+        assert!(json_columns().contains(&"diagnostics"));
+        assert_eq!(
+            scalar_columns().len() + json_columns().len(),
+            result_columns().len()
+        );
+    }
+}
