@@ -3,12 +3,14 @@
 use super::job::Job;
 use crate::measure::Measurements;
 use crate::scene::{DeviceKind, RunStatus};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// One run. The measurements (`aor_deg`, `aor_std_deg`, `aor_jgs_deg`,
 /// `void_ratio_initial`, ..., with their `errors` and per-method `wall_time_s`) are
-/// flattened into the top level.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// flattened into the top level. Its JSON Schema (`JsonSchema`) is where the store's
+/// result columns come from (`store::columns`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct RunResult {
     pub status: RunStatus,
     pub device: DeviceKind,
@@ -42,6 +44,14 @@ pub struct RunResult {
     pub remaining_particles: usize,
     /// Whether the moving wall opened and the grains could flow out to form a heap.
     pub heap_formed: bool,
+    /// Grains along one side of the base, `N_side = (N_part / V_box)^(1/3) L_eta`
+    /// (docs/physics.md#analyses): `L_eta` the container's `L_par` or `R_cyl`,
+    /// `V_box = N_part v_grain (1 + e_0)` the volume the sample fills, `e_0` the reference
+    /// (bounding-box) initial void ratio where there is one, the sub-volume one otherwise,
+    /// `v_grain` the clump's volume. `None` without an initial void ratio, and for
+    /// potential particles (their grain volume is not the clump's).
+    #[serde(default)]
+    pub n_side: Option<f64>,
     pub sample_from_cache: bool,
     pub sample_file: Option<String>,
     pub diagnostics: Diagnostics,
@@ -67,7 +77,8 @@ pub struct RunResult {
     pub warnings: Vec<String>,
     #[serde(flatten)]
     pub measurements: Measurements,
-    /// The filled job.
+    /// The filled job (kept in the jobs table, so no part of the schema).
+    #[schemars(skip)]
     pub job: Job,
 }
 
@@ -102,7 +113,7 @@ impl RunResult {
 }
 
 /// How each phase ended: enough to see why a run is `not_settled` or `unstable`.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Diagnostics {
     /// The phase the run ended in: `generation` or `collapse`.
     pub phase: String,
@@ -134,7 +145,7 @@ pub struct Diagnostics {
 }
 
 /// What the sleep switch did in the collapse and repose.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct SleepReport {
     /// Share of the grain-steps spent asleep.
     pub asleep_fraction: f64,
