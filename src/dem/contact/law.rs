@@ -64,12 +64,7 @@ pub(crate) fn between_bodies(
 ) -> (ContactOut, Dissipation) {
     let (va, vb) = (a.at(&g.point), b.at(&g.point));
     let spin = 0.5 * (a.spin + b.spin).dot(&g.normal);
-    let law = state.evaluate(springs, g.normal, g.overlap, vb - va, spin, dt);
-    let out = ContactOut {
-        force: law.force,
-        point: g.point,
-    };
-    (out, law.dissipated)
+    respond(state, springs, g, vb - va, spin, dt)
 }
 
 /// The law between a wall moving at `wall_velocity` (without spin) and a body: the force
@@ -85,7 +80,21 @@ pub(crate) fn against_wall(
 ) -> (ContactOut, Dissipation) {
     let v = body.at(&g.point);
     let spin = body.spin.dot(&g.normal) * 0.5;
-    let law = state.evaluate(springs, g.normal, g.overlap, v - wall_velocity, spin, dt);
+    respond(state, springs, g, v - wall_velocity, spin, dt)
+}
+
+/// The spring-dashpot-slider at the contact, given the second partner's velocity relative
+/// to the first's and the spin about the normal.
+#[inline]
+fn respond(
+    state: &mut ContactState,
+    springs: Stiffness,
+    g: &ContactGeometry,
+    relative_velocity: Vector3<f64>,
+    spin: f64,
+    dt: f64,
+) -> (ContactOut, Dissipation) {
+    let law = state.evaluate(springs, g.normal, g.overlap, relative_velocity, spin, dt);
     let out = ContactOut {
         force: law.force,
         point: g.point,

@@ -62,27 +62,17 @@ impl<K: Ord + Copy + Default, X: Default> KeyedContacts<K, X> {
 }
 
 impl<K, X> KeyedContacts<K, X> {
-    /// Each body's entries of a pair store, in slot order; `body` maps a partner to its body.
-    pub fn index_pairs(&mut self, n_bodies: usize, body: impl Fn(u32) -> u32) {
+    /// Each body's entries, in slot order; `body` maps a partner to its body. A pair's two
+    /// partners take opposite forces; a wall contact's body takes the force as it is.
+    pub fn index_bodies(&mut self, n_bodies: usize, pairs: bool, body: impl Fn(u32) -> u32) {
         let slots = &self.slots;
         self.by_body = Adjacency::build(
             n_bodies,
-            slots
-                .iter()
-                .enumerate()
-                .flat_map(|(s, c)| [(body(c.a), entry(s, false)), (body(c.b), entry(s, true))]),
-        );
-    }
-
-    /// Each body's entries of a wall store, in slot order.
-    pub fn index_walls(&mut self, n_bodies: usize, body: impl Fn(u32) -> u32) {
-        let slots = &self.slots;
-        self.by_body = Adjacency::build(
-            n_bodies,
-            slots
-                .iter()
-                .enumerate()
-                .map(|(s, c)| (body(c.a), entry(s, true))),
+            slots.iter().enumerate().flat_map(|(s, c)| {
+                let first = pairs.then(|| (body(c.a), entry(s, false)));
+                let taker = if pairs { c.b } else { c.a };
+                first.into_iter().chain([(body(taker), entry(s, true))])
+            }),
         );
     }
 

@@ -17,6 +17,7 @@ pub use geometry::ContactGeometry;
 pub use id::ContactId;
 pub use view::{ContactView, Partner};
 
+use crate::codec::{Reader, Writer};
 use nalgebra::Vector3;
 
 /// What a contact's law leaves for the gather.
@@ -26,6 +27,21 @@ pub(crate) struct ContactOut {
     /// a wall contact), N.
     pub force: Vector3<f64>,
     pub point: Vector3<f64>,
+}
+
+impl ContactOut {
+    /// As words of a saved world: the force, then the point.
+    pub(crate) fn write(&self, w: &mut Writer) {
+        w.vec3(&self.force);
+        w.vec3(&self.point);
+    }
+
+    pub(crate) fn read(r: &mut Reader) -> Result<Self, String> {
+        Ok(Self {
+            force: r.vec3()?,
+            point: r.vec3()?,
+        })
+    }
 }
 
 /// The output of a pair apart: no force (at a finite point, so that its torque is zero).

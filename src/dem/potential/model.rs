@@ -174,8 +174,8 @@ impl PotentialModel {
 
     /// Each body's pair and wall slots, in slot order (the gather order).
     fn index_bodies(&mut self, n: usize) {
-        self.pairs.index_pairs(n, |k| k);
-        self.walls.index_walls(n, |k| k);
+        self.pairs.index_bodies(n, true, |k| k);
+        self.walls.index_bodies(n, false, |k| k);
     }
 
     /// Adds the live and closed contacts' energy to `r` (before the world's ledger completes it).

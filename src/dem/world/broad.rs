@@ -145,7 +145,7 @@ impl World {
         let n_bodies = self.bodies.len();
         let body_of = |sphere: u32| self.spheres.body[sphere as usize];
         self.pairs.index_bodies(n_bodies, body_of);
-        self.sphere_walls.index_walls(n_bodies, body_of);
+        self.sphere_walls.index_bodies(n_bodies, false, body_of);
     }
 }
 

@@ -29,18 +29,6 @@ const MAGIC: &[u8; 8] = b"AORWRLD\0";
 /// state; 4: the sleep counters, every pair contact in its order.
 pub const STATE_VERSION: u32 = 4;
 
-fn put_out(w: &mut Writer, o: &ContactOut) {
-    w.vec3(&o.force);
-    w.vec3(&o.point);
-}
-
-fn read_out(r: &mut Reader) -> Result<ContactOut, String> {
-    Ok(ContactOut {
-        force: r.vec3()?,
-        point: r.vec3()?,
-    })
-}
-
 /// The energy books' values, in the file's order (the baseline apart: it may be unset).
 fn books(l: &mut Ledger) -> [&mut f64; 9] {
     let c = &mut l.contacts;
@@ -113,7 +101,7 @@ impl World {
             w.u64(key[a as usize]);
             w.u64(key[b as usize]);
             p.state[c].write(w, k_springs);
-            put_out(w, &p.out[c]);
+            p.out[c].write(w);
         }
         w.u64(ordered as u64);
 
@@ -133,7 +121,7 @@ impl World {
             s.state.write(w, k_springs);
             s.dissipated.write(w);
             w.f64(s.work);
-            put_out(w, &walls.out[k]);
+            walls.out[k].write(w);
         }
     }
 
@@ -396,7 +384,7 @@ fn read_contacts(r: &mut Reader) -> Result<SavedContacts, String> {
     let pairs = (0..n_pairs)
         .map(|_| {
             let keys = (r.u64()?, r.u64()?);
-            Ok((keys, ContactState::read(r)?, read_out(r)?))
+            Ok((keys, ContactState::read(r)?, ContactOut::read(r)?))
         })
         .collect::<Result<_, String>>()?;
     let ordered = r.u64()? as usize;
@@ -407,7 +395,7 @@ fn read_contacts(r: &mut Reader) -> Result<SavedContacts, String> {
         let state = ContactState::read(r)?;
         let dissipated = Dissipation::read(r)?;
         let work = r.f64()?;
-        walls.insert(id, (state, dissipated, work, read_out(r)?));
+        walls.insert(id, (state, dissipated, work, ContactOut::read(r)?));
     }
     Ok(SavedContacts {
         pairs,

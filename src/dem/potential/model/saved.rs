@@ -42,18 +42,6 @@ fn read_slot_common(r: &mut Reader) -> Result<Common, String> {
     Ok((state, dissipated, has_warm.then_some(warm)))
 }
 
-fn put_out(w: &mut Writer, o: &ContactOut) {
-    w.vec3(&o.force);
-    w.vec3(&o.point);
-}
-
-fn read_out(r: &mut Reader) -> Result<ContactOut, String> {
-    Ok(ContactOut {
-        force: r.vec3()?,
-        point: r.vec3()?,
-    })
-}
-
 /// Bytes of one slot's common part, for the reader's count checks.
 const COMMON: usize = 8 * 10 + 8 * 2 + 4 + 8 * 4;
 
@@ -66,7 +54,7 @@ impl PotentialModel {
             w.u32(s.key.0);
             w.u32(s.key.1);
             put_slot_common(w, &s.state, &s.dissipated, &s.extra, k);
-            put_out(w, out);
+            out.write(w);
         }
         w.u64(self.walls.len() as u64);
         for (s, out) in self.walls.slots.iter().zip(&self.walls.out) {
@@ -76,7 +64,7 @@ impl PotentialModel {
             w.u32(s.key.1);
             put_slot_common(w, &s.state, &s.dissipated, &s.extra, k);
             w.f64(s.work);
-            put_out(w, out);
+            out.write(w);
         }
         w.u64(self.built.len() as u64);
         for (p, q) in &self.built {
@@ -173,7 +161,7 @@ fn read_pairs(
             work: 0.0,
             extra: warm,
         });
-        pair_out.push(read_out(r)?);
+        pair_out.push(ContactOut::read(r)?);
     }
     Ok((pairs, pair_out))
 }
@@ -205,7 +193,7 @@ fn read_walls(
             work: r.f64()?,
             extra: warm,
         });
-        wall_out.push(read_out(r)?);
+        wall_out.push(ContactOut::read(r)?);
     }
     Ok((walls, wall_out))
 }
