@@ -155,13 +155,7 @@ fn solve(
         let dl = [step[4], step[5]];
         // Largest step keeping lambda > 0, then backtrack to strict feasibility and a
         // sufficient decrease of the residual.
-        let mut s: f64 = 1.0;
-        for i in 0..2 {
-            if dl[i] < 0.0 {
-                s = s.min(-lam[i] / dl[i]);
-            }
-        }
-        s *= 0.99;
+        let s = 0.99 * positive_step(&lam, &dl);
         let r_norm = r.norm();
         let trial = |s: f64| {
             let xi_n = xi + dx * s;
@@ -201,6 +195,17 @@ fn newton_matrix(fa: &Eval, fb: &Eval, lam: &[f64; 2], g: &[f64; 2]) -> SMatrix<
         m[(4 + c, 4 + c)] = -gi;
     }
     m
+}
+
+/// The largest step up to 1 along `dl` that keeps both multipliers `lam` positive.
+fn positive_step(lam: &[f64; 2], dl: &[f64; 2]) -> f64 {
+    let mut s: f64 = 1.0;
+    for i in 0..2 {
+        if dl[i] < 0.0 {
+            s = s.min(-lam[i] / dl[i]);
+        }
+    }
+    s
 }
 
 /// The first of `trial(s)`, `trial(s / 2)`, … (60 halvings at most) that is accepted.
