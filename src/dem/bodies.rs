@@ -46,7 +46,8 @@ impl Bodies {
     /// Offset of member `member` of body `k` from the body's centre of mass, world frame:
     /// the member's offset in its template's principal frame (`templates`, the world's),
     /// rotated by the body. What the step adds to the body's position to place the sphere.
-    #[inline]
+    /// Always inlined: called once per sphere per step, from another module than its own.
+    #[inline(always)]
     pub fn member_arm(&self, templates: &[ClumpTemplate], k: usize, member: u32) -> Vector3<f64> {
         let t = &templates[self.template[k] as usize];
         self.orientation[k].transform_vector(&t.members[member as usize].offset)

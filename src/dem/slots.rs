@@ -1,7 +1,6 @@
-//! Persistent contact slots across list rebuilds: the merge of the contact sets that keep a
-//! slot per candidate (sphere–wall in `world`, potential-particle pairs and walls in
-//! `potential`; the clump world's sphere pairs keep state only where they touch, see
-//! `world::pairs`).
+//! Persistent contact slots across list rebuilds: the merge of the contact stores that keep
+//! a slot per candidate (`contact::list`: sphere–wall, potential-particle pairs and walls;
+//! the clump world's sphere pairs keep state only where they touch, see `world::pairs`).
 //!
 //! The merge works in the old lists' storage: the new list never lives beside the old one,
 //! so a rebuild needs no second copy of the contact state.
