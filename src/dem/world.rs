@@ -10,6 +10,8 @@
 //! count.
 
 use super::bodies::{Bodies, Spheres};
+use super::contact::ContactId;
+use super::contact::id::Worst;
 use super::contact::list::KeyedContacts;
 use super::energy::Ledger;
 use super::material::ContactModel;
@@ -125,6 +127,14 @@ impl World {
     /// Detection counters of a potential-particle world (`None` for clumps).
     pub fn potential_stats(&self) -> Option<DetectionStats> {
         self.potential.as_ref().map(|p| p.stats())
+    }
+
+    /// The potential particles' contact pass (nothing in a clump world).
+    fn potential_pass(&mut self) -> Worst {
+        match &mut self.potential {
+            Some(pm) => pm.contact_pass(&self.bodies, &self.walls, &self.params),
+            None => Worst::none(ContactId::PotentialPair(0)),
+        }
     }
 
     pub fn templates(&self) -> &[ClumpTemplate] {

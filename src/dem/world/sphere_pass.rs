@@ -26,7 +26,7 @@ use rayon::prelude::*;
 
 /// What a sphere pair's contact reads.
 #[derive(Clone, Copy)]
-struct Scene<'a> {
+struct PairInputs<'a> {
     s: &'a Spheres,
     b: &'a Bodies,
     p: &'a Params,
@@ -37,7 +37,7 @@ struct Scene<'a> {
 impl World {
     /// The contact law over all sphere pairs; returns the largest overlap ratio and where.
     pub(super) fn sphere_pair_pass(&mut self) -> Worst {
-        let scene = Scene {
+        let inputs = PairInputs {
             s: &self.spheres,
             b: &self.bodies,
             p: &self.params,
@@ -59,9 +59,9 @@ impl World {
             .with_min_len(piece(PAIR_PIECE_BLOCKS))
             .enumerate()
             .map(|(block, (marks, states, outs, owners, book))| {
-                let opening = mark_opening(scene, &ab[block * PAIR_BLOCK..], marks);
+                let opening = mark_opening(inputs, &ab[block * PAIR_BLOCK..], marks);
                 // The block's contacts, their candidates' spheres still in the caches.
-                (contact_run(scene, ab, states, outs, owners, book), opening)
+                (contact_run(inputs, ab, states, outs, owners, book), opening)
             })
             .reduce(|| (none, 0), |a, b| (a.0.max(b.0), a.1 + b.1));
         if opening > 0 {
@@ -76,7 +76,7 @@ impl World {
         )
             .into_par_iter()
             .with_min_len(piece(BOOK_PIECE_BLOCKS))
-            .map(|(states, outs, owners, book)| contact_run(scene, ab, states, outs, owners, book))
+            .map(|(states, outs, owners, book)| contact_run(inputs, ab, states, outs, owners, book))
             .reduce(|| worst, Worst::max);
         for book in self.pairs.books.iter() {
             self.ledger.contacts.dissipated += *book;
@@ -90,7 +90,7 @@ impl World {
 /// The distance of every candidate, so that the rare branch is the only one (testing for a
 /// contact first mispredicted for a third of them).
 #[inline]
-fn mark_opening(sc: Scene, ab: &[(u32, u32)], marks: &mut [u32]) -> usize {
+fn mark_opening(sc: PairInputs, ab: &[(u32, u32)], marks: &mut [u32]) -> usize {
     let (s, b) = (sc.s, sc.b);
     let mut opening = 0usize;
     for (c, &(i, j)) in marks.iter_mut().zip(ab) {
@@ -112,7 +112,7 @@ fn mark_opening(sc: Scene, ab: &[(u32, u32)], marks: &mut [u32]) -> usize {
 /// they dissipated into their book.
 #[inline]
 fn contact_run(
-    sc: Scene,
+    sc: PairInputs,
     ab: &[(u32, u32)],
     states: &mut [ContactState],
     outs: &mut [ContactOut],
@@ -138,7 +138,7 @@ fn contact_run(
 /// The contact of spheres `(i, j)`: its overlap ratio (0 apart) and what it dissipated.
 #[inline]
 fn pair_contact(
-    sc: Scene,
+    sc: PairInputs,
     state: &mut ContactState,
     out: &mut ContactOut,
     (i, j): (u32, u32),

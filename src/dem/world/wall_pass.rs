@@ -57,12 +57,4 @@ impl World {
             })
             .reduce(|| Worst::none(ContactId::SphereWall(0)), Worst::max)
     }
-
-    /// The potential particles' contact pass (nothing in a clump world).
-    pub(super) fn potential_pass(&mut self) -> Worst {
-        match &mut self.potential {
-            Some(pm) => pm.contact_pass(&self.bodies, &self.walls, &self.params),
-            None => Worst::none(ContactId::PotentialPair(0)),
-        }
-    }
 }
