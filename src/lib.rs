@@ -12,5 +12,6 @@ pub mod report;
 pub mod run;
 pub mod scene;
 pub mod serve;
+pub mod smoke;
 pub mod store;
 pub mod verify;

@@ -15,6 +15,7 @@ mod resume;
 mod serve;
 mod shape;
 pub mod simulate;
+mod smoke;
 mod status;
 mod submit;
 mod verify;
@@ -67,6 +68,8 @@ enum Command {
     /// The study's figures as PNG or SVG (by the output's extension).
     #[command(subcommand)]
     Chart(chart::ChartCommand),
+    /// Generate one seed of the campaign files' groups and check each ends as built.
+    Smoke(smoke::SmokeArgs),
     /// Benchmarks (sphere-steps per second).
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -98,6 +101,7 @@ pub fn main() -> ExitCode {
         Command::Report(a) => report::run(a),
         Command::Export(a) => export::run(a),
         Command::Chart(c) => chart::run(c),
+        Command::Smoke(a) => smoke::run(a),
     };
     match result {
         Ok(code) => code,

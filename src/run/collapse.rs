@@ -36,7 +36,7 @@ pub(super) fn collapse_context(job: &Job) -> CollapseContext {
             .rule(r_clump, Params::default().gravity.norm(), dt),
         ..Params::default()
     };
-    job.stability.apply(&mut params);
+    job.stability.apply(&mut params, job.free_fall_overlap());
     let height = generation_height(&geom, job.n_part(), r_clump);
     CollapseContext {
         geom,

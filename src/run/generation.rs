@@ -69,7 +69,8 @@ pub fn generation_key(job: &Job, dt: f64) -> String {
     serde_json::to_string(&key).expect("plain data")
 }
 
-pub(super) fn generation_spec(job: &Job) -> GenerationSpec {
+/// What a job's generation is made of.
+pub fn generation_spec(job: &Job) -> GenerationSpec {
     let (dt, _) = job.time_step();
     GenerationSpec {
         geometry: job.device_geometry(),

@@ -335,6 +335,22 @@ impl Job {
         (dt, t_ref)
     }
 
+    /// The scene's free-fall overlap ([`crate::scene::free_fall_overlap`]): a fall through
+    /// the generation container, which is the longest fall of both phases.
+    pub fn free_fall_overlap(&self) -> f64 {
+        let model = self.model.grain_model();
+        let r_clump = crate::scene::circumscribed_radius(&model.template());
+        let height =
+            crate::scene::generation_height(&self.device_geometry(), self.n_part(), r_clump);
+        let g = crate::dem::Params::default().gravity.norm();
+        crate::scene::free_fall_overlap(model, self.rho, self.contact.kn, g, height)
+    }
+
+    /// The run's overlap limit, as a fraction of the smaller radius.
+    pub fn overlap_limit(&self) -> f64 {
+        self.stability.overlap_limit(self.free_fall_overlap())
+    }
+
     /// The resolved device lengths (of a filled job, its `geometry` as given).
     pub fn device_geometry(&self) -> DeviceGeometry {
         DeviceGeometry::resolve(self.device, self.n_part(), &self.geometry)

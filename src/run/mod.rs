@@ -19,14 +19,14 @@ pub use result::{Diagnostics, RunResult, SleepReport};
 pub use snapshot::snapshot_of;
 
 pub(crate) use collapse::add_stage_times;
-pub use generation::generation_key;
+pub use generation::{generation_key, generation_spec};
 
 use crate::measure::Measurements;
 use crate::scene::generation::GenerationError;
 use crate::scene::walls::Release;
 use crate::scene::{GenerationStart, Phase, RunStatus, empty_run_world, generation_world};
 use collapse::{CollapseReport, CollapseStart, collapse_context, collapse_phase, start_collapse};
-use generation::{generation_phase, generation_spec};
+use generation::generation_phase;
 use measurement::measurement_phase;
 use progress::RunObserver;
 use std::path::PathBuf;
@@ -240,6 +240,7 @@ pub(crate) fn fresh_result(job: &Job, warnings: Vec<String>) -> RunResult {
         sample_file: None,
         diagnostics: Diagnostics {
             phase: "generation".into(),
+            overlap_limit: Some(job.overlap_limit()),
             ..Diagnostics::default()
         },
         stage_s_collapse: Default::default(),

@@ -129,8 +129,12 @@ pub struct Diagnostics {
     pub unbalanced: Option<f64>,
     pub unstable_step: Option<u64>,
     pub unstable_reason: Option<String>,
+    /// The overlap limit of both phases, as a fraction of the smaller radius
+    /// (docs/physics.md#unstable-runs).
+    #[serde(default)]
+    pub overlap_limit: Option<f64>,
     /// The largest overlap of the generation and of the collapse, as a fraction of the
-    /// smaller radius (the kernel stops a run beyond `stability.max_overlap_fraction`).
+    /// smaller radius (the kernel stops a run beyond `overlap_limit`).
     #[serde(default)]
     pub peak_overlap_generation: Option<f64>,
     #[serde(default)]

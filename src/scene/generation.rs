@@ -13,6 +13,7 @@ use super::grain_model::GrainModel;
 use super::kinetic::kinetic_energy;
 use super::observer::{Flow, Observer, Phase, PhaseState, Progress};
 use super::sample::{Sample, SettleReport};
+use super::stability::free_fall_overlap;
 use super::stop::{StopRules, at_rest};
 use super::walls::{Stage, device_walls};
 use crate::dem::{ContactModel, Params, Unstable, World};
@@ -90,7 +91,14 @@ pub fn generation_world(spec: &GenerationSpec) -> World {
         damp_in_flight: spec.stop.generation_damping_in_flight,
         ..Params::default()
     };
-    spec.stability.apply(&mut params);
+    let free_fall = free_fall_overlap(
+        spec.model,
+        spec.rho,
+        spec.contact.kn,
+        params.gravity.norm(),
+        height,
+    );
+    spec.stability.apply(&mut params, free_fall);
     let mut world = spec.model.world(params);
     for wall in device_walls(&spec.geometry, height, Stage::Generation) {
         world.add_wall(wall);

@@ -2,7 +2,7 @@
 //! or the potential particle of the same grain (docs/physics.md#the-potential-particle).
 //! Everything else in a scene is shared.
 
-use crate::dem::potential::PotentialGrain;
+use crate::dem::potential::{PotentialGrain, PotentialShape};
 use crate::dem::{ClumpTemplate, Params, World};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -19,6 +19,19 @@ impl GrainModel {
         match self {
             Self::Clump => ClumpTemplate::jgs_tetra(),
             Self::Potential => PotentialGrain::jgs_tetra_pp().template,
+        }
+    }
+
+    /// The radius an overlap is measured against (`Worst::ratio`): the smallest member
+    /// sphere's of a clump, the rounding radius `r` of a potential particle.
+    pub fn contact_radius(self) -> f64 {
+        match self {
+            Self::Clump => ClumpTemplate::jgs_tetra()
+                .members
+                .iter()
+                .map(|m| m.radius)
+                .fold(f64::INFINITY, f64::min),
+            Self::Potential => PotentialShape::jgs_tetra_pp().r,
         }
     }
 

@@ -28,7 +28,7 @@ pub use grain_model::GrainModel;
 pub use observer::{Flow, Observer, Phase, PhaseState, Progress, Silent};
 pub use sample::{Sample, SampleBody, SettleReport};
 pub use sleep::SleepSpec;
-pub use stability::StabilityChecks;
+pub use stability::{OverlapRule, StabilityChecks, free_fall_overlap};
 pub use stop::StopRules;
 pub use walls::{Release, Stage, WallDrive, device_walls};
 

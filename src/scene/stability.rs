@@ -1,19 +1,49 @@
 //! The kernel's two stability checks, as a job sets them (the job's `stability` block,
-//! docs/physics.md#time-step): an overlap limit, checked every step, and an energy-balance
-//! limit, checked every `check_interval` steps. Either stops a run as `unstable`.
+//! docs/physics.md#unstable-runs): an overlap limit, checked every step, and an
+//! energy-balance limit, checked every `check_interval` steps. Either stops a run as
+//! `unstable`.
+//!
+//! The overlap limit follows the contact's stiffness: an overlap is a sign of a failing
+//! integration only beyond what the softest physical event of the scene makes, a grain
+//! landing head-on on a wall after a free fall through the whole generation container
+//! ([`free_fall_overlap`]). Stiff contacts stay under `max_overlap_fraction` there; soft ones
+//! may overlap more, and their limit rises to that bound.
 
+use super::grain_model::GrainModel;
 use crate::dem::Params;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct StabilityChecks {
-    /// An overlap beyond this fraction of the smaller radius stops the run.
+    /// The overlap limit, as a fraction of the smaller radius; with the `free-fall` rule the
+    /// least the limit may be.
     pub max_overlap_fraction: f64,
     /// Energy gained beyond the balance, as a fraction of the energy scale (peak mechanical
     /// energy, dissipated energy and the walls' work), that stops the run; `null` leaves the
     /// overlap limit alone.
     pub energy_growth_tolerance: Option<f64>,
+    /// How the overlap limit is set (left out of the job, and so of its key, at its
+    /// default).
+    #[serde(skip_serializing_if = "OverlapRule::is_default")]
+    pub overlap_rule: OverlapRule,
+}
+
+/// How a run's overlap limit is set.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OverlapRule {
+    /// The larger of `max_overlap_fraction` and the scene's free-fall overlap, at most 1.
+    #[default]
+    FreeFall,
+    /// `max_overlap_fraction` alone, whatever the stiffness.
+    Fixed,
+}
+
+impl OverlapRule {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 impl Default for StabilityChecks {
@@ -22,8 +52,21 @@ impl Default for StabilityChecks {
         Self {
             max_overlap_fraction: p.max_overlap_fraction,
             energy_growth_tolerance: Some(p.energy_growth_tolerance),
+            overlap_rule: OverlapRule::default(),
         }
     }
+}
+
+/// The largest overlap a grain of `model` (density `rho`, kg/m^3) makes on a contact of
+/// normal stiffness `kn` (N/m) when it lands on a wall after falling `height` (m) under
+/// gravity `g` (m/s^2), as a fraction of its smallest contact radius: the undamped
+/// spring's `v sqrt(m / K_n)` at `v = sqrt(2 g height)`. A wall contact has the grain's
+/// whole mass as its reduced mass, the most any contact of the scene has; the moving walls
+/// slide along their faces, so they add no approach speed.
+pub fn free_fall_overlap(model: GrainModel, rho: f64, kn: f64, g: f64, height: f64) -> f64 {
+    let mass = rho * model.template().volume;
+    let speed = (2.0 * g * height).sqrt();
+    speed * (mass / kn).sqrt() / model.contact_radius()
 }
 
 impl StabilityChecks {
@@ -49,9 +92,74 @@ impl StabilityChecks {
         Ok(())
     }
 
-    /// Sets the kernel's limits.
-    pub fn apply(&self, params: &mut Params) {
-        params.max_overlap_fraction = self.max_overlap_fraction;
+    /// The overlap limit of a scene whose free-fall overlap is `free_fall` (see
+    /// [`free_fall_overlap`]).
+    pub fn overlap_limit(&self, free_fall: f64) -> f64 {
+        match self.overlap_rule {
+            OverlapRule::Fixed => self.max_overlap_fraction,
+            OverlapRule::FreeFall => self.max_overlap_fraction.max(free_fall.min(1.0)),
+        }
+    }
+
+    /// Sets the kernel's limits for a scene whose free-fall overlap is `free_fall`.
+    pub fn apply(&self, params: &mut Params, free_fall: f64) {
+        params.max_overlap_fraction = self.overlap_limit(free_fall);
         params.energy_growth_tolerance = self.energy_growth_tolerance.unwrap_or(f64::INFINITY);
+        if self.overlap_rule == OverlapRule::FreeFall && free_fall > 1.0 {
+            tracing::warn!(
+                "a free fall through the container overlaps {free_fall:.2} of the contact radius \
+                 at this stiffness: the overlap limit stays at 1 (contact.kn too low for the scene?)"
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_free_fall_overlap_is_the_undamped_springs_amplitude() {
+        // The study's grain at 1111 kg/m^3 (3.700e-4 kg) on a 1.2 kN/m spring after 0.57 m:
+        // v = 3.344 m/s, sqrt(m / K_n) = 5.553e-4 s, 1.857e-3 m = 0.599 of the member radius
+        // 3.101e-3 m (hand values, to their 4 digits).
+        let f = free_fall_overlap(GrainModel::Clump, 1111.0, 1200.0, 9.81, 0.57);
+        assert!((f - 0.599).abs() < 1e-3, "{f}");
+        // Four times the stiffness halves it; four times the height doubles it.
+        let stiff = free_fall_overlap(GrainModel::Clump, 1111.0, 4800.0, 9.81, 0.57);
+        let tall = free_fall_overlap(GrainModel::Clump, 1111.0, 1200.0, 9.81, 4.0 * 0.57);
+        assert!((stiff / f - 0.5).abs() < 1e-12 && (tall / f - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_limit_rises_only_for_soft_contacts_and_never_past_one() {
+        let rule = StabilityChecks::default();
+        assert_eq!(rule.overlap_limit(0.1), 0.3);
+        assert_eq!(rule.overlap_limit(0.6), 0.6);
+        assert_eq!(rule.overlap_limit(3.0), 1.0);
+        let fixed = StabilityChecks {
+            overlap_rule: OverlapRule::Fixed,
+            ..StabilityChecks::default()
+        };
+        assert_eq!(fixed.overlap_limit(0.6), 0.3);
+    }
+
+    #[test]
+    fn the_rule_stays_out_of_the_json_at_its_default() {
+        let relaxed = StabilityChecks {
+            energy_growth_tolerance: None,
+            ..StabilityChecks::default()
+        };
+        let text = serde_json::to_string(&relaxed).unwrap();
+        assert_eq!(
+            text,
+            r#"{"max_overlap_fraction":0.3,"energy_growth_tolerance":null}"#
+        );
+        let fixed: StabilityChecks = serde_json::from_str(r#"{"overlap_rule": "fixed"}"#).unwrap();
+        assert_eq!(fixed.overlap_rule, OverlapRule::Fixed);
+        let err = serde_json::from_str::<StabilityChecks>(r#"{"overlap_rule": "loose"}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("loose"), "{err}");
     }
 }
