@@ -5,6 +5,7 @@ pub mod campaign;
 pub mod cli;
 pub mod codec;
 pub mod dem;
+pub mod json_keys;
 pub mod json_path;
 pub mod measure;
 pub mod plan;

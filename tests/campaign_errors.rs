@@ -124,3 +124,141 @@ fn each_kind_of_mistake_is_named_where_it_is() {
         assert!(e.contains(expected), "expected {expected:?} in {e:?}");
     }
 }
+
+#[test]
+fn a_duplicate_key_is_refused_at_every_depth_naming_its_path() {
+    let cases = [
+        (
+            TINY.replace("\"rho\": 10000", "\"rho\": 10000, \"rho\": 5"),
+            "base.rho: the key \"rho\" is given twice",
+        ),
+        (
+            TINY.replace(
+                "\"generation_min_time_s\": 0.1",
+                "\"generation_min_time_s\": 0.1, \"generation_min_time_s\": 0.2",
+            ),
+            "base.stop.generation_min_time_s: the key \"generation_min_time_s\" is given twice",
+        ),
+        (
+            TINY.replace("\"seeds\": 2", "\"seeds\": 2, \"seeds\": 3"),
+            "campaigns/x.json: seeds: the key \"seeds\" is given twice",
+        ),
+        (
+            TINY.replace(
+                "{ \"param\": \"n_part\", \"values\": [30, 40] }",
+                "{ \"param\": \"n_part\", \"param\": \"rho\", \"values\": [30, 40] }",
+            ),
+            "vary[0].param: the key \"param\" is given twice",
+        ),
+    ];
+    for (text, expected) in &cases {
+        assert_ne!(text, TINY, "the case applies");
+        let e = error_of(text);
+        assert!(e.contains(expected), "{e}\nexpected: {expected}");
+    }
+    // Through `submit`: refused, nothing written.
+    let dir = temp_dir("dup-key");
+    let file = write_campaign(&dir, "dup.json", &cases[0].0);
+    let db = dir.join("aor.sqlite");
+    let out = run(&[
+        "submit",
+        file.to_str().unwrap(),
+        "--db",
+        db.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains("base.rho"), "{}", stderr(&out));
+    assert!(!db.exists());
+    // A calibration file alike.
+    let cal = campaign_support::TINY_CALIBRATION
+        .replace("\"n_part\": 60,", "\"n_part\": 60, \"n_part\": 61,");
+    let e = aor_campaign::calibrate::parse("calibrations/x.json", &cal)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("calibrations/x.json: base.n_part: the key \"n_part\" is given twice"),
+        "{e}"
+    );
+    let cal = campaign_support::TINY_CALIBRATION.replace("\"sd\": 2,", "\"sd\": 2, \"sd\": 3,");
+    let e = aor_campaign::calibrate::parse("c.json", &cal)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("targets[0].sd"), "{e}");
+    // And a job file.
+    let job = aor_campaign::run::Job::from_json(
+        r#"{"device": "plane-strain", "contact": {"kn": 1e6, "kn": 2e6}}"#,
+    )
+    .unwrap_err();
+    assert!(job.contains("contact.kn"), "{job}");
+}
+
+#[test]
+fn names_dot_and_dotdot_are_refused() {
+    for name in [".", ".."] {
+        let text = TINY.replace("\"tiny\"", &format!("{name:?}"));
+        let e = error_of(&text);
+        assert!(e.contains("name:") && e.contains("folder"), "{name}: {e}");
+        let cal = campaign_support::TINY_CALIBRATION.replace("\"tiny-cal\"", &format!("{name:?}"));
+        let e = aor_campaign::calibrate::parse("c.json", &cal)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("c.json: name:"), "{name}: {e}");
+    }
+    // Dots among other characters stay allowed; a name too long for a folder does not.
+    assert!(expand("x.json", &TINY.replace("\"tiny\"", "\"tiny.v2\"")).is_ok());
+    let long = "n".repeat(101);
+    let e = error_of(&TINY.replace("\"tiny\"", &format!("{long:?}")));
+    assert!(e.contains("101 characters") && e.contains("100"), "{e}");
+}
+
+#[test]
+fn a_huge_description_or_product_is_refused_with_its_figure_before_any_job() {
+    let big = "x".repeat(10 * 1024 * 1024);
+    let text = TINY.replace(
+        "Test fixture: tiny plane-strain runs of about a second each.",
+        &big,
+    );
+    let e = error_of(&text);
+    assert!(
+        e.contains("description: the description has 10485760 bytes, more than the 65536"),
+        "{}",
+        &e[..e.len().min(300)]
+    );
+    let cal = campaign_support::TINY_CALIBRATION.replace("calibration test fixture", &big);
+    let e = aor_campaign::calibrate::parse("c.json", &cal)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("description: the description has 10485760 bytes"));
+    // 500,000 values on 2 seeds: refused at once, with the figure.
+    let values: Vec<String> = (1..=500_000).map(|i| i.to_string()).collect();
+    let text = TINY.replace("[30, 40]", &format!("[{}]", values.join(", ")));
+    let t = std::time::Instant::now();
+    let e = error_of(&text);
+    assert!(
+        e.contains("vary: the vary blocks and seeds make 2000000 jobs, more than the 100000"),
+        "{e}"
+    );
+    assert!(t.elapsed().as_secs_f64() < 10.0, "{:?}", t.elapsed());
+    // Counted per device: values per device multiply only their device's jobs.
+    let per_device = TINY.replace(
+        "{ \"param\": \"n_part\", \"values\": [30, 40] }",
+        &format!(
+            "{{ \"param\": \"n_part\", \"per_device\": {{ \"plane-strain\": [{}] }} }}",
+            (1..=30_000)
+                .map(|i| i.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    );
+    let e = error_of(&per_device);
+    assert!(e.contains("make 120000 jobs"), "{e}");
+    let cal = campaign_support::TINY_CALIBRATION
+        .replace("\"budget_runs\": 14", "\"budget_runs\": 1000000");
+    let e = aor_campaign::calibrate::parse("c.json", &cal)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("budget_runs: 1000000 runs is more than the 100000"),
+        "{e}"
+    );
+}

@@ -4,7 +4,7 @@
 //! the JSON path inside it and what was expected, as for campaign files.
 
 use super::{Parameter, Settings, Target};
-use crate::campaign::spec::check_name;
+use crate::campaign::spec::{MAX_JOBS, check_name};
 use crate::campaign::{CampaignError, read_file};
 use crate::json_path;
 use crate::run::Job;
@@ -109,8 +109,24 @@ pub fn parse(file: &str, text: &str) -> Result<CalibrationFile, CampaignError> {
         path: path.to_string(),
         message,
     };
+    if let Some(path) = crate::json_keys::first_duplicate(text) {
+        return Err(err(&path, crate::json_keys::duplicate_message(&path)));
+    }
     let raw: RawFile = serde_json::from_str(text).map_err(|e| err("", e.to_string()))?;
     check_name(&raw.name).map_err(|m| err("name", m))?;
+    crate::campaign::spec::check_description(&raw.description)
+        .map_err(|m| err("description", m))?;
+    for (path, runs) in [
+        ("budget_runs", raw.budget_runs),
+        ("validation_seeds", raw.validation_seeds),
+    ] {
+        if runs as usize > MAX_JOBS {
+            return Err(err(
+                path,
+                format!("{runs} runs is more than the {MAX_JOBS} a calibration may have"),
+            ));
+        }
+    }
     let base = filled_base(&raw.base).map_err(|(p, m)| err(&p, m))?;
     let count = raw.parameters.len();
     if !(1..=4).contains(&count) {
@@ -300,8 +316,8 @@ fn check_sizes(s: &Settings) -> Result<(), (&'static str, String)> {
     if s.confirm_seeds < 2 {
         return Err(("confirm_seeds", "must be at least 2".into()));
     }
-    let first = s.initial_points * s.seeds_per_point;
-    if s.budget_runs < first + s.confirm_seeds {
+    let first = u64::from(s.initial_points) * u64::from(s.seeds_per_point);
+    if u64::from(s.budget_runs) < first + u64::from(s.confirm_seeds) {
         return Err((
             "budget_runs",
             format!(
@@ -309,7 +325,7 @@ fn check_sizes(s: &Settings) -> Result<(), (&'static str, String)> {
                 s.initial_points,
                 s.seeds_per_point,
                 s.confirm_seeds,
-                first + s.confirm_seeds,
+                first + u64::from(s.confirm_seeds),
                 s.budget_runs
             ),
         ));

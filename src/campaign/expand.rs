@@ -4,7 +4,7 @@
 
 use super::canonical::{canonical_json, sha256_hex};
 use super::error::CampaignError;
-use super::spec::{Axis, CampaignSpec, Choice, Choices, parse};
+use super::spec::{Axis, CampaignSpec, Choice, Choices, MAX_JOBS, parse};
 use crate::json_path;
 use crate::run::Job;
 use crate::scene::DeviceKind;
@@ -85,6 +85,15 @@ pub fn expand(file: &str, text: &str) -> Result<Campaign, CampaignError> {
         message,
     };
     check_base(&spec.base).map_err(|m| err("base", m))?;
+    let count = job_count(&spec);
+    if count > MAX_JOBS as u128 {
+        return Err(err(
+            "vary",
+            format!(
+                "the vary blocks and seeds make {count} jobs, more than the {MAX_JOBS} a campaign may have: split it into campaigns"
+            ),
+        ));
+    }
     let mut combos = Vec::new();
     product(
         &spec,
@@ -201,6 +210,48 @@ fn product(
         product(spec, axis_index + 1, next, picked, out)?;
     }
     Ok(())
+}
+
+/// How many jobs the product makes, counted per device without building one (a device
+/// that is not known yet counts none of a per-device axis: expanding it is an error).
+fn job_count(spec: &CampaignSpec) -> u128 {
+    let mut by_device: Vec<(Option<DeviceKind>, u128)> =
+        vec![(device_of(&Value::Object(spec.base.clone())), 1)];
+    for axis in &spec.axes {
+        let device_at = axis.params.iter().position(|p| p == "device");
+        let mut next: Vec<(Option<DeviceKind>, u128)> = Vec::new();
+        for (device, n) in by_device {
+            match (&axis.choices, device_at) {
+                (Choices::Same(list), Some(i)) => {
+                    for c in list {
+                        let d = serde_json::from_value(c.values[i].clone()).ok();
+                        next.push((d, n));
+                    }
+                }
+                (Choices::Same(list), None) => {
+                    next.push((device, n.saturating_mul(list.len() as u128)));
+                }
+                (Choices::PerDevice(map), _) => {
+                    let k = device.and_then(|d| map.get(&d)).map_or(0, Vec::len);
+                    next.push((device, n.saturating_mul(k as u128)));
+                }
+            }
+        }
+        // Merged by device, so that the list stays as short as the devices.
+        next.sort_by_key(|(d, _)| d.map(|d| d.name()));
+        next.dedup_by(|b, a| {
+            let same = a.0 == b.0;
+            if same {
+                a.1 = a.1.saturating_add(b.1);
+            }
+            same
+        });
+        by_device = next;
+    }
+    let seeds = spec.seeds.count() as u128;
+    by_device
+        .iter()
+        .fold(0u128, |t, (_, n)| t.saturating_add(n.saturating_mul(seeds)))
 }
 
 fn choices_for<'a>(axis: &'a Axis, job: &Value) -> Result<&'a [Choice], (String, String)> {

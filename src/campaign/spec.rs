@@ -69,6 +69,14 @@ pub enum SeedPolicy {
 }
 
 impl SeedPolicy {
+    /// How many seeds, without listing them.
+    pub fn count(&self) -> usize {
+        match self {
+            Self::Count { count, .. } => *count,
+            Self::List(list) => list.len(),
+        }
+    }
+
     pub fn seeds(&self) -> Vec<u64> {
         match self {
             Self::Count { count, first } => (0..*count as u64).map(|r| first + r).collect(),
@@ -96,20 +104,54 @@ impl CampaignSpec {
 }
 
 /// A campaign's (or calibration's) name: letters, digits, '-', '_' or '.', so that it can
-/// name the work folder and the Slurm job.
+/// name the work folder and the Slurm job; not `.` or `..` (which name folders already, and
+/// no page's link could reach), and at most [`MAX_NAME`] characters (a file name's limit is
+/// 255 bytes, with `.work` and Slurm's job name added).
 pub fn check_name(name: &str) -> Result<(), String> {
     let ok = !name.is_empty()
         && name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
-    if ok {
-        Ok(())
-    } else {
-        Err(format!(
+    if !ok {
+        return Err(format!(
             "the name must be letters, digits, '-', '_' or '.', got {name:?}"
-        ))
+        ));
     }
+    if name == "." || name == ".." {
+        return Err(format!(
+            "the name {name:?} is a folder's own name: use letters or digits too"
+        ));
+    }
+    if name.len() > MAX_NAME {
+        return Err(format!(
+            "the name has {} characters, more than the {MAX_NAME} a name may have",
+            name.len()
+        ));
+    }
+    Ok(())
 }
+
+/// The longest campaign or calibration name.
+pub const MAX_NAME: usize = 100;
+
+/// The longest description a campaign or calibration file may have, in bytes: it is
+/// stored with the campaign and sent with every status page.
+pub const MAX_DESCRIPTION: usize = 64 * 1024;
+
+/// Checks a description's size.
+pub fn check_description(description: &str) -> Result<(), String> {
+    if description.len() > MAX_DESCRIPTION {
+        return Err(format!(
+            "the description has {} bytes, more than the {MAX_DESCRIPTION} (64 KiB) a description may have",
+            description.len()
+        ));
+    }
+    Ok(())
+}
+
+/// Jobs per campaign at most (the study's largest series has 200; a sweep of a thousand
+/// values on ten seeds is 10,000): refused before a single job is built.
+pub const MAX_JOBS: usize = 100_000;
 
 /// Parses the text of the campaign file `file`.
 pub fn parse(file: &str, text: &str) -> Result<CampaignSpec, CampaignError> {
@@ -118,8 +160,12 @@ pub fn parse(file: &str, text: &str) -> Result<CampaignSpec, CampaignError> {
         path: path.to_string(),
         message,
     };
+    if let Some(path) = crate::json_keys::first_duplicate(text) {
+        return Err(err(&path, crate::json_keys::duplicate_message(&path)));
+    }
     let raw: CampaignFile = serde_json::from_str(text).map_err(|e| err("", e.to_string()))?;
     check_name(&raw.name).map_err(|m| err("name", m))?;
+    check_description(&raw.description).map_err(|m| err("description", m))?;
     let Value::Object(base) = raw.base else {
         return Err(err("base", "base must be a job object".into()));
     };

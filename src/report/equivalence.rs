@@ -39,6 +39,12 @@ impl EquivalenceSpec {
     pub fn load(path: &std::path::Path) -> Result<Self, String> {
         let file = path.display();
         let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: {e}"))?;
+        if let Some(at) = crate::json_keys::first_duplicate(&text) {
+            return Err(format!(
+                "{file}: {at}: {}",
+                crate::json_keys::duplicate_message(&at)
+            ));
+        }
         let spec: Self = serde_json::from_str(&text).map_err(|e| format!("{file}: {e}"))?;
         spec.check().map_err(|e| format!("{file}: {e}"))?;
         Ok(spec)

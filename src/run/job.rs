@@ -322,6 +322,12 @@ impl Job {
 
     /// Parses a job from JSON; the error names the bad key.
     pub fn from_json(text: &str) -> Result<Self, String> {
+        if let Some(path) = crate::json_keys::first_duplicate(text) {
+            return Err(format!(
+                "invalid job: {path}: {}",
+                crate::json_keys::duplicate_message(&path)
+            ));
+        }
         serde_json::from_str(text).map_err(|e| format!("invalid job: {e}"))
     }
 
