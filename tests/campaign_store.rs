@@ -308,3 +308,299 @@ fn the_results_table_holds_exactly_the_result_fields() {
         );
     }
 }
+
+/// The tiny calibration under another name.
+fn calibration_named(name: &str) -> String {
+    campaign_support::TINY_CALIBRATION.replace("\"tiny-cal\"", &format!("{name:?}"))
+}
+
+#[test]
+fn a_calibration_and_a_campaign_cannot_share_a_name_either_way() {
+    use campaign_support::{run, stderr, write_campaign};
+    let dir = temp_dir("store-clash");
+    let db = dir.join("aor.sqlite");
+    let db_s = db.to_str().unwrap();
+    let file = write_campaign(&dir, "tiny.json", TINY);
+    let out = run(&["submit", file.to_str().unwrap(), "--db", db_s, "--no-run"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let cal = write_campaign(&dir, "cal.json", &calibration_named("tiny"));
+    let out = run(&[
+        "calibrate",
+        cal.to_str().unwrap(),
+        "--db",
+        db_s,
+        "--workers",
+        "1",
+    ]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!(
+            "calibration file {} is named \"tiny\"",
+            cal.display()
+        )) && err.contains(&format!("the campaign tiny here (from {})", file.display())),
+        "{err}"
+    );
+    let store = Store::open(&db).unwrap();
+    assert_eq!(store.consistency().unwrap(), (8, 0, 0), "nothing written");
+    let row = &store.campaigns().unwrap()[0];
+    assert_eq!(row.file_path, file.display().to_string());
+    assert_eq!(store.calibrations().unwrap(), Vec::<String>::new());
+    drop(store);
+
+    // The other way: the calibration first, then a campaign file of its name.
+    let db2 = dir.join("cal.sqlite");
+    let mut store = Store::open(&db2).unwrap();
+    let mut runs = expand("cal.json", TINY).unwrap();
+    runs.kind = aor_campaign::store::CampaignKind::Calibration;
+    store.register(&runs.registration(), "cal.json").unwrap();
+    drop(store);
+    let out = run(&[
+        "submit",
+        file.to_str().unwrap(),
+        "--db",
+        db2.to_str().unwrap(),
+        "--no-run",
+    ]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!(
+            "campaign file {} is named \"tiny\"",
+            file.display()
+        )) && err.contains("the name of the calibration tiny here (from cal.json)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_database_that_already_holds_a_clash_is_refused_with_the_way_out() {
+    use campaign_support::{run, stderr, write_campaign};
+    let dir = temp_dir("store-old-clash");
+    for (last, expected_kind) in [("campaign", "clash"), ("calibration", "calibration")] {
+        let db = dir.join(format!("{last}.sqlite"));
+        let cal_text = calibration_named("tiny");
+        {
+            // The schema before the kinds were kept apart: a campaign file and a
+            // calibration both registered as "tiny", `last` the latest.
+            let mut conn = rusqlite::Connection::open(&db).unwrap();
+            let earlier = [
+                include_str!("../migrations/0001_init.sql"),
+                include_str!("../migrations/0002_slurm.sql"),
+                include_str!("../migrations/0003_kernel_counters.sql"),
+                include_str!("../migrations/0004_checkpoints.sql"),
+                include_str!("../migrations/0005_calibrations.sql"),
+                include_str!("../migrations/0006_n_side.sql"),
+            ];
+            rusqlite_migration::Migrations::new(
+                earlier
+                    .iter()
+                    .map(|m| rusqlite_migration::M::up(m))
+                    .collect(),
+            )
+            .to_latest(&mut conn)
+            .unwrap();
+            let content = if last == "campaign" {
+                TINY
+            } else {
+                cal_text.as_str()
+            };
+            conn.execute(
+                "INSERT INTO campaigns VALUES ('tiny', '', 'x.json', 'h', ?1, '[]', 0, 0)",
+                [content],
+            )
+            .unwrap();
+            conn.execute(
+                "INSERT INTO calibrations VALUES ('tiny', 'cal.json', ?1, 'running', '{}', 0)",
+                [&cal_text],
+            )
+            .unwrap();
+        }
+        drop(Store::open(&db).unwrap());
+        let raw = rusqlite::Connection::open(&db).unwrap();
+        let kind: String = raw
+            .query_row("SELECT kind FROM campaigns WHERE name = 'tiny'", [], |r| {
+                r.get(0)
+            })
+            .unwrap();
+        assert_eq!(kind, expected_kind, "registered last by the {last}");
+        let file = write_campaign(&dir, "tiny.json", TINY);
+        let out = run(&[
+            "submit",
+            file.to_str().unwrap(),
+            "--db",
+            db.to_str().unwrap(),
+            "--no-run",
+        ]);
+        assert!(!out.status.success(), "{last}");
+        if last == "campaign" {
+            let err = stderr(&out);
+            assert!(
+                err.contains("already holds the jobs of both a campaign file and a calibration")
+                    && err.contains("give the campaign file and the calibration new names")
+                    && err.contains("another database (--db)"),
+                "{err}"
+            );
+            let cal = write_campaign(&dir, "cal.json", &cal_text);
+            let out = run(&[
+                "calibrate",
+                cal.to_str().unwrap(),
+                "--db",
+                db.to_str().unwrap(),
+            ]);
+            assert!(!out.status.success());
+            assert!(
+                stderr(&out).contains("already holds the jobs of both"),
+                "{}",
+                stderr(&out)
+            );
+        }
+        let jobs: i64 = raw
+            .query_row("SELECT count(*) FROM jobs", [], |r| r.get(0))
+            .unwrap();
+        assert_eq!(jobs, 0, "nothing written");
+    }
+}
+
+#[test]
+fn another_programs_sqlite_file_is_refused_as_it_is() {
+    use campaign_support::{run, stderr};
+    let dir = temp_dir("store-foreign");
+    let db = dir.join("other.db");
+    {
+        let conn = rusqlite::Connection::open(&db).unwrap();
+        conn.execute_batch(
+            "CREATE TABLE users (id INTEGER PRIMARY KEY, name TEXT);
+             INSERT INTO users VALUES (1, 'ann');",
+        )
+        .unwrap();
+    }
+    let before = std::fs::read(&db).unwrap();
+    for command in ["status", "report", "collect"] {
+        let out = run(&[command, "--db", db.to_str().unwrap()]);
+        assert!(!out.status.success(), "{command}");
+        let err = stderr(&out);
+        assert!(
+            err.contains("not an aor-campaign database")
+                && err.contains("found the table(s) users")
+                && err.contains("no table campaigns, jobs, results"),
+            "{command}: {err}"
+        );
+        assert!(err.len() < 600, "{command}: no SQL dumped: {err}");
+        assert!(!err.contains("CREATE TABLE"), "{err}");
+    }
+    assert_eq!(
+        std::fs::read(&db).unwrap(),
+        before,
+        "the file is left as it was"
+    );
+    let conn = rusqlite::Connection::open(&db).unwrap();
+    let mode: String = conn
+        .query_row("PRAGMA journal_mode", [], |r| r.get(0))
+        .unwrap();
+    assert_eq!(mode, "delete", "not switched to WAL");
+    // A file that is no SQLite database at all, and a folder.
+    let text = dir.join("notes.txt");
+    std::fs::write(&text, "x".repeat(4096)).unwrap();
+    let err = Store::open(&text).err().unwrap().to_string();
+    assert!(err.contains("file is not a database"), "{err}");
+    let err = Store::open(&dir).err().unwrap().to_string();
+    assert!(err.contains("Is a directory (os error 21)"), "{err}");
+}
+
+#[test]
+fn a_failed_write_says_what_the_system_said() {
+    use campaign_support::{binary, stderr, write_campaign};
+    use std::os::unix::process::CommandExt;
+    let dir = temp_dir("store-full");
+    let db = dir.join("aor.sqlite");
+    drop(Store::open(&db).unwrap());
+    let file = write_campaign(&dir, "tiny.json", TINY);
+    // Files may grow to 40 KB at most (as a full disk would stop them); the write that
+    // passes it fails with EFBIG instead of a signal.
+    let mut cmd = binary();
+    cmd.args([
+        "submit",
+        file.to_str().unwrap(),
+        "--db",
+        db.to_str().unwrap(),
+        "--no-run",
+    ]);
+    // SAFETY: only async-signal-safe calls between fork and exec.
+    unsafe {
+        cmd.pre_exec(|| {
+            libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+            let limit = libc::rlimit {
+                rlim_cur: 40 * 1024,
+                rlim_max: 40 * 1024,
+            };
+            libc::setrlimit(libc::RLIMIT_FSIZE, &limit);
+            Ok(())
+        });
+    }
+    let out = cmd.output().unwrap();
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert!(
+        err.contains("disk I/O error") && err.contains("File too large (os error 27)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn an_unwritable_folder_gives_its_reason() {
+    use campaign_support::{stderr, write_campaign};
+    use std::os::unix::fs::PermissionsExt;
+    let dir = temp_dir("store-unwritable");
+    std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let locked = dir.join("locked");
+    std::fs::create_dir(&locked).unwrap();
+    let file = write_campaign(&dir, "tiny.json", TINY);
+    std::fs::set_permissions(&file, std::fs::Permissions::from_mode(0o644)).unwrap();
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o555)).unwrap();
+    // As root every folder is writable: the program then runs as nobody, from a copy
+    // that nobody may run.
+    let root = std::process::Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0");
+    let exe = dir.join("aor-campaign");
+    std::fs::copy(env!("CARGO_BIN_EXE_aor-campaign"), &exe).unwrap();
+    let mut cmd = if root {
+        let mut c = std::process::Command::new("setpriv");
+        c.args(["--reuid=65534", "--regid=65534", "--clear-groups"])
+            .arg(&exe);
+        c
+    } else {
+        std::process::Command::new(&exe)
+    };
+    let db = locked.join("aor.sqlite");
+    let out = cmd
+        .args([
+            "submit",
+            file.to_str().unwrap(),
+            "--db",
+            db.to_str().unwrap(),
+            "--no-run",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!(
+            "its folder {} cannot be written: Permission denied (os error 13)",
+            locked.display()
+        )),
+        "{err}"
+    );
+    // A folder that cannot be made (a file is in its place).
+    let err = Store::open(&file.join("aor.sqlite"))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("cannot create its folder") && err.contains("os error"),
+        "{err}"
+    );
+}

@@ -70,6 +70,7 @@ pub fn as_campaign(cal: &CalibrationFile, jobs: &[ExpandedJob]) -> crate::campai
         .collect();
     crate::campaign::Campaign {
         name: cal.name.clone(),
+        kind: crate::store::CampaignKind::Calibration,
         description: if cal.description.is_empty() {
             format!("the runs of calibration {}", cal.name)
         } else {

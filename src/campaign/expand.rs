@@ -34,6 +34,8 @@ pub struct ExpandedJob {
 #[derive(Clone, Debug)]
 pub struct Campaign {
     pub name: String,
+    /// A campaign file's, or a calibration's runs.
+    pub kind: crate::store::CampaignKind,
     pub description: String,
     /// SHA-256 of the file's text, and the text.
     pub file_hash: String,
@@ -49,6 +51,7 @@ impl Campaign {
     pub fn registration(&self) -> crate::store::NewCampaign<'_> {
         crate::store::NewCampaign {
             name: &self.name,
+            kind: self.kind,
             description: &self.description,
             file_hash: &self.file_hash,
             content: &self.content,
@@ -157,6 +160,7 @@ pub fn expand(file: &str, text: &str) -> Result<Campaign, CampaignError> {
     }
     Ok(Campaign {
         name: spec.name.clone(),
+        kind: crate::store::CampaignKind::Campaign,
         description: spec.description.clone(),
         file_hash: sha256_hex(text),
         content: text.to_string(),

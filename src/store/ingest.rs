@@ -33,7 +33,7 @@ pub enum Ingested {
 
 impl Store {
     pub fn ingest(&mut self, job: &FinishedJob<'_>) -> Result<Ingested> {
-        let sql = super::sql_error(&self.path);
+        let sql = super::sql_error_on(&self.conn, &self.path);
         let tx = self
             .conn
             .transaction_with_behavior(TransactionBehavior::Immediate)

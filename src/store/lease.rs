@@ -47,7 +47,7 @@ impl Store {
         busy_samples: &[String],
     ) -> Result<Claim> {
         let t = now();
-        let sql = super::sql_error(&self.path);
+        let sql = super::sql_error_on(&self.conn, &self.path);
         let tx = self
             .conn
             .transaction_with_behavior(TransactionBehavior::Immediate)
@@ -103,7 +103,7 @@ impl Store {
     /// Renews every lease `owner` holds, and writes the given jobs' progress records (JSON),
     /// in one transaction; returns how many leases.
     pub fn heartbeat(&mut self, owner: &Owner, progress: &[(i64, String)]) -> Result<usize> {
-        let sql = super::sql_error(&self.path);
+        let sql = super::sql_error_on(&self.conn, &self.path);
         let tx = self.conn.transaction().map_err(&sql)?;
         let n = tx
             .execute(
@@ -146,7 +146,7 @@ impl Store {
     /// Gives back to `pending` the running jobs whose lease expired, and those whose owner
     /// process on this host is gone.
     pub fn reclaim(&mut self, campaign: Option<&str>) -> Result<Reclaimed> {
-        let sql = super::sql_error(&self.path);
+        let sql = super::sql_error_on(&self.conn, &self.path);
         let tx = self
             .conn
             .transaction_with_behavior(TransactionBehavior::Immediate)
@@ -252,7 +252,7 @@ impl Store {
         owner: &Owner,
         result: &serde_json::Value,
     ) -> Result<bool> {
-        let sql = super::sql_error(&self.path);
+        let sql = super::sql_error_on(&self.conn, &self.path);
         let tx = self
             .conn
             .transaction_with_behavior(TransactionBehavior::Immediate)

@@ -3,12 +3,15 @@
 
 pub mod calibration;
 pub mod columns;
+mod identity;
 pub mod ingest;
 pub mod lease;
+mod os_reason;
 pub mod owner;
 pub mod query;
 pub mod register;
 pub mod slurm;
+mod writable;
 
 pub use calibration::CalibrationRow;
 pub use columns::numeric_columns;
@@ -16,7 +19,7 @@ pub use ingest::{FinishedJob, Ingested};
 pub use lease::{Claim, ClaimedJob, Reclaimed};
 pub use owner::Owner;
 pub use query::{ActiveJob, CampaignRow, JobDetail, JobRow, StateCounts};
-pub use register::{NewCampaign, NewJob, Registered};
+pub use register::{CampaignKind, NewCampaign, NewJob, Registered};
 pub use slurm::{ArrayRow, OutstandingJob};
 
 use rusqlite::Connection;
@@ -28,16 +31,25 @@ use std::time::{Duration, SystemTime, UNIX_EPOCH};
 pub enum StoreError {
     // The cause is in the message and deliberately not a `source`: printed as a chain it
     // would appear twice.
-    #[error("database {path}: {cause}")]
+    // `os`: what the operating system said, where SQLite's I/O failed (" (...)"), or "".
+    #[error("database {path}: {cause}{os}")]
     Sqlite {
         path: String,
         cause: rusqlite::Error,
+        os: String,
     },
-    #[error("database {path}: applying the schema migrations: {cause}")]
-    Migration {
+    #[error("database {path}: cannot create its folder {dir}: {cause}")]
+    Folder {
         path: String,
-        cause: rusqlite_migration::Error,
+        dir: String,
+        cause: std::io::Error,
     },
+    // The cause without the migration's SQL, which says nothing to a user.
+    #[error("database {path}: applying the schema migrations: {cause}")]
+    Migration { path: String, cause: String },
+    /// A request the database's contents forbid (the message says why and what to do).
+    #[error("database {path}: {message}")]
+    Refused { path: String, message: String },
     #[error(
         "database {path}: schema version {found}, this program's is {expected}: open it once with a command that migrates (e.g. status)"
     )]
@@ -57,6 +69,7 @@ const MIGRATIONS: &[M<'static>] = &[
     M::up(include_str!("../../migrations/0004_checkpoints.sql")).foreign_key_check(),
     M::up(include_str!("../../migrations/0005_calibrations.sql")),
     M::up(include_str!("../../migrations/0006_n_side.sql")),
+    M::up(include_str!("../../migrations/0007_campaign_kind.sql")),
 ];
 
 /// A connection to the database file. One per thread or process; SQLite's WAL lets
@@ -72,14 +85,20 @@ impl Store {
         let name = path.display().to_string();
         let sql = sql_error(path);
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|e| StoreError::Sqlite {
+            std::fs::create_dir_all(dir).map_err(|cause| StoreError::Folder {
                 path: name.clone(),
-                cause: rusqlite::Error::ToSqlConversionFailure(Box::new(e)),
+                dir: dir.display().to_string(),
+                cause,
             })?;
         }
+        writable::check(path)?;
+        os_reason::install();
         let mut conn = Connection::open(path).map_err(&sql)?;
+        let sql = sql_error_on(&conn, path);
         // Writers of other processes hold the lock for milliseconds: wait rather than fail.
         conn.busy_timeout(Duration::from_secs(30)).map_err(&sql)?;
+        // Before anything changes the file: another program's database stays as it is.
+        identity::check(&conn, path, MIGRATIONS.len())?;
         conn.pragma_update(None, "journal_mode", "WAL")
             .map_err(&sql)?;
         conn.pragma_update(None, "synchronous", "NORMAL")
@@ -92,7 +111,10 @@ impl Store {
             .to_latest(&mut conn)
             .map_err(|cause| StoreError::Migration {
                 path: name.clone(),
-                cause,
+                cause: match cause {
+                    rusqlite_migration::Error::RusqliteError { err, .. } => err.to_string(),
+                    other => other.to_string(),
+                },
             })?;
         conn.pragma_update(None, "foreign_keys", "ON")
             .map_err(&sql)?;
@@ -106,6 +128,7 @@ impl Store {
     /// page's reads: they never take a write lock, so they never hold up the workers).
     pub fn open_read_only(path: &Path) -> Result<Self> {
         use rusqlite::OpenFlags;
+        os_reason::install();
         let sql = sql_error(path);
         let conn = Connection::open_with_flags(
             path,
@@ -134,7 +157,7 @@ impl Store {
     }
 
     fn err(&self, cause: rusqlite::Error) -> StoreError {
-        sql_error(&self.path)(cause)
+        sql_error_on(&self.conn, &self.path)(cause)
     }
 }
 
@@ -144,7 +167,30 @@ pub(crate) fn sql_error(path: &Path) -> impl Fn(rusqlite::Error) -> StoreError +
     let path = path.display().to_string();
     move |cause| StoreError::Sqlite {
         path: path.clone(),
+        os: os_reason::take_for(&cause).map_or(String::new(), |os| format!(" ({os})")),
         cause,
+    }
+}
+
+/// As [`sql_error`], for errors of statements on `conn`: an I/O failure then also says the
+/// errno SQLite kept (a failed write is not logged). Only for use while `conn` is open.
+pub(crate) fn sql_error_on(
+    conn: &Connection,
+    path: &Path,
+) -> impl Fn(rusqlite::Error) -> StoreError + use<> {
+    let path = path.display().to_string();
+    // SAFETY: the handle is only read, by `sqlite3_system_errno`, while the connection
+    // that owns it is open (the closures live inside the store's methods).
+    let handle = unsafe { conn.handle() };
+    move |cause| {
+        let os = os_reason::take_for(&cause)
+            .or_else(|| os_reason::errno_for(&cause, handle))
+            .map_or(String::new(), |os| format!(" ({os})"));
+        StoreError::Sqlite {
+            path: path.clone(),
+            cause,
+            os,
+        }
     }
 }
 

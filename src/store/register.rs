@@ -7,10 +7,29 @@ use rusqlite::{OptionalExtension, Transaction, params};
 use serde_json::Value;
 use std::collections::{BTreeMap, HashMap, HashSet};
 
+/// Whose jobs a campaign holds: a campaign file's, or a calibration's runs (the campaign
+/// named after the calibration). One name is one or the other, never both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CampaignKind {
+    Campaign,
+    Calibration,
+}
+
+impl CampaignKind {
+    /// As the `kind` column holds it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Campaign => "campaign",
+            Self::Calibration => "calibration",
+        }
+    }
+}
+
 /// A campaign as the store keeps it: its file and its expanded jobs, as plain rows.
 #[derive(Clone, Debug)]
 pub struct NewCampaign<'a> {
     pub name: &'a str,
+    pub kind: CampaignKind,
     pub description: &'a str,
     /// SHA-256 of the file's text, and the text.
     pub file_hash: &'a str,
@@ -43,8 +62,15 @@ pub struct Registered {
 impl Store {
     pub fn register(&mut self, campaign: &NewCampaign<'_>, file_path: &str) -> Result<Registered> {
         let t = now();
-        let sql = super::sql_error(&self.path);
+        let sql = super::sql_error_on(&self.conn, &self.path);
         let tx = self.conn.transaction().map_err(&sql)?;
+        // Before anything is written: the name must not be the other kind's.
+        if let Some(message) = name_clash(&tx, campaign, file_path).map_err(&sql)? {
+            return Err(super::StoreError::Refused {
+                path: self.path.display().to_string(),
+                message,
+            });
+        }
         upsert_campaign(&tx, campaign, file_path, t).map_err(&sql)?;
         let existing = jobs_and_currency(&tx, campaign.name).map_err(&sql)?;
         tx.execute(
@@ -88,11 +114,11 @@ fn upsert_campaign(
         .optional()?;
     let varying = serde_json::to_string(&campaign.varying).expect("strings");
     let sql = if known.is_none() {
-        "INSERT INTO campaigns (name, description, file_path, file_hash, content, varying, created_at, updated_at)
-         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?7)"
+        "INSERT INTO campaigns (name, description, file_path, file_hash, content, varying, created_at, updated_at, kind)
+         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?7, ?8)"
     } else {
         "UPDATE campaigns SET description = ?2, file_path = ?3, file_hash = ?4, content = ?5, varying = ?6, updated_at = ?7
-         WHERE name = ?1"
+         WHERE name = ?1 AND kind = ?8"
     };
     tx.execute(
         sql,
@@ -103,10 +129,47 @@ fn upsert_campaign(
             campaign.file_hash,
             campaign.content,
             varying,
-            t
+            t,
+            campaign.kind.as_str()
         ],
     )?;
     Ok(())
+}
+
+/// Why `campaign` may not be registered under its name, if it may not: the name holds
+/// the other kind's jobs, or (stored before the kinds were kept apart) both kinds'.
+fn name_clash(
+    tx: &Transaction<'_>,
+    campaign: &NewCampaign<'_>,
+    file_path: &str,
+) -> rusqlite::Result<Option<String>> {
+    let known: Option<(String, String)> = tx
+        .query_row(
+            "SELECT kind, file_path FROM campaigns WHERE name = ?1",
+            [campaign.name],
+            |r| Ok((r.get(0)?, r.get(1)?)),
+        )
+        .optional()?;
+    let Some((kind, theirs)) = known else {
+        return Ok(None);
+    };
+    let name = campaign.name;
+    let ours = match campaign.kind {
+        CampaignKind::Campaign => format!("campaign file {file_path}"),
+        CampaignKind::Calibration => format!("calibration file {file_path}"),
+    };
+    Ok(match kind.as_str() {
+        k if k == campaign.kind.as_str() => None,
+        "clash" => Some(format!(
+            "the {ours} is named \"{name}\", and \"{name}\" here already holds the jobs of both a campaign file and a calibration (last registered from {theirs}), stored before the two were kept apart; neither is registered under it again: give the campaign file and the calibration new names (their \"name\"), or use another database (--db); what \"{name}\" holds stays readable with report, export and serve"
+        )),
+        "calibration" => Some(format!(
+            "the {ours} is named \"{name}\", the name of the calibration {name} here (from {theirs}), whose runs are the campaign \"{name}\": give the campaign file another name (its \"name\")"
+        )),
+        _ => Some(format!(
+            "the {ours} is named \"{name}\", the name of the campaign {name} here (from {theirs}); a calibration runs as a campaign named after itself: give the calibration another name (its \"name\")"
+        )),
+    })
 }
 
 /// The campaign's job keys in the store, each with whether it is current.

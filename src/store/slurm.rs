@@ -30,7 +30,7 @@ pub struct OutstandingJob {
 impl Store {
     /// Records a submitted array and, for each job key, the task it went to.
     pub fn record_array(&mut self, array: &ArrayRow, assigned: &[(String, u32)]) -> Result<()> {
-        let sql = super::sql_error(&self.path);
+        let sql = super::sql_error_on(&self.conn, &self.path);
         let tx = self.conn.transaction().map_err(&sql)?;
         tx.execute(
             "INSERT INTO slurm_arrays (array_id, campaign, script, manifest, tasks, jobs, submitted_at)
