@@ -139,6 +139,14 @@ pub fn move_into(file: &Path, dir: &Path) -> std::io::Result<PathBuf> {
     Ok(target)
 }
 
+/// The `.why` file beside a file that [`move_into`] moved: its whole name and `.why`
+/// (`KEY.ckpt.why`, `KEY.ckpt.1.why`), so that a name set aside twice keeps each reason.
+pub fn why_path(moved: &Path) -> PathBuf {
+    let mut name = moved.file_name().unwrap_or_default().to_os_string();
+    name.push(".why");
+    moved.with_file_name(name)
+}
+
 /// A float kept in JSON as its bits (`#[serde(with = "crate::codec::f64_bits")]`): exact,
 /// and infinities and NaN survive, which JSON numbers cannot hold.
 pub mod f64_bits {

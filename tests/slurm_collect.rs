@@ -96,7 +96,10 @@ fn worker_files_are_collected_once_and_bad_files_are_set_aside() {
         "{text}"
     );
     assert!(text.contains("quarantined") && text.contains("broken.json: not a result file"));
-    assert_eq!(names(&work.quarantine()), ["broken.json", "broken.why"]);
+    assert_eq!(
+        names(&work.quarantine()),
+        ["broken.json", "broken.json.why"]
+    );
     assert_eq!(
         names(&work.results()),
         [format!(".{}.json.tmp-x-1", keys[3])]

@@ -89,7 +89,7 @@ fn collect_campaign(
             Ok(f) => f,
             Err(why) => {
                 let moved = move_into(&path, &work.quarantine())?;
-                std::fs::write(moved.with_extension("why"), format!("{why}\n"))?;
+                std::fs::write(crate::codec::why_path(&moved), format!("{why}\n"))?;
                 out.quarantined.push((moved, why));
                 continue;
             }

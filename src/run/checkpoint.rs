@@ -212,7 +212,7 @@ pub fn set_aside(c: &Checkpointing, why: &str) -> String {
     let moved = crate::codec::move_into(&path, &aside);
     let note = match &moved {
         Ok(to) => {
-            let _ = std::fs::write(to.with_extension("why"), format!("{why}\n"));
+            let _ = std::fs::write(crate::codec::why_path(to), format!("{why}\n"));
             format!(
                 "checkpoint {} set aside ({why}): the run started over",
                 to.display()
@@ -378,5 +378,28 @@ mod tests {
         assert!(decode(&flipped, "abc").unwrap_err().contains("checksum"));
         assert!(decode(&bytes, "abd").unwrap_err().contains("another job"));
         assert!(decode(b"not a checkpoint at all, not at all", "abc").is_err());
+    }
+
+    #[test]
+    fn a_checkpoint_set_aside_twice_keeps_each_reason() {
+        let dir = std::env::temp_dir().join(format!("aor-set-aside-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let c = Checkpointing {
+            dir: dir.clone(),
+            job_key: "k".into(),
+            interval_s: 0.0,
+            stop: StopFlag::default(),
+        };
+        for why in ["first reason", "second reason", "third reason"] {
+            std::fs::write(c.path(), b"junk").unwrap();
+            set_aside(&c, why);
+        }
+        let aside = dir.join("set-aside");
+        let read = |n: &str| std::fs::read_to_string(aside.join(n)).unwrap();
+        assert_eq!(read("k.ckpt.why"), "first reason\n");
+        assert_eq!(read("k.ckpt.1.why"), "second reason\n");
+        assert_eq!(read("k.ckpt.2.why"), "third reason\n");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
