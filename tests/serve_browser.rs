@@ -3,7 +3,9 @@
 //! campaign page of a campaign that is still running, twice a few seconds apart: the count
 //! of done runs (`#run-count`'s `data-runs`) grows between the loads, the charts are inline
 //! `<svg>`s inside `<figure>`s, a screenshot of the page is a real picture, and a request
-//! without the token (or with a wrong one) gets 401. Where Chromium cannot be installed or
+//! without the token (or with a wrong one) gets 401. The browser opens the URL with the
+//! token as `serve` prints it, is redirected to the page without it (the token now in its
+//! cookie), and the page it shows carries the token in no link or form. Where Chromium cannot be installed or
 //! started the test says "BROWSER TEST SKIPPED: <why>" (and "BROWSER TEST RAN: ..." when it
 //! ran), on the terminal and as a line of the file `$AOR_BROWSER_VERDICT` when set.
 
@@ -255,9 +257,11 @@ fn the_campaign_page_in_headless_chromium_counts_runs_as_they_finish_and_shows_i
     }
 
     // At least one run done (the plain HTTP page says so), then the browser.
+    let cookie = serve_support::token_cookie(port, TOKEN);
     let t = Instant::now();
     loop {
-        let (code, body) = serve_support::request(port, "GET", &page);
+        let a = serve_support::request_with(port, "GET", "/campaign/tiny", &[("Cookie", &cookie)]);
+        let (code, body) = (a.code, a.body);
         if code == 200 && serve_support::run_count(&body) >= 1 {
             break;
         }
@@ -283,6 +287,11 @@ fn the_campaign_page_in_headless_chromium_counts_runs_as_they_finish_and_shows_i
     );
     assert!(first.contains("id=\"report\""), "no #report table");
     assert!(first.contains("id=\"runs\""), "no #runs table");
+    assert!(
+        !first.contains("token="),
+        "after the redirect no link or form carries the token"
+    );
+    assert!(first.contains("href=\"/run/"), "the runs' links are there");
 
     std::thread::sleep(Duration::from_secs(4));
     let second = headless(&dir, &["--dump-dom"], &url);
@@ -322,7 +331,7 @@ fn the_campaign_page_in_headless_chromium_counts_runs_as_they_finish_and_shows_i
     verdict(&format!(
         "BROWSER TEST RAN: {}{}; a run done after {first_done_s:.1} s; the campaign \
          page in headless chromium counted {n1} then {n2} of {total} runs done{}, {with_svg} \
-         charts as <svg> in <figure>; screenshot 1400x2400, {} kB, {} colours; 401 without the \
+         charts as <svg> in <figure>, the token redirected into a cookie and in no link; screenshot 1400x2400, {} kB, {} colours; 401 without the \
          token; {:.0} s in all",
         version,
         if install_s > 5.0 {

@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct DbArgs {
-    /// The SQLite database (created if missing); the sample cache is `.aor-cache/` beside it.
+    /// The SQLite database (`submit` and `calibrate` create it, `plan` reads it where it is
+    /// there, the other commands need it); the sample cache is `.aor-cache/` beside it.
     #[arg(long, default_value = "aor.sqlite")]
     pub db: PathBuf,
 }

@@ -1,14 +1,15 @@
 //! `aor-campaign serve`: the live status page of a database (see `serve`).
 
-use super::db_args::DbArgs;
 use crate::serve::{ServeOptions, serve};
 use std::net::IpAddr;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Debug, clap::Args)]
 pub struct ServeArgs {
-    #[command(flatten)]
-    pub db: DbArgs,
+    /// The SQLite database to show; it must exist (`submit` or `calibrate` creates it).
+    #[arg(long, default_value = "aor.sqlite")]
+    pub db: PathBuf,
     #[arg(long, default_value_t = 9080)]
     pub port: u16,
     /// The address to listen on (default: this machine only).
@@ -18,7 +19,8 @@ pub struct ServeArgs {
     /// reachable by anyone on that network who has the token.
     #[arg(long)]
     pub expose: bool,
-    /// The access token to require (default: a random one, printed with the URL).
+    /// The access token to require, at least 16 characters (default: a random one, printed
+    /// with the URL, percent-encoded).
     #[arg(long)]
     pub token: Option<String>,
 }
@@ -36,20 +38,20 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<ExitCode> {
         eprintln!(
             "warning: listening on {}: anyone on that network with the token can read every campaign of {} and use the controls",
             args.bind,
-            args.db.db.display()
+            args.db.display()
         );
     }
-    if !args.db.db.exists() {
+    if !args.db.exists() {
         anyhow::bail!(
             "no database at {}: submit a campaign first",
-            args.db.db.display()
+            args.db.display()
         );
     }
     if args.token.as_ref().is_some_and(|t| t.len() < 16) {
         anyhow::bail!("--token must have at least 16 characters");
     }
     serve(&ServeOptions {
-        db: args.db.db.clone(),
+        db: args.db.clone(),
         bind: args.bind,
         port: args.port,
         token: args.token.clone(),

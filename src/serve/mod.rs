@@ -1,21 +1,22 @@
 //! `aor-campaign serve`: a live status page of a database's campaigns, on axum over the
 //! project's tokio runtime. It binds to loopback unless told otherwise, and every request
-//! must carry the random access token it prints (`?token=...`). Pages read through a
+//! must carry the random access token it prints (`?token=...`, then a cookie: see
+//! [`guard`], which also keeps other sites from using the controls). Pages read through a
 //! read-only connection per request (WAL readers never hold up the workers that write);
 //! only the two controls — retry a failed job, cancel a campaign's pending jobs — write,
 //! each in one of the store's ordinary transactions.
 
 pub mod charts;
+pub mod guard;
 pub mod pages;
 pub mod view;
 
 use axum::Router;
-use axum::extract::{Path as UrlPath, Query, State};
+use axum::extract::{Path as UrlPath, State};
 use axum::http::{StatusCode, header};
 use axum::response::{Html, IntoResponse, Redirect, Response};
 use axum::routing::{get, post};
 use rand::RngExt;
-use serde::Deserialize;
 use std::net::{IpAddr, SocketAddr};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -32,7 +33,6 @@ pub struct ServeOptions {
 #[derive(Clone)]
 struct App {
     db: Arc<PathBuf>,
-    token: Arc<String>,
 }
 
 /// A fresh access token: 128 random bits as hex.
@@ -45,10 +45,8 @@ pub fn new_token() -> String {
 
 /// The page's routes over the database at `db`, requiring `token`.
 pub fn router(db: PathBuf, token: String) -> Router {
-    let app = App {
-        db: Arc::new(db),
-        token: Arc::new(token),
-    };
+    let app = App { db: Arc::new(db) };
+    let token = guard::Token(Arc::new(token));
     Router::new()
         .route("/", get(campaigns))
         .route("/campaign/{name}", get(campaign))
@@ -57,6 +55,7 @@ pub fn router(db: PathBuf, token: String) -> Router {
         .route("/run/{id}", get(run))
         .route("/run/{id}/retry", post(retry))
         .with_state(app)
+        .layer(axum::middleware::from_fn_with_state(token, guard::guard))
 }
 
 /// Binds and serves until the process is stopped; prints the URL with its token first.
@@ -80,7 +79,11 @@ pub fn serve(options: &ServeOptions) -> anyhow::Result<()> {
             IpAddr::V6(ip) => format!("[{ip}]"),
             IpAddr::V4(ip) => ip.to_string(),
         };
-        println!("http://{host}:{}/?token={token}", local.port());
+        println!(
+            "http://{host}:{}/?token={}",
+            local.port(),
+            guard::query_value(&token)
+        );
         eprintln!(
             "serving {} on {local}; every request needs the token above (Ctrl-C stops)",
             options.db.display()
@@ -94,14 +97,8 @@ pub fn serve(options: &ServeOptions) -> anyhow::Result<()> {
     })
 }
 
-#[derive(Deserialize)]
-struct Auth {
-    token: Option<String>,
-}
-
 /// Why a request got no page.
 enum Refused {
-    NoToken,
     NotFound(String),
     Failed(String),
 }
@@ -109,11 +106,6 @@ enum Refused {
 impl IntoResponse for Refused {
     fn into_response(self) -> Response {
         let (code, text) = match self {
-            Refused::NoToken => (
-                StatusCode::UNAUTHORIZED,
-                "this page needs the access token that `aor-campaign serve` printed (?token=...)"
-                    .to_string(),
-            ),
             Refused::NotFound(what) => (StatusCode::NOT_FOUND, what),
             Refused::Failed(why) => (StatusCode::INTERNAL_SERVER_ERROR, why),
         };
@@ -127,13 +119,6 @@ impl IntoResponse for Refused {
 }
 
 impl App {
-    fn check(&self, auth: &Auth) -> Result<(), Refused> {
-        match &auth.token {
-            Some(t) if constant_time_eq(t.as_bytes(), self.token.as_bytes()) => Ok(()),
-            _ => Err(Refused::NoToken),
-        }
-    }
-
     /// Runs `read` on a read-only store, off the async threads.
     async fn read<T: Send + 'static>(
         &self,
@@ -165,24 +150,15 @@ impl App {
     }
 }
 
-fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).fold(0u8, |acc, (x, y)| acc | (x ^ y)) == 0
-}
-
 fn failed(e: impl std::fmt::Display) -> Refused {
     Refused::Failed(e.to_string())
 }
 
-async fn campaigns(
-    State(app): State<App>,
-    Query(auth): Query<Auth>,
-) -> Result<Html<String>, Refused> {
-    app.check(&auth)?;
-    let token = app.token.clone();
+async fn campaigns(State(app): State<App>) -> Result<Html<String>, Refused> {
     let page = app
         .read(move |store, db| {
             let list = view::campaigns(store, db).map_err(failed)?;
-            Ok(pages::campaigns(&list, &token))
+            Ok(pages::campaigns(&list))
         })
         .await?;
     Ok(Html(page))
@@ -191,16 +167,13 @@ async fn campaigns(
 async fn campaign(
     State(app): State<App>,
     UrlPath(name): UrlPath<String>,
-    Query(auth): Query<Auth>,
 ) -> Result<Html<String>, Refused> {
-    app.check(&auth)?;
-    let token = app.token.clone();
     let page = app
         .read(move |store, db| {
             let Some(c) = view::campaign(store, db, &name).map_err(failed)? else {
                 return Err(Refused::NotFound(format!("no campaign \"{name}\"")));
             };
-            Ok(pages::campaign(&c, &token))
+            Ok(pages::campaign(&c))
         })
         .await?;
     Ok(Html(page))
@@ -210,9 +183,7 @@ async fn campaign(
 async fn export(
     State(app): State<App>,
     UrlPath((name, file)): UrlPath<(String, String)>,
-    Query(auth): Query<Auth>,
 ) -> Result<Response, Refused> {
-    app.check(&auth)?;
     let (json, kind) = match file.as_str() {
         "runs.json" => (true, "application/json"),
         "runs.csv" => (false, "text/csv; charset=utf-8"),
@@ -220,12 +191,7 @@ async fn export(
     };
     let body = app
         .read(move |store, _| {
-            if !store
-                .campaigns()
-                .map_err(failed)?
-                .iter()
-                .any(|c| c.name == name)
-            {
+            if !has_campaign(store, &name)? {
                 return Err(Refused::NotFound(format!("no campaign \"{name}\"")));
             }
             let rows = crate::report::job_rows(store, Some(&name)).map_err(failed)?;
@@ -239,47 +205,53 @@ async fn export(
     Ok(([(header::CONTENT_TYPE, kind)], body).into_response())
 }
 
-async fn run(
-    State(app): State<App>,
-    UrlPath(id): UrlPath<i64>,
-    Query(auth): Query<Auth>,
-) -> Result<Html<String>, Refused> {
-    app.check(&auth)?;
-    let token = app.token.clone();
+fn has_campaign(store: &crate::store::Store, name: &str) -> Result<bool, Refused> {
+    Ok(store
+        .campaigns()
+        .map_err(failed)?
+        .iter()
+        .any(|c| c.name == name))
+}
+
+async fn run(State(app): State<App>, UrlPath(id): UrlPath<i64>) -> Result<Html<String>, Refused> {
     let page = app
         .read(move |store, db| {
             let Some(r) = view::run(store, db, id).map_err(failed)? else {
                 return Err(Refused::NotFound(format!("no run {id}")));
             };
-            Ok(pages::run(&r, &token))
+            Ok(pages::run(&r))
         })
         .await?;
     Ok(Html(page))
 }
 
-async fn retry(
-    State(app): State<App>,
-    UrlPath(id): UrlPath<i64>,
-    Query(auth): Query<Auth>,
-) -> Result<Redirect, Refused> {
-    app.check(&auth)?;
-    app.write(move |store| store.retry_job(id).map_err(failed))
-        .await?;
-    Ok(Redirect::to(&format!("/run/{id}?token={}", app.token)))
+/// Makes a failed job pending again (a job in another state is left as it is), then
+/// back to its page.
+async fn retry(State(app): State<App>, UrlPath(id): UrlPath<i64>) -> Result<Redirect, Refused> {
+    app.write(move |store| {
+        if store.job_detail(id).map_err(failed)?.is_none() {
+            return Err(Refused::NotFound(format!("no run {id}")));
+        }
+        store.retry_job(id).map_err(failed)
+    })
+    .await?;
+    Ok(Redirect::to(&format!("/run/{id}")))
 }
 
 async fn cancel(
     State(app): State<App>,
     UrlPath(name): UrlPath<String>,
-    Query(auth): Query<Auth>,
 ) -> Result<Redirect, Refused> {
-    app.check(&auth)?;
     let campaign = name.clone();
-    app.write(move |store| store.cancel_pending(&campaign).map_err(failed))
-        .await?;
+    app.write(move |store| {
+        if !has_campaign(store, &campaign)? {
+            return Err(Refused::NotFound(format!("no campaign \"{campaign}\"")));
+        }
+        store.cancel_pending(&campaign).map_err(failed)
+    })
+    .await?;
     Ok(Redirect::to(&format!(
-        "/campaign/{}?token={}",
-        pages::url_part(&name),
-        app.token
+        "/campaign/{}",
+        pages::url_part(&name)
     )))
 }

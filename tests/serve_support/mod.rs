@@ -44,11 +44,11 @@ pub fn serve(mut binary: Command, db: &Path, token: &str, stderr_file: &Path) ->
     let mut reader = BufReader::new(child.stdout.take().unwrap());
     let mut line = String::new();
     reader.read_line(&mut line).unwrap();
-    // http://127.0.0.1:PORT/?token=TOKEN
+    // http://127.0.0.1:PORT/?token=TOKEN (percent-encoded)
     let port = line
         .trim()
         .strip_prefix("http://127.0.0.1:")
-        .and_then(|r| r.strip_suffix(&format!("/?token={token}")))
+        .and_then(|r| r.strip_suffix(&format!("/?token={}", query_value(token))))
         .and_then(|p| p.parse().ok())
         .unwrap_or_else(|| {
             panic!(
@@ -63,15 +63,47 @@ pub fn serve(mut binary: Command, db: &Path, token: &str, stderr_file: &Path) ->
     }
 }
 
+/// A token as a URL's query carries it.
+pub fn query_value(token: &str) -> String {
+    form_urlencoded::byte_serialize(token.as_bytes()).collect()
+}
+
 /// One HTTP/1.0 request (no chunked body to undo): the status code and the body.
 pub fn request(port: u16, method: &str, path: &str) -> (u16, String) {
+    let a = request_with(port, method, path, &[]);
+    (a.code, a.body)
+}
+
+/// An answer: its status, its headers (names in lower case) and its body.
+pub struct Answer {
+    pub code: u16,
+    pub headers: Vec<(String, String)>,
+    pub body: String,
+}
+
+impl Answer {
+    /// The first header `name` (lower case).
+    pub fn header(&self, name: &str) -> Option<&str> {
+        self.headers
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_str())
+    }
+}
+
+/// One HTTP/1.0 request with extra `headers` (a `Host` of 127.0.0.1:PORT unless given).
+pub fn request_with(port: u16, method: &str, path: &str, headers: &[(&str, &str)]) -> Answer {
     let mut s = TcpStream::connect(("127.0.0.1", port)).expect("the server answers");
     s.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
-    write!(
-        s,
-        "{method} {path} HTTP/1.0\r\nHost: 127.0.0.1:{port}\r\nContent-Length: 0\r\n\r\n"
-    )
-    .unwrap();
+    let mut head = format!("{method} {path} HTTP/1.0\r\n");
+    if !headers.iter().any(|(n, _)| n.eq_ignore_ascii_case("host")) {
+        head.push_str(&format!("Host: 127.0.0.1:{port}\r\n"));
+    }
+    for (n, v) in headers {
+        head.push_str(&format!("{n}: {v}\r\n"));
+    }
+    head.push_str("Content-Length: 0\r\n\r\n");
+    s.write_all(head.as_bytes()).unwrap();
     let mut raw = Vec::new();
     s.read_to_end(&mut raw).unwrap();
     let text = String::from_utf8_lossy(&raw).to_string();
@@ -80,8 +112,26 @@ pub fn request(port: u16, method: &str, path: &str) -> (u16, String) {
         .nth(1)
         .and_then(|c| c.parse().ok())
         .unwrap_or_else(|| panic!("not an HTTP answer: {text:?}"));
-    let body = text.split_once("\r\n\r\n").map_or("", |(_, b)| b);
-    (code, body.to_string())
+    let (head, body) = text.split_once("\r\n\r\n").unwrap_or((&text, ""));
+    let headers = head
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.split_once(':'))
+        .map(|(n, v)| (n.trim().to_ascii_lowercase(), v.trim().to_string()))
+        .collect();
+    Answer {
+        code,
+        headers,
+        body: body.to_string(),
+    }
+}
+
+/// The cookie that a first visit with `?token=` sets (`name=value`), from its answer.
+pub fn token_cookie(port: u16, token: &str) -> String {
+    let a = request_with(port, "GET", &format!("/?token={}", query_value(token)), &[]);
+    assert_eq!(a.code, 303, "the first visit is redirected: {}", a.body);
+    let set = a.header("set-cookie").expect("a cookie is set");
+    set.split(';').next().unwrap().to_string()
 }
 
 /// The `data-runs` of the page's `#run-count` element: the campaign's runs done.

@@ -7,10 +7,10 @@ use crate::store::JobRow;
 use maud::{Markup, PreEscaped, html};
 use serde_json::Value;
 
-pub fn campaign(c: &CampaignView, token: &str) -> String {
+pub fn campaign(c: &CampaignView) -> String {
     let body = html! {
-        (heading(c, token))
-        (progress(c, token))
+        (heading(c))
+        (progress(c))
         (report(c))
         h2 { "Charts" }
         div.charts {
@@ -18,14 +18,14 @@ pub fn campaign(c: &CampaignView, token: &str) -> String {
                 figure { (PreEscaped(svg)) figcaption { (title) } }
             }
         }
-        (runs(c, token))
+        (runs(c))
     };
-    layout(&c.line.row.name, token, body)
+    layout(&c.line.row.name, body)
 }
 
 /// The title, the job counts with the throughput and time left, and the control that
 /// cancels the pending jobs.
-fn heading(c: &CampaignView, token: &str) -> Markup {
+fn heading(c: &CampaignView) -> Markup {
     let name = &c.line.row.name;
     let n = &c.line.counts;
     let finished = c.rows.iter().filter(|r| r.state == "done").count();
@@ -41,7 +41,7 @@ fn heading(c: &CampaignView, token: &str) -> Markup {
             @else if let Some(t) = c.line.left_s { ", about " (crate::plan::human(t)) " left" }
         }
         @if n.pending > 0 {
-            form method="post" action={ "/campaign/" (url_part(name)) "/cancel?token=" (token) }
+            form method="post" action={ "/campaign/" (url_part(name)) "/cancel" }
                 onsubmit={ "return confirm('Cancel the " (n.pending) " pending job(s) of " (name) "? They will not run (resume --retry-cancelled brings them back).');" } {
                 button type="submit" { "Cancel the pending jobs" }
             }
@@ -50,7 +50,7 @@ fn heading(c: &CampaignView, token: &str) -> Markup {
 }
 
 /// The running and interrupted jobs with their progress records (nothing when none).
-fn progress(c: &CampaignView, token: &str) -> Markup {
+fn progress(c: &CampaignView) -> Markup {
     let id_of = |key: &str| c.rows.iter().find(|r| r.key == key).map(|r| r.id);
     html! {
         @if !c.progress.is_empty() {
@@ -63,7 +63,7 @@ fn progress(c: &CampaignView, token: &str) -> Markup {
                         tr {
                             td.l {
                                 @match id_of(&p.key) {
-                                    Some(id) => a href={ "/run/" (id) "?token=" (token) } { (&p.key[..12]) },
+                                    Some(id) => a href={ "/run/" (id) } { (&p.key[..12]) },
                                     None => (&p.key[..12]),
                                 }
                             }
@@ -128,7 +128,7 @@ fn report(c: &CampaignView) -> Markup {
 
 /// Every run with its varying parameters and main results, the filter box and the
 /// export links.
-fn runs(c: &CampaignView, token: &str) -> Markup {
+fn runs(c: &CampaignView) -> Markup {
     let name = &c.line.row.name;
     let params: Vec<&String> = c.line.row.varying.iter().collect();
     html! {
@@ -136,8 +136,8 @@ fn runs(c: &CampaignView, token: &str) -> Markup {
         p {
             input #filter type="search" placeholder="filter runs";
             " export: "
-            a href={ "/campaign/" (url_part(name)) "/runs.csv?token=" (token) } { "CSV" } " · "
-            a href={ "/campaign/" (url_part(name)) "/runs.json?token=" (token) } { "JSON" }
+            a href={ "/campaign/" (url_part(name)) "/runs.csv" } { "CSV" } " · "
+            a href={ "/campaign/" (url_part(name)) "/runs.json" } { "JSON" }
         }
         div.wide { table.sortable #runs {
             thead { tr {
@@ -149,7 +149,7 @@ fn runs(c: &CampaignView, token: &str) -> Markup {
             tbody {
                 @for r in &c.rows {
                     tr {
-                        td { a href={ "/run/" (r.id) "?token=" (token) } { (r.id) } }
+                        td { a href={ "/run/" (r.id) } { (r.id) } }
                         @for p in &params { td.l { (r.params.get(*p).map_or("–".into(), plain)) } }
                         td { (r.seed) }
                         (state_cell(&run_status(r)))

@@ -65,7 +65,7 @@ pub fn url_part(s: &str) -> String {
         .collect()
 }
 
-fn layout(title: &str, token: &str, body: Markup) -> String {
+fn layout(title: &str, body: Markup) -> String {
     html! {
         (DOCTYPE)
         html lang="en" {
@@ -76,7 +76,7 @@ fn layout(title: &str, token: &str, body: Markup) -> String {
             }
             body {
                 nav {
-                    a href={ "/?token=" (token) } { "campaigns" }
+                    a href={ "/" } { "campaigns" }
                     " · "
                     label { input #auto type="checkbox" checked; " refresh every 10 s" }
                 }
@@ -155,7 +155,7 @@ fn state_cell(state: &str) -> Markup {
     html! { td.l class={ "state-" (state) } { (state) } }
 }
 
-pub fn campaigns(list: &[CampaignLine], token: &str) -> String {
+pub fn campaigns(list: &[CampaignLine]) -> String {
     let body = html! {
         h1 { "Campaigns" }
         @if list.is_empty() {
@@ -172,7 +172,7 @@ pub fn campaigns(list: &[CampaignLine], token: &str) -> String {
                     @for c in list {
                         @let n = &c.counts;
                         tr {
-                            td.l { a href={ "/campaign/" (url_part(&c.row.name)) "?token=" (token) } { (c.row.name) }
+                            td.l { a href={ "/campaign/" (url_part(&c.row.name)) } { (c.row.name) }
                                    br; span.muted { (c.row.description) } }
                             td { (c.total) } td { (n.pending) } td { (n.running) } td { (n.interrupted) }
                             td { (n.done) } td { (n.failed) } td { (n.cancelled) }
@@ -198,10 +198,10 @@ pub fn campaigns(list: &[CampaignLine], token: &str) -> String {
             }
         }
     };
-    layout("campaigns", token, body)
+    layout("campaigns", body)
 }
 
-pub fn run(r: &RunView, token: &str) -> String {
+pub fn run(r: &RunView) -> String {
     let d = &r.detail;
     let pretty = |v: &Value| serde_json::to_string_pretty(v).unwrap_or_default();
     let result = d.result.as_ref();
@@ -216,7 +216,7 @@ pub fn run(r: &RunView, token: &str) -> String {
     let body = html! {
         h1 { "Run " (d.id) }
         p {
-            "campaign " a href={ "/campaign/" (url_part(&d.campaign)) "?token=" (token) } { (d.campaign) }
+            "campaign " a href={ "/campaign/" (url_part(&d.campaign)) } { (d.campaign) }
             "; job " code { (d.key) } "; seed " (d.seed) "; attempts " (d.attempts)
             @if let Some(p) = d.params.as_object() {
                 @for (k, v) in p { "; " (k) " " (plain(v)) }
@@ -233,7 +233,7 @@ pub fn run(r: &RunView, token: &str) -> String {
         @if let Some(rec) = &r.record { p #record { (rec.line(crate::store::now())) } }
         p.muted { "started " (opt_time(d.started_at)) ", finished " (opt_time(d.finished_at)) " (UTC)" }
         @if d.state == "failed" {
-            form method="post" action={ "/run/" (d.id) "/retry?token=" (token) }
+            form method="post" action={ "/run/" (d.id) "/retry" }
                 onsubmit="return confirm('Run this failed job again?');" {
                 button type="submit" { "Retry" }
             }
@@ -253,7 +253,7 @@ pub fn run(r: &RunView, token: &str) -> String {
             pre { (pretty(v)) }
         }
     };
-    layout(&format!("run {}", d.id), token, body)
+    layout(&format!("run {}", d.id), body)
 }
 
 #[cfg(test)]
