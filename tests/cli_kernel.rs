@@ -70,3 +70,26 @@ fn shape_json_matches_the_reference_values() {
     let unknown = aor(&["shape", "cube"]);
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown shape `cube`"));
 }
+
+#[test]
+fn a_reader_that_stops_early_ends_the_program_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    // The reader's end is closed before the program prints: its first write meets a
+    // closed pipe, as under `aor-campaign shape jgs-tetra --json | head -0`.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_aor-campaign"))
+        .args(["shape", "jgs-tetra", "--json"])
+        .stdout(writer)
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.is_empty(), "nothing on stderr, no panic: {err}");
+    assert_eq!(
+        out.status.signal(),
+        Some(13),
+        "ended by SIGPIPE, as grep is"
+    );
+}

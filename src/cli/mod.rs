@@ -73,6 +73,7 @@ enum Command {
 }
 
 pub fn main() -> ExitCode {
+    quiet_on_closed_pipe();
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -105,5 +106,17 @@ pub fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// A reader that stops early (`aor-campaign ... | head`) ends the program as it ends
+/// `grep`, by SIGPIPE, without a word: Rust ignores that signal, so that every print to a
+/// closed pipe would panic instead. Sockets (`serve`) are written with MSG_NOSIGNAL and
+/// never raise it.
+fn quiet_on_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in `main`, before any thread starts; SIG_DFL is a valid handler.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
