@@ -204,6 +204,13 @@ fn names_dot_and_dotdot_are_refused() {
             .to_string();
         assert!(e.contains("c.json: name:"), "{name}: {e}");
     }
+    for name in ["-x", ".hidden", "_x"] {
+        let e = error_of(&TINY.replace("\"tiny\"", &format!("{name:?}")));
+        assert!(
+            e.contains("must start with a letter or a digit"),
+            "{name}: {e}"
+        );
+    }
     // Dots among other characters stay allowed; a name too long for a folder does not.
     assert!(expand("x.json", &TINY.replace("\"tiny\"", "\"tiny.v2\"")).is_ok());
     let long = "n".repeat(101);
@@ -261,4 +268,74 @@ fn a_huge_description_or_product_is_refused_with_its_figure_before_any_job() {
         e.contains("budget_runs: 1000000 runs is more than the 100000"),
         "{e}"
     );
+}
+
+#[test]
+fn a_flag_that_names_nothing_or_zero_is_refused() {
+    let dir = temp_dir("flags-nothing");
+    let file = write_campaign(&dir, "tiny.json", TINY);
+    let db = dir.join("aor.sqlite");
+    let (f, d) = (file.to_str().unwrap(), db.to_str().unwrap());
+    let out = run(&["submit", f, "--db", d, "--no-run"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let svg = dir.join("h.svg");
+    let cases: [(&[&str], &str); 7] = [
+        (
+            &[
+                "chart",
+                "hist",
+                "--db",
+                d,
+                "--campaign",
+                "tiny",
+                "--bins",
+                "0",
+                "-o",
+                svg.to_str().unwrap(),
+            ],
+            "invalid value '0' for '--bins <BINS>'",
+        ),
+        (
+            &["export", "--db", d, "--campaign", "nope", "--format", "csv"],
+            "no campaign \"nope\"",
+        ),
+        (
+            &["collect", "--db", d, "--campaign", "nope"],
+            "no campaign \"nope\"",
+        ),
+        (
+            &["report", "--db", d, "--by", "n_prt"],
+            "--by n_prt: no job of campaign tiny has this parameter",
+        ),
+        (
+            &[
+                "report",
+                "--db",
+                d,
+                "--compare",
+                "tiny:n_part=30,tiny:n_part=50",
+            ],
+            "--compare tiny:n_part=50: no job of campaign tiny has n_part=50",
+        ),
+        (
+            &["submit", f, "--db", d, "--no-run", "--workers", "0"],
+            "invalid value '0' for '--workers <WORKERS>'",
+        ),
+        (
+            &["plan", f, "--slurm-tasks", "0"],
+            "invalid value '0' for '--slurm-tasks <SLURM_TASKS>'",
+        ),
+    ];
+    for (args, expected) in cases {
+        let out = run(args);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(
+            stderr(&out).contains(expected),
+            "{args:?}: {}",
+            stderr(&out)
+        );
+    }
+    // What does name something still works.
+    let out = run(&["report", "--db", d, "--by", "n_part"]);
+    assert!(out.status.success(), "{}", stderr(&out));
 }

@@ -104,8 +104,9 @@ impl CampaignSpec {
 }
 
 /// A campaign's (or calibration's) name: letters, digits, '-', '_' or '.', so that it can
-/// name the work folder and the Slurm job; not `.` or `..` (which name folders already, and
-/// no page's link could reach), and at most [`MAX_NAME`] characters (a file name's limit is
+/// name the work folder and the Slurm job; starting with a letter or a digit (so never `.`
+/// or `..`, which name folders already and no page's link could reach), and at most
+/// [`MAX_NAME`] characters (a file name's limit is
 /// 255 bytes, with `.work` and Slurm's job name added).
 pub fn check_name(name: &str) -> Result<(), String> {
     let ok = !name.is_empty()
@@ -120,6 +121,11 @@ pub fn check_name(name: &str) -> Result<(), String> {
     if name == "." || name == ".." {
         return Err(format!(
             "the name {name:?} is a folder's own name: use letters or digits too"
+        ));
+    }
+    if !name.starts_with(|c: char| c.is_ascii_alphanumeric()) {
+        return Err(format!(
+            "the name must start with a letter or a digit (a leading '-' reads as a flag, a leading '.' hides its work folder), got {name:?}"
         ));
     }
     if name.len() > MAX_NAME {

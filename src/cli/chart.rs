@@ -92,8 +92,8 @@ pub struct HistArgs {
     #[arg(long, value_delimiter = ',', default_value = "device")]
     pub by: Vec<String>,
     /// Number of bins (default: Sturges' rule, at least 5).
-    #[arg(long)]
-    pub bins: Option<usize>,
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+    pub bins: Option<u64>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -249,7 +249,13 @@ fn size(a: &CampaignArgs) -> anyhow::Result<Figure> {
 fn hist(a: &HistArgs) -> anyhow::Result<Figure> {
     check_metrics(std::slice::from_ref(&a.y)).map_err(anyhow::Error::msg)?;
     let (c, rows) = crate::report::campaign_rows(&open(&a.c.db)?, &a.c.campaign)?;
-    Ok(chart::hist::figure(&c.name, &rows, &a.by, &a.y, a.bins))
+    Ok(chart::hist::figure(
+        &c.name,
+        &rows,
+        &a.by,
+        &a.y,
+        a.bins.map(|b| b as usize),
+    ))
 }
 
 fn tradeoff(a: &TradeoffArgs) -> anyhow::Result<Figure> {

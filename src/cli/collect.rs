@@ -24,6 +24,9 @@ pub fn run(args: &CollectArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let mut store = Store::open(&args.db.db)?;
+    if let Some(name) = &args.campaign {
+        crate::report::campaign_rows(&store, name)?;
+    }
     let c = collect(&mut store, &args.db.db, args.campaign.as_deref())?;
     let messages = c.messages();
     if messages.is_empty() {

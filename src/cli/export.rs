@@ -29,7 +29,12 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<ExitCode> {
             args.db.db.display()
         );
     }
-    let rows = crate::report::job_rows(&Store::open(&args.db.db)?, args.campaign.as_deref())?;
+    let store = Store::open(&args.db.db)?;
+    if let Some(name) = &args.campaign {
+        // A campaign that is not there is an error, not an empty table.
+        crate::report::campaign_rows(&store, name)?;
+    }
+    let rows = crate::report::job_rows(&store, args.campaign.as_deref())?;
     print!(
         "{}",
         match args.format {

@@ -18,8 +18,8 @@ pub struct PlanArgs {
     #[command(flatten)]
     pub workers: WorkerArgs,
     /// Also the wall time on a Slurm array of this many tasks (one core each).
-    #[arg(long)]
-    pub slurm_tasks: Option<usize>,
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub slurm_tasks: Option<u64>,
     /// The estimate as one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -31,7 +31,7 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<ExitCode> {
         &campaign,
         &args.db.db,
         args.workers.count(),
-        args.slurm_tasks,
+        args.slurm_tasks.map(|n| n as usize),
     )?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&estimate)?);

@@ -124,6 +124,20 @@ fn compare_report(store: &Store, sel: &[Selector], args: &ReportArgs) -> anyhow:
         }
     }
     let rows = crate::report::job_rows(store, None)?;
+    for s in sel {
+        // A selector that picks no job is a typo, not an empty side.
+        if !rows.iter().any(|r| s.matches(r)) {
+            anyhow::bail!(
+                "--compare {s}: no job of campaign {} has {} (JSON paths into the filled job, values as the job holds them, e.g. quick:wall_speed_factor=1000)",
+                s.campaign,
+                s.filters
+                    .iter()
+                    .map(|(p, v)| format!("{p}={v}"))
+                    .collect::<Vec<_>>()
+                    .join(" and ")
+            );
+        }
+    }
     let list = compare(&rows, &sel[0], &sel[1], &metrics);
     print!(
         "{}",

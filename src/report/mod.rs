@@ -32,6 +32,7 @@ pub struct Report {
 
 pub mod export;
 
+use crate::json_path;
 use crate::store::{CampaignRow, JobRow, Store};
 
 /// The store's job rows of `campaign` (or of every campaign) with the defaults that filled
@@ -88,6 +89,15 @@ pub fn build(
             }
         };
         let rows = job_rows(store, Some(&c.name))?;
+        if let Some(missing) = by
+            .iter()
+            .find(|p| !rows.is_empty() && rows.iter().all(|r| json_path::get(&r.job, p).is_none()))
+        {
+            anyhow::bail!(
+                "--by {missing}: no job of campaign {} has this parameter (a JSON path into the filled job, e.g. device, n_part, contact.phi_pp.normal.mean)",
+                c.name
+            );
+        }
         out.push(Report {
             campaign: c.name.clone(),
             groups: group_rows(&rows, &by, &metrics),
