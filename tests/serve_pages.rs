@@ -214,7 +214,7 @@ fn assert_protected(a: &serve_support::Answer, what: &str) {
         Some("nosniff"),
         "{what}"
     );
-    assert_eq!(a.header("referrer-policy"), Some("no-referrer"), "{what}");
+    assert_eq!(a.header("referrer-policy"), Some("same-origin"), "{what}");
 }
 
 #[test]

@@ -12,7 +12,8 @@
 //!   let through only with the token in the `Authorization` header, never on the cookie
 //!   alone.
 //! * Every answer, refusals included, forbids framing (`X-Frame-Options: DENY`,
-//!   `frame-ancestors 'none'`), content sniffing and referrers.
+//!   `frame-ancestors 'none'`), content sniffing, and referrers to other sites
+//!   (`Referrer-Policy: same-origin`).
 
 use axum::extract::{Request, State};
 use axum::http::{HeaderMap, HeaderValue, Method, StatusCode, header};
@@ -66,7 +67,9 @@ pub fn protect(headers: &mut HeaderMap) {
         ("x-frame-options", "DENY"),
         ("content-security-policy", "frame-ancestors 'none'"),
         ("x-content-type-options", "nosniff"),
-        ("referrer-policy", "no-referrer"),
+        // Not `no-referrer`: under it a browser sends `Origin: null` with the page's own
+        // forms, which the same-origin rule must refuse. No URL carries the token.
+        ("referrer-policy", "same-origin"),
     ] {
         headers.insert(name, HeaderValue::from_static(value));
     }
