@@ -58,11 +58,16 @@ fn every_shipped_series_generates_as_built() {
         .inspect(|o| assert_eq!(o.ending, Ending::Unstable, "{}", o.group.label))
         .count();
     assert_eq!(screen_unstable, 6, "0.6, 0.8 and 1.0 t_ref on both devices");
-    let soft_settled = outcomes
+    let soft: BTreeSet<String> = outcomes
         .iter()
         .filter(|o| o.group.job.contact.kn < 2000.0 && o.ending == Ending::Settled)
-        .count();
-    assert!(soft_settled >= 5, "the soft-contact series' groups settle");
+        .map(|o| format!("{:?} {}", o.group.job.model, o.group.job.device.name()))
+        .collect();
+    assert_eq!(
+        soft.len(),
+        3,
+        "soft clumps and potential particles settle: {soft:?}"
+    );
     let wall: f64 = outcomes.iter().map(|o| o.wall_s).sum();
     eprintln!("{} groups, {wall:.0} s of generation", outcomes.len());
 }

@@ -38,13 +38,15 @@ pub struct SmokeGroup {
     pub job: Job,
     /// The group's own grain count, where it is above [`MAX_GRAINS`].
     pub capped_from: Option<usize>,
-    /// The group's deposition, as canonical JSON: shape model, device, contact stiffness
-    /// (`kn`, `ks_over_kn`), density, and the deposition settings: `phi_gen`,
-    /// `phi_gen_wall`, the generation's stop rules (damping and settling rule), the
-    /// stability checks and the lengths set apart from the device's at the group's size
-    /// (the cloud fraction among them; the moving wall's travel aside). The time step is
-    /// not part of it: the time-step screens' groups built to fail are each in a covering
-    /// set of their own accord.
+    /// The group's deposition, as canonical JSON: shape model, device, normal contact
+    /// stiffness `kn`, density, and the deposition protocol: the generation's stop rules
+    /// (damping and settling rule), the stability checks and the lengths set apart from the
+    /// device's at the group's size (the cloud fraction among them; the moving wall's
+    /// travel aside). What acts along the contact's tangent (`ks_over_kn`, `phi_gen`,
+    /// `phi_gen_wall`, the run's friction) and the time step are not part of it: the overlaps
+    /// and the integration's stability follow the normal spring and the mass, and the
+    /// time-step screens' groups built to fail are each in a covering set of their own
+    /// accord. `--all` runs every group.
     pub deposition: String,
     pub expect: Expect,
     /// The other groups (`campaign: label`) this one stands for in a covering set.
@@ -97,8 +99,16 @@ pub fn covering_set(campaigns: &[Campaign]) -> Vec<SmokeGroup> {
     };
     let mut chosen: Vec<usize> = by_deposition.values().map(|m| cheapest(m)).collect();
     chosen.extend((0..all.len()).filter(|&i| all[i].expect == Expect::FailsToSettle));
+    // A file is covered by a chosen group of its own, or by one that runs the very job
+    // of one of its groups (another file's seed of the same settings).
     for c in campaigns {
-        if !chosen.iter().any(|&i| all[i].campaign == c.name) {
+        let covered = chosen.iter().any(|&i| {
+            all[i].campaign == c.name
+                || all
+                    .iter()
+                    .any(|g| g.campaign == c.name && g.job == all[i].job)
+        });
+        if !covered {
             let own: Vec<usize> = (0..all.len())
                 .filter(|&i| all[i].campaign == c.name)
                 .collect();
@@ -171,11 +181,13 @@ fn deposition_of(job: &Job) -> String {
         "sleep",
         "dt",
         "dt_fraction",
+        "phi_gen",
+        "phi_gen_wall",
     ] {
         o.remove(k);
     }
     if let Some(Value::Object(c)) = o.get_mut("contact") {
-        c.retain(|k, _| k == "kn" || k == "ks_over_kn");
+        c.retain(|k, _| k == "kn");
     }
     let mut own = own_lengths(job);
     own.wall_travel = None;
@@ -213,8 +225,8 @@ mod tests {
 
     #[test]
     fn each_deposition_once_at_its_cheapest_and_each_file_once() {
-        // Wall speed and repose rules do not change a deposition: `speeds` has one, at the
-        // fewest grains; `dense` has two (phi_gen); `same` repeats one of `speeds`.
+        // Wall speed does not change a deposition: `speeds` has one, at the fewest grains;
+        // `dense` has two (its damping); `same` repeats one of `speeds`.
         let speeds = campaign(
             "speeds",
             r#"{"device": "plane-strain", "rho": 10000}"#,
@@ -224,7 +236,7 @@ mod tests {
         let dense = campaign(
             "dense",
             r#"{"device": "plane-strain", "rho": 10000, "n_part": 300}"#,
-            r#"[{"param": "phi_gen", "values": [0, 35.5]}]"#,
+            r#"[{"param": "stop.generation_damping", "values": [0.3, 0.02]}]"#,
         );
         let same = campaign(
             "same",
@@ -238,8 +250,8 @@ mod tests {
             .iter()
             .map(|g| (g.campaign.as_str(), g.job.n_part()))
             .collect();
-        // speeds' 200 grains stand for the rest of speeds, dense phi_gen 35.5 and `same`;
-        // dense phi_gen 0 is its own; `same` is there for its file, capped at 10,000.
+        // speeds' 200 grains stand for the rest of speeds, dense at the default damping and
+        // `same`; dense at 0.3 is its own; `same` is there for its file, capped at 10,000.
         assert_eq!(
             picked,
             [("speeds", 200), ("dense", 300), ("same", MAX_GRAINS)]
