@@ -19,8 +19,15 @@ fn every_shipped_series_generates_as_built() {
         .map(|f| load(f).unwrap_or_else(|e| panic!("{e}")))
         .collect();
     let set = covering_set(&campaigns);
-    let files: BTreeSet<&str> = set.iter().map(|g| g.campaign.as_str()).collect();
-    assert_eq!(files.len(), campaigns.len(), "every file is covered");
+    for c in &campaigns {
+        let own = format!("{}: ", c.name);
+        assert!(
+            set.iter()
+                .any(|g| g.campaign == c.name || g.stands_for.iter().any(|s| s.starts_with(&own))),
+            "{} is covered",
+            c.name
+        );
+    }
     let outcomes = run_groups(&set, 2, &|o| {
         eprintln!(
             "{}: {} [{} grains]: {:?} after {} steps in {:.1} s, peak overlap {:.3} (limit {:.3}){}",

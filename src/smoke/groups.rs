@@ -272,4 +272,15 @@ mod tests {
         let expect: Vec<Expect> = set.iter().map(|g| g.expect).collect();
         assert_eq!(expect, [Expect::Settles, Expect::FailsToSettle]);
     }
+
+    #[test]
+    fn a_file_whose_job_another_file_runs_is_covered_by_it() {
+        let base = r#"{"device": "plane-strain", "rho": 10000, "n_part": 200}"#;
+        let first = campaign("first", base, r#"[{"param": "phi_gen", "values": [35.5]}]"#);
+        let twin = campaign("twin", base, r#"[{"param": "phi_gen", "values": [35.5]}]"#);
+        let set = covering_set(&[first, twin]);
+        assert_eq!(set.len(), 1);
+        assert_eq!(set[0].campaign, "first");
+        assert!(set[0].stands_for.iter().any(|s| s.starts_with("twin: ")));
+    }
 }
