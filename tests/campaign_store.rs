@@ -155,14 +155,7 @@ fn a_database_of_the_earlier_schema_migrates_with_its_rows() {
             include_str!("../migrations/0002_slurm.sql"),
             include_str!("../migrations/0003_kernel_counters.sql"),
         ];
-        rusqlite_migration::Migrations::new(
-            earlier
-                .iter()
-                .map(|m| rusqlite_migration::M::up(m))
-                .collect(),
-        )
-        .to_latest(&mut conn)
-        .unwrap();
+        migrate(&mut conn, &earlier);
         conn.execute_batch(
             "INSERT INTO campaigns VALUES ('c', '', 'c.json', 'h', '{}', '[]', 0, 0);
              INSERT INTO jobs (id, campaign, key, position, replicate, seed, sample_key, params,
@@ -392,14 +385,7 @@ fn a_database_that_already_holds_a_clash_is_refused_with_the_way_out() {
                 include_str!("../migrations/0005_calibrations.sql"),
                 include_str!("../migrations/0006_n_side.sql"),
             ];
-            rusqlite_migration::Migrations::new(
-                earlier
-                    .iter()
-                    .map(|m| rusqlite_migration::M::up(m))
-                    .collect(),
-            )
-            .to_latest(&mut conn)
-            .unwrap();
+            migrate(&mut conn, &earlier);
             let content = if last == "campaign" {
                 TINY
             } else {
@@ -603,4 +589,16 @@ fn an_unwritable_folder_gives_its_reason() {
         err.contains("cannot create its folder") && err.contains("os error"),
         "{err}"
     );
+}
+
+/// Brings a database to the schema of the given migrations only (an older version's).
+fn migrate(conn: &mut rusqlite::Connection, migrations: &[&'static str]) {
+    rusqlite_migration::Migrations::new(
+        migrations
+            .iter()
+            .map(|m| rusqlite_migration::M::up(m))
+            .collect(),
+    )
+    .to_latest(conn)
+    .unwrap();
 }

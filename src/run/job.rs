@@ -344,12 +344,13 @@ impl Job {
     /// The scene's free-fall overlap ([`crate::scene::free_fall_overlap`]): a fall through
     /// the generation container, which is the longest fall of both phases.
     pub fn free_fall_overlap(&self) -> f64 {
-        let model = self.model.grain_model();
-        let r_clump = crate::scene::circumscribed_radius(&model.template());
-        let height =
-            crate::scene::generation_height(&self.device_geometry(), self.n_part(), r_clump);
-        let g = crate::dem::Params::default().gravity.norm();
-        crate::scene::free_fall_overlap(model, self.rho, self.contact.kn, g, height)
+        crate::scene::free_fall_overlap(
+            self.model.grain_model(),
+            self.rho,
+            self.contact.kn,
+            &self.device_geometry(),
+            self.n_part(),
+        )
     }
 
     /// The run's overlap limit, as a fraction of the smaller radius.

@@ -95,8 +95,8 @@ pub fn generation_world(spec: &GenerationSpec) -> World {
         spec.model,
         spec.rho,
         spec.contact.kn,
-        params.gravity.norm(),
-        height,
+        &spec.geometry,
+        spec.n_part,
     );
     spec.stability.apply(&mut params, free_fall);
     let mut world = spec.model.world(params);
