@@ -127,6 +127,22 @@ fn plane_strain_potential() -> Job {
     )
 }
 
+/// Plane strain, 200 grains of a user's own: a bent trimer given inline, sized to the
+/// study's volume.
+fn plane_strain_user_grain() -> Job {
+    job(
+        r#"{"device": "plane-strain", "n_part": 200, "seed": 7, "rho": 10000,
+            "wall_speed_factor": 10000,
+            "grain": {"name": "bent-trimer", "volume": 3.3304e-7,
+                      "spheres": [[-1.2, 0, 0, 1], [0, 0, 0, 0.9], [0.6, 1.0, 0, 0.8]]}}"#,
+    )
+}
+
+#[test]
+fn golden_plane_strain_user_grain() {
+    check_on_1_and_2_threads("plane-strain-user-grain", &plane_strain_user_grain());
+}
+
 #[test]
 fn golden_plane_strain_clumps() {
     check_on_1_and_2_threads("plane-strain-clumps", &plane_strain_clumps());

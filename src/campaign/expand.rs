@@ -10,6 +10,7 @@ use crate::run::Job;
 use crate::scene::DeviceKind;
 use serde_json::{Map, Value};
 use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
 
 /// One job of a campaign.
 #[derive(Clone, Debug)]
@@ -87,7 +88,8 @@ pub fn expand(file: &str, text: &str) -> Result<Campaign, CampaignError> {
         path: path.to_string(),
         message,
     };
-    check_base(&spec.base).map_err(|m| err("base", m))?;
+    let folder = folder_of(file);
+    check_base(&spec.base, folder).map_err(|m| err("base", m))?;
     let count = job_count(&spec);
     if count > MAX_JOBS as u128 {
         return Err(err(
@@ -110,12 +112,12 @@ pub fn expand(file: &str, text: &str) -> Result<Campaign, CampaignError> {
     let mut warnings = BTreeSet::new();
     for (mut value, picked) in combos {
         let device = device_of(&value).expect("product() resolved the device");
-        blame_values(&picked, device).map_err(|(p, m)| err(&p, m))?;
+        blame_values(&picked, device, folder).map_err(|(p, m)| err(&p, m))?;
         if let Some(overrides) = spec.device_overrides.get(&device) {
             for (path, v) in overrides {
                 let at = format!("device_overrides.{}.{path}", device.name());
                 json_path::set(&mut value, path, v.clone()).map_err(|m| err(&at, m))?;
-                probe(device, &[(path.clone(), v.clone())]).map_err(|m| err(&at, m))?;
+                probe(device, &[(path.clone(), v.clone())], folder).map_err(|m| err(&at, m))?;
             }
         }
         let mut params: BTreeMap<String, Value> = picked
@@ -130,8 +132,7 @@ pub fn expand(file: &str, text: &str) -> Result<Campaign, CampaignError> {
                 let list: Vec<String> = params.iter().map(|(k, v)| format!("{k}={v}")).collect();
                 format!("the job {} seed={seed}", list.join(" "))
             };
-            let (job, job_warnings) = serde_json::from_value::<Job>(v)
-                .map_err(|e| e.to_string())
+            let (job, job_warnings) = job_from(v, folder)
                 .and_then(|j| j.filled())
                 .map_err(|m| err("vary", format!("{}: {m}", describe())))?;
             warnings.extend(job_warnings);
@@ -168,6 +169,17 @@ pub fn expand(file: &str, text: &str) -> Result<Campaign, CampaignError> {
         jobs,
         warnings: warnings.into_iter().collect(),
     })
+}
+
+/// The folder a campaign file's relative paths (its grain files) are read from.
+fn folder_of(file: &str) -> &Path {
+    Path::new(file).parent().unwrap_or(Path::new(""))
+}
+
+/// A job from its JSON, with a grain file read from `folder` into it.
+fn job_from(mut v: Value, folder: &Path) -> Result<Job, String> {
+    crate::scene::grain::inline_grain_file(&mut v, folder)?;
+    serde_json::from_value::<Job>(v).map_err(|e| e.to_string())
 }
 
 /// The values picked so far: (where in the file, the (path, value) pairs it set).
@@ -285,34 +297,33 @@ fn device_of(job: &Value) -> Option<DeviceKind> {
 }
 
 /// The base alone must be a valid job (with a stand-in device when it leaves it out).
-fn check_base(base: &Map<String, Value>) -> Result<(), String> {
+fn check_base(base: &Map<String, Value>, folder: &Path) -> Result<(), String> {
     let mut v = Value::Object(base.clone());
     if !base.contains_key("device") {
         v["device"] = Value::String("plane-strain".into());
     }
-    serde_json::from_value::<Job>(v)
-        .map_err(|e| e.to_string())?
-        .filled()
-        .map(drop)
+    job_from(v, folder)?.filled().map(drop)
 }
 
 /// Each picked value on its own, in a default job of the device: the error then names the
 /// value's place in the file, not the job.
-fn blame_values(picked: &Picked, device: DeviceKind) -> Result<(), (String, String)> {
+fn blame_values(
+    picked: &Picked,
+    device: DeviceKind,
+    folder: &Path,
+) -> Result<(), (String, String)> {
     for (source, assigned) in picked {
-        probe(device, assigned).map_err(|m| (source.clone(), m))?;
+        probe(device, assigned, folder).map_err(|m| (source.clone(), m))?;
     }
     Ok(())
 }
 
-fn probe(device: DeviceKind, assigned: &[(String, Value)]) -> Result<(), String> {
+fn probe(device: DeviceKind, assigned: &[(String, Value)], folder: &Path) -> Result<(), String> {
     let mut v = serde_json::to_value(Job::new(device)).expect("plain data");
     for (path, value) in assigned {
         json_path::set(&mut v, path, value.clone())?;
     }
-    let result = serde_json::from_value::<Job>(v)
-        .map_err(|e| e.to_string())
-        .and_then(|j| j.filled().map(drop));
+    let result = job_from(v, folder).and_then(|j| j.filled().map(drop));
     result.map_err(|detail| {
         let (path, value) = assigned
             .iter()

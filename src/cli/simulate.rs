@@ -79,7 +79,9 @@ impl SimulateArgs {
             (Some(path), _) => {
                 let text = std::fs::read_to_string(path)
                     .with_context(|| format!("reading the job file {}", path.display()))?;
-                Job::from_json(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?
+                let folder = path.parent().unwrap_or(std::path::Path::new(""));
+                Job::from_json_beside(&text, folder)
+                    .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?
             }
             (None, Some(device)) => Job::new(device),
             (None, None) => bail!("give --device plane-strain|axisymmetric or --job FILE"),

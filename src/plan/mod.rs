@@ -149,7 +149,7 @@ fn group_plan<'a>(
     let job = &members[0].job;
     let (dt, _) = job.time_step();
     let grains = job.n_part();
-    let spheres = grains * job.model.grain_model().template().members.len();
+    let spheres = grains * job.grain().template().members.len();
     let (times, times_source) = match mean_times(runs) {
         Some(t) => (t, TimesSource::StoredRuns),
         None => (PhaseTimes::model(job), TimesSource::Model),

@@ -49,7 +49,7 @@ impl PhaseTimes {
     /// The model's times for a filled job.
     pub fn model(job: &Job) -> Self {
         let geom = job.device_geometry();
-        let template = job.model.grain_model().template();
+        let template = job.grain().template().clone();
         let r = crate::scene::circumscribed_radius(&template);
         let n = job.n_part();
         let height = generation_height(&geom, n, r);

@@ -58,7 +58,13 @@ pub fn group_rows(rows: &[JobRow], by: &[String], metrics: &[String]) -> Vec<Gro
     for row in rows {
         let key: Vec<Value> = by
             .iter()
-            .map(|p| json_path::get(&row.job, p).cloned().unwrap_or(Value::Null))
+            .map(|p| {
+                // A job path, or else a result column (`grain_name`, `grain_hash`).
+                json_path::get(&row.job, p)
+                    .or_else(|| row.result.get(p))
+                    .cloned()
+                    .unwrap_or(Value::Null)
+            })
             .collect();
         match keys.iter().position(|k| *k == key) {
             Some(i) => members[i].push(row),

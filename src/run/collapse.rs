@@ -8,23 +8,23 @@ use super::{RunError, RunOptions, interrupted, snapshot_of, write_snapshot};
 use crate::dem::{Params, World};
 use crate::measure::{Measurements, StateKind, measure_heap};
 use crate::scene::{
-    CollapseOutcome, CollapseState, DeviceGeometry, GrainModel, Sample, circumscribed_radius,
-    collapse, generation_height, run_world,
+    CollapseOutcome, CollapseState, DeviceGeometry, Grain, Sample, collapse, generation_height,
+    run_world,
 };
 use std::time::Instant;
 
 /// What the collapse's world is built from.
 pub(super) struct CollapseContext {
     pub geom: DeviceGeometry,
-    pub model: GrainModel,
+    pub grain: Grain,
     pub params: Params,
     pub height: f64,
 }
 
 pub(super) fn collapse_context(job: &Job) -> CollapseContext {
     let geom = job.device_geometry();
-    let model = job.model.grain_model();
-    let r_clump = circumscribed_radius(&model.template());
+    let grain = job.grain();
+    let r_clump = grain.circumscribed_radius();
     let (dt, _) = job.time_step();
     let mut params = Params {
         dt,
@@ -40,7 +40,7 @@ pub(super) fn collapse_context(job: &Job) -> CollapseContext {
     let height = generation_height(&geom, job.n_part(), r_clump);
     CollapseContext {
         geom,
-        model,
+        grain,
         params,
         height,
     }
@@ -64,7 +64,7 @@ pub(super) fn start_collapse(
 ) -> Result<Option<CollapseStart>, RunError> {
     let ctx = collapse_context(job);
     let mut world = run_world(
-        sample, job.rho, ctx.params, &ctx.geom, ctx.height, ctx.model,
+        sample, job.rho, ctx.params, &ctx.geom, ctx.height, &ctx.grain,
     );
     if let Err(u) = world.step() {
         r.diagnostics.unstable_step = Some(u.step);

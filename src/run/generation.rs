@@ -7,7 +7,7 @@ use super::result::RunResult;
 use super::{RunError, RunOptions, interrupted};
 use crate::scene::generation::GenerationError;
 use crate::scene::{
-    DeviceGeometry, DeviceKind, GenerationSpec, GenerationStart, RunStatus, Sample,
+    DeviceGeometry, DeviceKind, GenerationSpec, GenerationStart, GrainSpec, RunStatus, Sample,
     StabilityChecks, cache, generate,
 };
 use serde::Serialize;
@@ -19,6 +19,9 @@ struct GenerationKey<'a> {
     format: u32,
     device: DeviceKind,
     model: Model,
+    /// The job's own grain (left out for the model's default, so older keys stand).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    grain: Option<&'a GrainSpec>,
     geometry: &'a DeviceGeometry,
     n_part: usize,
     rho: f64,
@@ -48,6 +51,7 @@ pub fn generation_key(job: &Job, dt: f64) -> String {
         format: cache::FORMAT_VERSION,
         device: job.device,
         model: job.model,
+        grain: job.grain.as_ref(),
         geometry: &job.device_geometry(),
         n_part: job.n_part(),
         rho: job.rho,
@@ -83,7 +87,7 @@ pub fn generation_spec(job: &Job) -> GenerationSpec {
         seed: job.seed,
         stop: job.stop.clone(),
         stability: job.stability.clone(),
-        model: job.model.grain_model(),
+        grain: job.grain(),
     }
 }
 

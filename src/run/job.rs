@@ -10,25 +10,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 mod fill;
 
-/// The shape model of the grains.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Model {
-    /// The four-sphere clump (docs/physics.md#the-grain).
-    #[default]
-    Clump,
-    /// The potential particle `jgs-tetra-pp` (docs/physics.md#the-potential-particle).
-    Potential,
-}
-
-impl Model {
-    pub fn grain_model(self) -> crate::scene::GrainModel {
-        match self {
-            Self::Clump => crate::scene::GrainModel::Clump,
-            Self::Potential => crate::scene::GrainModel::Potential,
-        }
-    }
-}
+pub use crate::scene::{Grain, GrainSpec, Model};
 
 /// The moving wall's speed-up factor `V / V_ref`, or an instant release.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -205,6 +187,11 @@ pub struct Job {
     pub device: DeviceKind,
     #[serde(default)]
     pub model: Model,
+    /// The grain (docs/physics.md#grains-as-data): a built-in's name or the grain itself;
+    /// left out for the model's own grain (`jgs-tetra`, `jgs-tetra-pp`), so older jobs keep
+    /// their keys.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grain: Option<GrainSpec>,
     /// Grains placed by the generation; default: the device's reference count.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub n_part: Option<usize>,
@@ -303,6 +290,7 @@ impl Job {
         Self {
             device,
             model: Model::Clump,
+            grain: None,
             n_part: None,
             seed: 0,
             rho: default_rho(),
@@ -331,10 +319,25 @@ impl Job {
         serde_json::from_str(text).map_err(|e| format!("invalid job: {e}"))
     }
 
+    /// Parses a job file's text, reading a grain file it names from `folder` (the job
+    /// file's own) into the job.
+    pub fn from_json_beside(text: &str, folder: &std::path::Path) -> Result<Self, String> {
+        let mut job = Self::from_json(text);
+        if job.is_err()
+            && let Ok(mut v) = serde_json::from_str::<serde_json::Value>(text)
+            && v.get("grain")
+                .and_then(|g| g.as_str())
+                .is_some_and(crate::scene::grain::is_file_name)
+        {
+            crate::scene::grain::inline_grain_file(&mut v, folder)?;
+            job = serde_json::from_value(v).map_err(|e| format!("invalid job: {e}"));
+        }
+        job
+    }
+
     /// The time step of a filled job and `t_ref = sqrt(m_min / K_n)`, s.
     pub fn time_step(&self) -> (f64, f64) {
-        let template = self.model.grain_model().template();
-        let t_ref = (self.rho * template.volume / self.contact.kn).sqrt();
+        let t_ref = (self.rho * self.grain().volume() / self.contact.kn).sqrt();
         let dt = self
             .dt
             .unwrap_or_else(|| self.dt_fraction.expect("filled job") * t_ref);
@@ -345,7 +348,7 @@ impl Job {
     /// the generation container, which is the longest fall of both phases.
     pub fn free_fall_overlap(&self) -> f64 {
         crate::scene::free_fall_overlap(
-            self.model.grain_model(),
+            &self.grain(),
             self.rho,
             self.contact.kn,
             &self.device_geometry(),
@@ -356,6 +359,11 @@ impl Job {
     /// The run's overlap limit, as a fraction of the smaller radius.
     pub fn overlap_limit(&self) -> f64 {
         self.stability.overlap_limit(self.free_fall_overlap())
+    }
+
+    /// The job's grain, resolved (of a filled job: always valid).
+    pub fn grain(&self) -> Grain {
+        Grain::resolve(self.grain.as_ref(), self.model).expect("a filled job's grain resolves")
     }
 
     /// The resolved device lengths (of a filled job, its `geometry` as given).

@@ -84,7 +84,7 @@ fn n_side(job: &Job, m: &Measurements) -> Option<f64> {
         DeviceGeometry::Axisymmetric { r_cyl, .. } => r_cyl,
     };
     let e0 = m.void_ratio_initial_reference.or(m.void_ratio_initial)?;
-    let v = job.model.grain_model().template().volume;
+    let v = job.grain().volume();
     Some(l_eta / (v * (1.0 + e0)).cbrt())
 }
 

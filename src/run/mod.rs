@@ -190,7 +190,7 @@ fn resume(
             stage_s,
         } => {
             let ctx = collapse_context(job);
-            let mut world = empty_run_world(ctx.params.clone(), &ctx.geom, ctx.height, ctx.model);
+            let mut world = empty_run_world(ctx.params.clone(), &ctx.geom, ctx.height, &ctx.grain);
             world
                 .restore_state(&saved.world)
                 .map_err(Resume::Unusable)?;
@@ -209,6 +209,9 @@ fn resume(
 /// The result before the run: the job's figures, every count zero.
 pub(crate) fn fresh_result(job: &Job, warnings: Vec<String>) -> RunResult {
     let (dt, t_ref) = job.time_step();
+    let grain = job.grain();
+    let indices = grain.indices();
+    let index = |f: fn(&crate::scene::grain::GrainIndices) -> f64| indices.as_ref().ok().map(f);
     RunResult {
         status: RunStatus::Unstable,
         device: job.device,
@@ -236,6 +239,15 @@ pub(crate) fn fresh_result(job: &Job, warnings: Vec<String>) -> RunResult {
         remaining_particles: 0,
         heap_formed: false,
         n_side: None,
+        grain_name: Some(grain.name().to_string()),
+        grain_hash: Some(grain.hash().to_string()),
+        grain_members: Some(grain.template().members.len()),
+        grain_volume: Some(grain.volume()),
+        grain_convexity: index(|i| i.convexity),
+        grain_sphericity: index(|i| i.sphericity),
+        grain_elongation: index(|i| i.elongation),
+        grain_flatness: index(|i| i.flatness),
+        grain_aspect_ratio: index(|i| i.aspect_ratio),
         sample_from_cache: false,
         sample_file: None,
         diagnostics: Diagnostics {
@@ -248,7 +260,11 @@ pub(crate) fn fresh_result(job: &Job, warnings: Vec<String>) -> RunResult {
         sleep: None,
         resumed_from_steps: Vec::new(),
         checkpoints_set_aside: Vec::new(),
-        notes: Vec::new(),
+        notes: indices
+            .err()
+            .map(|e| format!("the grain's shape indices are missing: {e}"))
+            .into_iter()
+            .collect(),
         warnings,
         measurements: Measurements::default(),
         job: job.clone(),

@@ -48,10 +48,32 @@ pub struct RunResult {
     /// (docs/physics.md#analyses): `L_eta` the container's `L_par` or `R_cyl`,
     /// `V_box = N_part v_grain (1 + e_0)` the volume the sample fills, `e_0` the reference
     /// (bounding-box) initial void ratio where there is one, the sub-volume one otherwise,
-    /// `v_grain` the clump's volume. `None` without an initial void ratio, and for
-    /// potential particles (their grain volume is not the clump's).
+    /// `v_grain` the grain's volume. `None` without an initial void ratio, and for
+    /// potential particles (their void ratios count their tracking spheres).
     #[serde(default)]
     pub n_side: Option<f64>,
+    /// The grain (docs/physics.md#grains-as-data): its name, the hash of its geometry
+    /// (the same for every description of the same grain), its members (a potential
+    /// particle's tracking points) and volume, m^3, and its shape indices
+    /// (docs/physics.md#shape-indices). `None` in results stored before runs recorded them.
+    #[serde(default)]
+    pub grain_name: Option<String>,
+    #[serde(default)]
+    pub grain_hash: Option<String>,
+    #[serde(default)]
+    pub grain_members: Option<usize>,
+    #[serde(default)]
+    pub grain_volume: Option<f64>,
+    #[serde(default)]
+    pub grain_convexity: Option<f64>,
+    #[serde(default)]
+    pub grain_sphericity: Option<f64>,
+    #[serde(default)]
+    pub grain_elongation: Option<f64>,
+    #[serde(default)]
+    pub grain_flatness: Option<f64>,
+    #[serde(default)]
+    pub grain_aspect_ratio: Option<f64>,
     pub sample_from_cache: bool,
     pub sample_file: Option<String>,
     pub diagnostics: Diagnostics,

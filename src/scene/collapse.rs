@@ -60,9 +60,9 @@ pub fn run_world(
     params: Params,
     geom: &DeviceGeometry,
     wall_height: f64,
-    model: super::GrainModel,
+    grain: &super::Grain,
 ) -> World {
-    let mut world = empty_run_world(params, geom, wall_height, model);
+    let mut world = empty_run_world(params, geom, wall_height, grain);
     sample.add_to(&mut world, rho);
     world
 }
@@ -72,9 +72,9 @@ pub fn empty_run_world(
     params: Params,
     geom: &DeviceGeometry,
     wall_height: f64,
-    model: super::GrainModel,
+    grain: &super::Grain,
 ) -> World {
-    let mut world = model.world(params);
+    let mut world = grain.world(params);
     for wall in device_walls(geom, wall_height, Stage::Run) {
         world.add_wall(wall);
     }

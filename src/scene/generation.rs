@@ -9,7 +9,7 @@
 //! energy below `generation_ke_ratio_unbalanced` of its peak.
 
 use super::device::DeviceGeometry;
-use super::grain_model::GrainModel;
+use super::grain::Grain;
 use super::kinetic::kinetic_energy;
 use super::observer::{Flow, Observer, Phase, PhaseState, Progress};
 use super::sample::{Sample, SettleReport};
@@ -37,7 +37,7 @@ pub struct GenerationSpec {
     pub seed: u64,
     pub stop: StopRules,
     pub stability: super::StabilityChecks,
-    pub model: GrainModel,
+    pub grain: Grain,
 }
 
 #[derive(Debug, Clone, thiserror::Error)]
@@ -78,7 +78,7 @@ pub fn generation_height(geom: &DeviceGeometry, n_part: usize, r_clump: f64) -> 
 /// The generation's world: the run's parameters with the generation friction and damping,
 /// the tall container, no grains yet.
 pub fn generation_world(spec: &GenerationSpec) -> World {
-    let r_clump = crate::scene::circumscribed_radius(&spec.model.template());
+    let r_clump = spec.grain.circumscribed_radius();
     let height = generation_height(&spec.geometry, spec.n_part, r_clump);
     let mut contact = spec.contact.clone();
     contact.friction_override_deg = Some(spec.phi_gen);
@@ -92,14 +92,14 @@ pub fn generation_world(spec: &GenerationSpec) -> World {
         ..Params::default()
     };
     let free_fall = free_fall_overlap(
-        spec.model,
+        &spec.grain,
         spec.rho,
         spec.contact.kn,
         &spec.geometry,
         spec.n_part,
     );
     spec.stability.apply(&mut params, free_fall);
-    let mut world = spec.model.world(params);
+    let mut world = spec.grain.world(params);
     for wall in device_walls(&spec.geometry, height, Stage::Generation) {
         world.add_wall(wall);
     }
@@ -119,7 +119,7 @@ pub fn generate(
     start: GenerationStart,
     observer: &mut dyn Observer,
 ) -> Result<Sample, GenerationError> {
-    let r_clump = crate::scene::circumscribed_radius(&spec.model.template());
+    let r_clump = spec.grain.circumscribed_radius();
     let (mut world, peak) = match start {
         GenerationStart::Resumed { world, peak } => (*world, peak),
         GenerationStart::Fresh => {

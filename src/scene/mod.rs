@@ -7,7 +7,7 @@ pub mod collapse;
 pub mod collapse_state;
 pub mod device;
 pub mod generation;
-pub mod grain_model;
+pub mod grain;
 pub mod kinetic;
 pub mod loss;
 pub mod observer;
@@ -24,7 +24,7 @@ pub use device::{DeviceGeometry, DeviceKind, Geometry};
 pub use generation::{
     GenerationError, GenerationSpec, GenerationStart, generate, generation_height, generation_world,
 };
-pub use grain_model::GrainModel;
+pub use grain::{Grain, GrainSpec, Model};
 pub use observer::{Flow, Observer, Phase, PhaseState, Progress, Silent};
 pub use sample::{Sample, SampleBody, SettleReport};
 pub use sleep::SleepSpec;

@@ -10,7 +10,7 @@
 //! may overlap more, and their limit rises to that bound.
 
 use super::device::DeviceGeometry;
-use super::grain_model::GrainModel;
+use super::grain::Grain;
 use crate::dem::Params;
 use serde::{Deserialize, Serialize};
 
@@ -61,27 +61,27 @@ impl Default for StabilityChecks {
 /// The scene's free-fall overlap: [`impact_overlap`] after a fall through the whole
 /// generation container of `geometry` for `n_part` grains, the longest fall of both phases.
 pub fn free_fall_overlap(
-    model: GrainModel,
+    grain: &Grain,
     rho: f64,
     kn: f64,
     geometry: &DeviceGeometry,
     n_part: usize,
 ) -> f64 {
-    let r_clump = super::circumscribed_radius(&model.template());
+    let r_clump = grain.circumscribed_radius();
     let height = super::generation_height(geometry, n_part, r_clump);
-    impact_overlap(model, rho, kn, Params::default().gravity.norm(), height)
+    impact_overlap(grain, rho, kn, Params::default().gravity.norm(), height)
 }
 
-/// The largest overlap a grain of `model` (density `rho`, kg/m^3) makes on a contact of
+/// The largest overlap a `grain` (density `rho`, kg/m^3) makes on a contact of
 /// normal stiffness `kn` (N/m) when it lands on a wall after falling `height` (m) under
 /// gravity `g` (m/s^2), as a fraction of its smallest contact radius: the undamped
 /// spring's `v sqrt(m / K_n)` at `v = sqrt(2 g height)`. A wall contact has the grain's
 /// whole mass as its reduced mass, the most any contact of the scene has; the moving walls
 /// slide along their faces, so they add no approach speed.
-fn impact_overlap(model: GrainModel, rho: f64, kn: f64, g: f64, height: f64) -> f64 {
-    let mass = rho * model.template().volume;
+fn impact_overlap(grain: &Grain, rho: f64, kn: f64, g: f64, height: f64) -> f64 {
+    let mass = rho * grain.volume();
     let speed = (2.0 * g * height).sqrt();
-    speed * (mass / kn).sqrt() / model.contact_radius()
+    speed * (mass / kn).sqrt() / grain.contact_radius()
 }
 
 impl StabilityChecks {
@@ -138,11 +138,12 @@ mod tests {
         // The study's grain at 1111 kg/m^3 (3.700e-4 kg) on a 1.2 kN/m spring after 0.57 m:
         // v = 3.344 m/s, sqrt(m / K_n) = 5.553e-4 s, 1.857e-3 m = 0.599 of the member radius
         // 3.101e-3 m (hand values, to their 4 digits).
-        let f = impact_overlap(GrainModel::Clump, 1111.0, 1200.0, 9.81, 0.57);
+        let clump = Grain::default_of(crate::scene::Model::Clump);
+        let f = impact_overlap(&clump, 1111.0, 1200.0, 9.81, 0.57);
         assert!((f - 0.599).abs() < 1e-3, "{f}");
         // Four times the stiffness halves it; four times the height doubles it.
-        let stiff = impact_overlap(GrainModel::Clump, 1111.0, 4800.0, 9.81, 0.57);
-        let tall = impact_overlap(GrainModel::Clump, 1111.0, 1200.0, 9.81, 4.0 * 0.57);
+        let stiff = impact_overlap(&clump, 1111.0, 4800.0, 9.81, 0.57);
+        let tall = impact_overlap(&clump, 1111.0, 1200.0, 9.81, 4.0 * 0.57);
         assert!((stiff / f - 0.5).abs() < 1e-12 && (tall / f - 2.0).abs() < 1e-12);
     }
 

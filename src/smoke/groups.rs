@@ -59,9 +59,9 @@ impl SmokeGroup {
     /// `plan`'s calibrations measure, 27 to 55).
     pub fn cost(&self) -> f64 {
         let (dt, _) = self.job.time_step();
-        let per_grain = match self.job.model.grain_model() {
-            crate::scene::GrainModel::Clump => 1.0,
-            crate::scene::GrainModel::Potential => 30.0,
+        let per_grain = match self.job.model {
+            crate::scene::Model::Clump => 1.0,
+            crate::scene::Model::Potential => 30.0,
         };
         self.job.n_part() as f64 / dt * per_grain
     }

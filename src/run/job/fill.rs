@@ -1,6 +1,9 @@
 //! Filling a job's defaults and checking it: each check names the key at fault.
 
-use super::{AXISYMMETRIC_FACTOR_LIMIT, DEFAULT_DT_FRACTION, Job, Model, WallSpeedFactor, limits};
+use super::{
+    AXISYMMETRIC_FACTOR_LIMIT, DEFAULT_DT_FRACTION, Grain, GrainSpec, Job, Model, WallSpeedFactor,
+    limits,
+};
 use crate::dem::DampingRecipe;
 use crate::measure::MeasureSettings;
 use crate::scene::walls::Release;
@@ -11,12 +14,23 @@ impl Job {
     pub fn filled(&self) -> Result<(Job, Vec<String>), String> {
         let mut warnings = Vec::new();
         let mut job = self.clone();
+        job.fill_grain()?;
         job.fill_size_and_speeds(&mut warnings)?;
         job.fill_time_step(&mut warnings)?;
         job.fill_contact(&mut warnings)?;
         job.fill_geometry()?;
         job.check_rules()?;
         Ok((job, warnings))
+    }
+
+    /// The grain must resolve and be of the job's model; the model's own grain named
+    /// explicitly is the default, left out so that the job's key is the default's.
+    fn fill_grain(&mut self) -> Result<(), String> {
+        Grain::resolve(self.grain.as_ref(), self.model)?;
+        if matches!(&self.grain, Some(GrainSpec::BuiltIn(n)) if n == self.model.default_grain()) {
+            self.grain = None;
+        }
+        Ok(())
     }
 
     /// `n_part` (the device's reference count by default), `rho` and the wall speed.
