@@ -236,3 +236,45 @@ fn bad_requests_say_what_is_wrong() {
     ]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown metric \"bogus\""));
 }
+
+#[test]
+fn shape_chart_draws_a_mark_per_grain_and_labels_the_study_grain() {
+    use aor_campaign::report::chart::{Layer, shape};
+    use aor_campaign::store::Store;
+    use chart_support::shape::{FLATNESS, GRAINS, shape_fixture};
+    let f = shape_fixture("chart");
+    let db = db_arg(&f);
+    // Convexity, sphericity and elongation vary (three rows), flatness does not.
+    let size = (3000, 3 * 400 + 260);
+    let args = ["chart", "shape", "--db", &db, "--campaign", "shape-synth"];
+    let svg = render(&f, &args, "shape", size);
+    for want in [
+        "jgs-tetra",
+        &format!("not drawn, constant over the campaign: grain_flatness = {FLATNESS}"),
+        "plane-strain: jgs-tetra 3, sphere 3, flake 3, rod 3, blob 3, chip 3;",
+        "axisymmetric: jgs-tetra 3, sphere 3, flake 2,",
+        "α: plane-strain R² =",
+    ] {
+        assert!(svg.contains(want), "{want}");
+    }
+    let (c, rows) =
+        aor_campaign::report::campaign_rows(&Store::open(&f.db).unwrap(), "shape-synth").unwrap();
+    let fig = shape::figure(&c, &rows);
+    assert_eq!((fig.columns, fig.panels.len(), fig.size), (3, 9, size));
+    for (p, panel) in fig.panels.iter().enumerate() {
+        assert_eq!(panel.layers.len(), 2, "one series per device");
+        for layer in &panel.layers {
+            let Layer::Marks { marks, .. } = layer else {
+                panic!("marks")
+            };
+            assert_eq!(marks.len(), GRAINS.len(), "panel {p}: a mark per grain");
+            let labelled: Vec<_> = marks.iter().filter(|m| m.label.is_some()).collect();
+            assert_eq!(labelled.len(), 1, "panel {p}");
+            assert_eq!(labelled[0].label.as_deref(), Some("jgs-tetra"));
+            // Row 0 is convexity: the study grain's mark sits at its index.
+            if p < 3 {
+                assert_eq!(labelled[0].x, GRAINS[0].1);
+            }
+        }
+    }
+}

@@ -234,3 +234,127 @@ fn measured_compares_each_group_with_an_experiment_by_welch() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("METRIC=MEAN,SD,N"));
 }
+
+#[test]
+fn regress_recovers_the_shape_planes_and_drops_a_constant_index() {
+    use chart_support::shape::{GRAINS, SCATTER, plane, shape_fixture, value};
+    let f = shape_fixture("regress");
+    let db = db_arg(&f);
+    let v = json(&[
+        "report",
+        "--db",
+        &db,
+        "--campaign",
+        "shape-synth",
+        "--regress",
+        "aor_deg,aor_jgs_deg",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["by"], serde_json::json!(["device"]));
+    let list = v["regressions"].as_array().unwrap();
+    assert_eq!(list.len(), 4, "two devices x two responses");
+    for s in list {
+        let (group, y) = (
+            s["group"].as_str().unwrap(),
+            s["response"].as_str().unwrap(),
+        );
+        let axi = group == "axisymmetric";
+        assert_eq!(
+            s["dropped"],
+            serde_json::json!(["grain_flatness"]),
+            "{group} {y}"
+        );
+        assert_eq!(s["runs"], if axi { 17 } else { 18 });
+        assert_eq!(s["grains"], 6);
+        assert_eq!(s["left_out"]["not_settled"], if axi { 1 } else { 0 });
+        // The scatter sums to zero over each grain's seeds: the plane exactly.
+        let fit = &s["fit"];
+        let coef = fit["coefficients"].as_array().unwrap();
+        let names: Vec<&str> = coef.iter().map(|c| c["name"].as_str().unwrap()).collect();
+        assert_eq!(
+            names,
+            [
+                "intercept",
+                "grain_convexity",
+                "grain_sphericity",
+                "grain_elongation"
+            ]
+        );
+        let (n, dof) = (if axi { 17.0 } else { 18.0 }, if axi { 13.0 } else { 14.0 });
+        let t = StudentsT::new(0.0, 1.0, dof).unwrap().inverse_cdf(0.975);
+        for (c, want) in coef.iter().zip(plane(axi, y)) {
+            let (b, se) = (c["estimate"].as_f64().unwrap(), c["se"].as_f64().unwrap());
+            assert!((b - want).abs() < 1e-9, "{group} {y}: {b} against {want}");
+            assert!((c["hi"].as_f64().unwrap() - (b + t * se)).abs() < 1e-9);
+            assert!((c["lo"].as_f64().unwrap() - (b - t * se)).abs() < 1e-9);
+        }
+        // RSS: each grain's seeds contribute 2 x (scale 0.3)²; R² = 1 - RSS / TSS.
+        let scale = if y == "aor_deg" { 1.0 } else { 0.5 };
+        let rss = 6.0 * 2.0 * (scale * SCATTER[2]).powi(2);
+        let mut ys = Vec::new();
+        for g in 0..GRAINS.len() {
+            for k in 0..3 {
+                if !(axi && g == 2 && k == 1) {
+                    ys.push(value(axi, y, g, k));
+                }
+            }
+        }
+        let mean = ys.iter().sum::<f64>() / n;
+        let tss: f64 = ys.iter().map(|v| (v - mean).powi(2)).sum();
+        assert!((fit["r2"].as_f64().unwrap() - (1.0 - rss / tss)).abs() < 1e-9);
+        let adj = 1.0 - (rss / tss) * (n - 1.0) / dof;
+        assert!((fit["adj_r2"].as_f64().unwrap() - adj).abs() < 1e-9);
+        assert!((fit["residual_std"].as_f64().unwrap() - (rss / dof).sqrt()).abs() < 1e-9);
+        // Every grain's mean lies on the plane: each left-out grain is predicted exactly.
+        let logo = &s["logo"];
+        assert_eq!(logo["groups"].as_array().unwrap().len(), 6);
+        assert_eq!(logo["groups"][0]["group"], "jgs-tetra");
+        assert!(logo["rms"].as_f64().unwrap() < 1e-9, "{group} {y}");
+    }
+    // The table says the same, with the dropped index noted; an empty --on is the default.
+    let o = bin(&[
+        "report",
+        "--db",
+        &db,
+        "--campaign",
+        "shape-synth",
+        "--regress",
+        "aor_deg",
+        "--on",
+        "",
+        "--format",
+        "markdown",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for want in [
+        "| plane-strain |  aor_deg |  grain_convexity |  10.0000 |",
+        "logo_rms",
+        "plane-strain, aor_deg: grain_flatness constant over the group's runs, dropped",
+        "axisymmetric, aor_deg: left out: 1 not settled, 0 unstable, 0 failed",
+        "leave-one-grain-out error (predicted - observed mean): jgs-tetra ",
+    ] {
+        assert!(text.contains(want), "{want}\n{text}");
+    }
+    // A predictor no run has, and a regression without a campaign, are refused.
+    let o = bin(&[
+        "report",
+        "--db",
+        &db,
+        "--campaign",
+        "shape-synth",
+        "--regress",
+        "aor_deg",
+        "--on",
+        "grain_convexity,grain_volume",
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no run has a number in the result column grain_volume"),
+        "{err}"
+    );
+    let o = bin(&["report", "--db", &db, "--regress", "aor_deg"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--regress needs --campaign C"));
+}

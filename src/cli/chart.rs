@@ -32,6 +32,10 @@ pub enum ChartCommand {
     Stability(StabilityArgs),
     /// Final heaps in the (e, p) plane (with a critical-state line), and alpha against phi_mob.
     States(StatesArgs),
+    /// The AOR (both methods) and e_final against each shape index of the grain: a grain's
+    /// mean ± std per point, one series per device, the study's grain labelled, each
+    /// device's R² of the regression on the indices in the footer.
+    Shape(CampaignArgs),
     /// A calibration: each parameter's posterior per round, each target's response over
     /// each parameter with the surrogate and the measurement, the posterior map for two.
     Calibration(CalibrationArgs),
@@ -231,6 +235,7 @@ pub fn run(cmd: &ChartCommand) -> anyhow::Result<ExitCode> {
         ChartCommand::Subvolume(a) => (subvolume(a)?, &a.out),
         ChartCommand::Calibration(a) => (calibration(a)?, &a.out),
         ChartCommand::States(a) => (states(a)?, &a.c.out),
+        ChartCommand::Shape(a) => (shape(a)?, &a.out),
     };
     write(fig, out)
 }
@@ -244,6 +249,11 @@ fn param(a: &ParamArgs) -> anyhow::Result<Figure> {
 fn size(a: &CampaignArgs) -> anyhow::Result<Figure> {
     let (c, rows) = crate::report::campaign_rows(&open(&a.db)?, &a.campaign)?;
     Ok(chart::size::figure(&c.name, &size_series(&c, &rows)))
+}
+
+fn shape(a: &CampaignArgs) -> anyhow::Result<Figure> {
+    let (c, rows) = crate::report::campaign_rows(&open(&a.db)?, &a.campaign)?;
+    Ok(chart::shape::figure(&c, &rows))
 }
 
 fn hist(a: &HistArgs) -> anyhow::Result<Figure> {

@@ -3,6 +3,7 @@
 use super::db_args::DbArgs;
 use crate::report::compare::{Selector, compare};
 use crate::report::equivalence::{EquivalenceSpec, equivalence};
+use crate::report::shape_regression::{self, DEFAULT_PREDICTORS};
 use crate::report::size_effect::size_series;
 use crate::report::{Format, analysis_format, build, check_metrics, render};
 use crate::store::Store;
@@ -49,6 +50,16 @@ pub struct ReportArgs {
     /// two-sided p-value.
     #[arg(long, value_name = "METRIC=MEAN,SD,N")]
     pub measured: Vec<crate::report::measured::Measured>,
+    /// Regress these result columns (e.g. aor_deg,aor_jgs_deg) on the grain's shape over
+    /// the settled runs of --campaign, per --by group (default: device): coefficients with
+    /// 95 % intervals, R², adjusted R², residual std, runs, grains and the
+    /// leave-one-grain-out RMS error.
+    #[arg(long, value_delimiter = ',', value_name = "Y[,Y2]")]
+    pub regress: Option<Vec<String>>,
+    /// The predictors of --regress (result columns); given empty or left out:
+    /// grain_convexity,grain_sphericity,grain_elongation,grain_flatness.
+    #[arg(long, value_delimiter = ',', value_name = "X1,X2,...", num_args = 0..=1, default_missing_value = "")]
+    pub on: Option<Vec<String>>,
 }
 
 pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
@@ -67,6 +78,12 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<ExitCode> {
             crate::report::calibration::render(&record, args.format)?
         );
         return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(y) = &args.regress {
+        return regress(&store, y, args);
+    }
+    if args.on.is_some() {
+        anyhow::bail!("--on names the predictors of --regress: give --regress Y as well");
     }
     if !args.measured.is_empty() {
         return measured(&store, args);
@@ -177,5 +194,35 @@ fn measured(store: &Store, args: &ReportArgs) -> anyhow::Result<ExitCode> {
     )?;
     let rows = crate::report::measured::against(&reports, &args.measured);
     print!("{}", crate::report::measured::render(&rows, args.format));
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--regress Y --on X,...`: each response on the grain's shape, per group.
+fn regress(store: &Store, y: &[String], args: &ReportArgs) -> anyhow::Result<ExitCode> {
+    let Some(name) = &args.campaign else {
+        anyhow::bail!("--regress needs --campaign C");
+    };
+    let nonempty =
+        |v: &[String]| -> Vec<String> { v.iter().filter(|s| !s.is_empty()).cloned().collect() };
+    let responses = nonempty(y);
+    if responses.is_empty() {
+        anyhow::bail!("--regress takes the result columns to explain, e.g. aor_deg,aor_jgs_deg");
+    }
+    check_metrics(&responses).map_err(anyhow::Error::msg)?;
+    let mut on = nonempty(args.on.as_deref().unwrap_or_default());
+    if on.is_empty() {
+        on = DEFAULT_PREDICTORS.iter().map(|s| s.to_string()).collect();
+    }
+    let by = args
+        .by
+        .as_deref()
+        .map_or_else(|| vec!["device".to_string()], nonempty);
+    let (_, rows) = crate::report::campaign_rows(store, name)?;
+    let list = shape_regression::regress(&rows, &by, &responses, &on)
+        .map_err(|e| anyhow::anyhow!("--regress, campaign {name}: {e}"))?;
+    print!(
+        "{}",
+        crate::report::regression_format::render(name, &by, &list, args.format)
+    );
     Ok(ExitCode::SUCCESS)
 }

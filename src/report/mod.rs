@@ -1,5 +1,6 @@
 //! Reports: statistics per group of runs, as a table, Markdown, CSV or JSON; the size-effect
-//! fit, comparisons of two groups (Welch), and the charts.
+//! fit, comparisons of two groups (Welch), regressions on the grain's shape, and the
+//! charts.
 
 pub mod analysis_format;
 pub mod calibration;
@@ -8,9 +9,13 @@ pub mod compare;
 pub mod equivalence;
 pub mod fit;
 pub mod format;
+pub mod grains;
 pub mod group;
 pub mod measured;
+pub mod regression;
+pub mod regression_format;
 pub mod series;
+pub mod shape_regression;
 pub mod size_effect;
 pub mod stats;
 pub mod welch;

@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod shape;
+
 use aor_campaign::campaign::expand;
 use aor_campaign::run::{Job, RunOptions, RunResult, run_job};
 use aor_campaign::scene::RunStatus;

@@ -30,6 +30,11 @@ pub fn label(name: &str) -> String {
             "particle–particle friction φ_pp (°)"
         }
         "contact.phi_pw.normal.mean" | "contact.phi_pw.fixed" => "particle–wall friction φ_pw (°)",
+        "grain_convexity" => "grain convexity V / V_hull (–)",
+        "grain_sphericity" => "grain sphericity (–)",
+        "grain_elongation" => "grain elongation (–)",
+        "grain_flatness" => "grain flatness (–)",
+        "grain_aspect_ratio" => "grain aspect ratio (–)",
         "measure.n_mc" => "sub-volume N_mc (–)",
         "measure.tet_n_mc" => "tetrahedra N_mc (–)",
         "measure.subvolume_c" => "sub-volume factor C (–)",

@@ -7,6 +7,7 @@ pub mod hist;
 pub mod labels;
 pub mod param;
 pub mod render;
+pub mod shape;
 pub mod size;
 pub mod stability;
 pub mod states;
