@@ -347,12 +347,12 @@ fn regress_recovers_the_shape_planes_and_drops_a_constant_index() {
         "--regress",
         "aor_deg",
         "--on",
-        "grain_convexity,grain_volume",
+        "grain_convexity,grain_aspect_ratio",
     ]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("no run has a number in the result column grain_volume"),
+        err.contains("no run has a number in the result column grain_aspect_ratio"),
         "{err}"
     );
     let o = bin(&["report", "--db", &db, "--regress", "aor_deg"]);

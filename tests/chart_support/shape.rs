@@ -59,30 +59,6 @@ pub fn value(axisymmetric: bool, metric: &str, grain: usize, seed: usize) -> f64
     a + bc * c + bs * s + be * e + scale * SCATTER[seed]
 }
 
-/// Adds the grain's result columns the schema lacks (none once the store has them).
-fn add_grain_columns(conn: &rusqlite::Connection) {
-    let have: Vec<String> = conn
-        .prepare("SELECT name FROM pragma_table_info('results')")
-        .unwrap()
-        .query_map([], |r| r.get(0))
-        .unwrap()
-        .collect::<Result<_, _>>()
-        .unwrap();
-    for (col, ty) in [
-        ("grain_name", "TEXT"),
-        ("grain_hash", "TEXT"),
-        ("grain_convexity", "REAL"),
-        ("grain_sphericity", "REAL"),
-        ("grain_elongation", "REAL"),
-        ("grain_flatness", "REAL"),
-    ] {
-        if !have.iter().any(|h| h == col) {
-            conn.execute(&format!("ALTER TABLE results ADD COLUMN {col} {ty}"), [])
-                .unwrap();
-        }
-    }
-}
-
 /// Builds the database (jobs in expansion order: device, then 18 seeds: grain k / 3,
 /// seed k % 3).
 pub fn shape_fixture(name: &str) -> Fixture {
@@ -109,7 +85,7 @@ pub fn shape_fixture(name: &str) -> Fixture {
         };
         let j: serde_json::Value = serde_json::from_str(&job.job_json).unwrap();
         let axi = j["device"] == "axisymmetric";
-        let k = grain_of.iter().filter(|(_, a, _)| *a == axi).count();
+        let k = grain_of.iter().filter(|a| **a == axi).count();
         let (g, s) = (k / 3, k % 3);
         let mut r = template.clone();
         r.status = if (axi, g, s) == NOT_SETTLED {
@@ -121,25 +97,22 @@ pub fn shape_fixture(name: &str) -> Fixture {
         m.aor_deg = Some(value(axi, "aor_deg", g, s));
         m.aor_jgs_deg = Some(value(axi, "aor_jgs_deg", g, s));
         m.void_ratio_final = Some(value(axi, "void_ratio_final", g, s));
+        let (name, c, sph, e) = GRAINS[g];
+        r.grain_name = Some(name.to_string());
+        r.grain_hash = Some(format!("sha256:{g:02}{name}"));
+        r.grain_convexity = Some(c);
+        r.grain_sphericity = Some(sph);
+        r.grain_elongation = Some(e);
+        r.grain_flatness = Some(FLATNESS);
+        // Left without a value: the column a regression on it must refuse.
+        r.grain_aspect_ratio = None;
         assert!(
             store
                 .complete(job.id, &me, &serde_json::to_value(&r).unwrap())
                 .unwrap()
         );
-        grain_of.push((job.id, axi, g));
+        grain_of.push(axi);
     }
     drop(store);
-    let conn = rusqlite::Connection::open(&db).unwrap();
-    add_grain_columns(&conn);
-    for (id, _, g) in grain_of {
-        let (name, c, s, e) = GRAINS[g];
-        conn.execute(
-            "UPDATE results SET grain_name = ?1, grain_hash = ?2, grain_convexity = ?3,
-               grain_sphericity = ?4, grain_elongation = ?5, grain_flatness = ?6
-             WHERE job_id = ?7",
-            rusqlite::params![name, format!("sha256:{g:02}{name}"), c, s, e, FLATNESS, id],
-        )
-        .unwrap();
-    }
     Fixture { dir, db, state }
 }
