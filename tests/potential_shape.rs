@@ -127,3 +127,183 @@ fn invalid_shapes_are_refused() {
     // Origin outside: a plane at negative distance with a weak sphere term.
     assert!(PotentialShape::new("x", &[(Vector3::x(), -2.0)], 0.1, 10.0, 0.01).is_err());
 }
+
+/// `jgs-tetra-pp` with one field changed, built field by field (as data is) so that
+/// nothing is normalised on the way.
+fn edited(edit: impl Fn(&mut PotentialShape)) -> PotentialShape {
+    let mut s = PotentialShape::jgs_tetra_pp();
+    edit(&mut s);
+    s
+}
+
+#[test]
+fn the_study_s_particle_is_valid() {
+    assert_eq!(PotentialShape::jgs_tetra_pp().validate(), Ok(()));
+}
+
+#[test]
+fn non_finite_and_non_positive_fields_are_named() {
+    use aor_campaign::dem::potential::InvalidShape;
+    let err = edited(|s| s.big_r = f64::INFINITY).validate().unwrap_err();
+    assert!(err.to_string().starts_with("R must be finite"), "{err}");
+    let err = edited(|s| s.planes[2].normal.y = f64::NAN)
+        .validate()
+        .unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("planes[2].normal[1] must be finite"),
+        "{err}"
+    );
+    let err = edited(|s| s.planes[3].distance = f64::NAN)
+        .validate()
+        .unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("planes[3].distance must be finite"),
+        "{err}"
+    );
+    let err = edited(|s| s.r = 0.0).validate().unwrap_err();
+    assert_eq!(
+        err,
+        InvalidShape::NotPositive {
+            field: "r".into(),
+            value: 0.0
+        }
+    );
+    assert_eq!(err.to_string(), "r must be positive, got 0");
+    let err = edited(|s| s.big_r = -1e-3).validate().unwrap_err();
+    assert!(err.to_string().starts_with("R must be positive"), "{err}");
+}
+
+#[test]
+fn k_outside_zero_one_is_refused() {
+    use aor_campaign::dem::potential::InvalidShape;
+    for k in [0.0, -0.1, 1.0 + 1e-12] {
+        let err = edited(|s| s.k = k).validate().unwrap_err();
+        assert_eq!(err, InvalidShape::BadK(k));
+        assert!(err.to_string().contains("(0, 1]"), "{err}");
+    }
+    assert_eq!(edited(|s| s.k = 1.0).validate(), Ok(()));
+}
+
+#[test]
+fn fewer_than_four_planes_are_refused() {
+    use aor_campaign::dem::potential::InvalidShape;
+    let err = edited(|s| s.planes.truncate(3)).validate().unwrap_err();
+    assert_eq!(err, InvalidShape::TooFewPlanes(3));
+    assert!(err.to_string().contains("at least 4 planes"), "{err}");
+}
+
+#[test]
+fn a_normal_off_unit_length_is_refused_not_normalised() {
+    use aor_campaign::dem::potential::InvalidShape;
+    // 1e-7 off unit length is rounding in a file: accepted.
+    assert_eq!(
+        edited(|s| s.planes[1].normal *= 1.0 + 1e-7).validate(),
+        Ok(())
+    );
+    let err = edited(|s| s.planes[1].normal *= 1.0 + 1e-5)
+        .validate()
+        .unwrap_err();
+    assert!(
+        matches!(err, InvalidShape::NotUnit { index: 1, .. }),
+        "{err:?}"
+    );
+    assert!(
+        err.to_string()
+            .starts_with("planes[1].normal must be a unit vector"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_face_through_or_behind_the_origin_is_refused() {
+    use aor_campaign::dem::potential::InvalidShape;
+    for d in [0.0, -1e-4] {
+        let err = edited(|s| s.planes[0].distance = d).validate().unwrap_err();
+        assert_eq!(
+            err,
+            InvalidShape::OriginNotInside {
+                index: 0,
+                distance: d
+            }
+        );
+        assert!(
+            err.to_string().contains("origin lies strictly inside"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn planes_that_leave_a_direction_open_are_refused() {
+    use aor_campaign::dem::potential::InvalidShape;
+    let open = |normals: &[Vector3<f64>]| {
+        edited(|s| {
+            s.planes = normals
+                .iter()
+                .map(|n| aor_campaign::dem::potential::Plane {
+                    normal: n.normalize(),
+                    distance: 1e-3,
+                })
+                .collect()
+        })
+        .validate()
+        .unwrap_err()
+    };
+    // Four faces of a cube: nothing closes the prism along z.
+    let err = open(&[Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y()]);
+    let InvalidShape::Unbounded { direction } = err else {
+        panic!("{err:?}")
+    };
+    assert!((direction[2].abs() - 1.0).abs() < 1e-9, "{direction:?}");
+    assert!(err.to_string().contains("do not bound a region"), "{err}");
+    // Five faces of a cube: the missing -z face leaves -z open (every n_i . u <= 0).
+    let normals = [
+        Vector3::x(),
+        -Vector3::x(),
+        Vector3::y(),
+        -Vector3::y(),
+        Vector3::z(),
+    ];
+    let InvalidShape::Unbounded { direction } = open(&normals) else {
+        panic!("bounded")
+    };
+    let u = Vector3::from(direction);
+    assert!(normals.iter().all(|n| n.dot(&u) <= 1e-9), "{u:?}");
+    // Four normals in one half-space, none in the plane: the open side is found.
+    let normals = [
+        Vector3::new(1.0, 0.0, 0.2),
+        Vector3::new(0.0, 1.0, 0.2),
+        Vector3::new(-1.0, 0.0, 0.2),
+        Vector3::new(0.0, -1.0, 0.3),
+    ];
+    let InvalidShape::Unbounded { direction } = open(&normals) else {
+        panic!("bounded")
+    };
+    let u = Vector3::from(direction);
+    assert!(
+        normals.iter().all(|n| n.normalize().dot(&u) <= 1e-9),
+        "{u:?}"
+    );
+    // The cube's six faces close.
+    let cube = [
+        Vector3::x(),
+        -Vector3::x(),
+        Vector3::y(),
+        -Vector3::y(),
+        Vector3::z(),
+        -Vector3::z(),
+    ];
+    assert_eq!(
+        edited(|s| s.planes = cube
+            .iter()
+            .map(|n| aor_campaign::dem::potential::Plane {
+                normal: *n,
+                distance: 1e-3
+            })
+            .collect())
+        .validate(),
+        Ok(())
+    );
+}

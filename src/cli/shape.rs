@@ -2,6 +2,7 @@
 
 use crate::dem::ClumpTemplate;
 use crate::dem::potential::PotentialGrain;
+use crate::dem::shape_indices::ShapeIndices;
 use crate::dem::shape_metrics::ShapeMetrics;
 use serde_json::json;
 use std::process::ExitCode;
@@ -19,11 +20,15 @@ pub fn run(args: &ShapeArgs) -> anyhow::Result<ExitCode> {
     if args.name == "jgs-tetra-pp" {
         return print(args, potential(PotentialGrain::jgs_tetra_pp()));
     }
-    let t = ClumpTemplate::named(&args.name)?;
-    let m = ShapeMetrics::of(&t).map_err(anyhow::Error::msg)?;
+    print(args, clump(&ClumpTemplate::named(&args.name)?)?)
+}
+
+/// A clump template's properties.
+fn clump(t: &ClumpTemplate) -> anyhow::Result<serde_json::Value> {
+    let m = ShapeMetrics::of(t).map_err(anyhow::Error::msg)?;
     let i = t.inertia_per_density;
     let rows: Vec<[f64; 3]> = (0..3).map(|r| [i[(r, 0)], i[(r, 1)], i[(r, 2)]]).collect();
-    let value = json!({
+    let mut value = json!({
         "name": t.name,
         "members": t.members.len(),
         "volume": t.volume,
@@ -35,14 +40,15 @@ pub fn run(args: &ShapeArgs) -> anyhow::Result<ExitCode> {
         "convexity": m.convexity,
         "sphericity": m.sphericity,
     });
-    print(args, value)
+    add_indices(&mut value, &ShapeIndices::of_clump(t));
+    Ok(value)
 }
 
 /// A potential particle's properties (convex by construction: convexity 1).
 fn potential(g: PotentialGrain) -> serde_json::Value {
     let (m, i) = (&g.mass, g.mass.inertia_per_density);
     let rows: Vec<[f64; 3]> = (0..3).map(|r| [i[(r, 0)], i[(r, 1)], i[(r, 2)]]).collect();
-    json!({
+    let mut value = json!({
         "name": g.shape.name,
         "model": "potential",
         "planes": g.shape.planes.len(),
@@ -60,7 +66,18 @@ fn potential(g: PotentialGrain) -> serde_json::Value {
         "volume_change_last_refinement": m.volume_change,
         "tracking_points": g.template.members.len(),
         "tracking_radius": g.template.members[0].radius,
-    })
+    });
+    add_indices(&mut value, &ShapeIndices::of_potential(&g));
+    value
+}
+
+/// Minimal bounding box and Zingg's ratios (docs/physics.md#shape-indices).
+fn add_indices(value: &mut serde_json::Value, s: &ShapeIndices) {
+    let o = value.as_object_mut().expect("an object");
+    o.insert("box_dims".into(), json!(s.box_dims));
+    o.insert("elongation".into(), json!(s.elongation));
+    o.insert("flatness".into(), json!(s.flatness));
+    o.insert("aspect_ratio".into(), json!(s.aspect_ratio));
 }
 
 fn print(args: &ShapeArgs, value: serde_json::Value) -> anyhow::Result<ExitCode> {

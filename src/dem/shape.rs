@@ -45,6 +45,84 @@ pub enum ShapeError {
     BadOffset { index: usize },
     #[error("unknown shape `{0}` (known: {known})", known = KNOWN_SHAPES.join(", "))]
     Unknown(String),
+    #[error(
+        "{count} member spheres: at most {limit}, since a sphere's contact key `uid << 8 | member` keeps 8 bits for the member"
+    )]
+    TooManyMembers { count: usize, limit: usize },
+    #[error(
+        "member sphere {member} is not connected to member sphere 0 (only {reached} of {count} members are, through spheres that overlap or touch): a grain is one rigid piece; set \"allow_disconnected\": true to allow separate pieces"
+    )]
+    Disconnected {
+        member: usize,
+        reached: usize,
+        count: usize,
+    },
+}
+
+/// Most member spheres of a template: the kernel keys a sphere by `uid << 8 | member`
+/// (`Spheres::key_of`), so a member index needs to fit in 8 bits.
+pub const MAX_MEMBERS: usize = 256;
+
+/// Checks member spheres `(centre, radius)` given as data: each finite with a positive
+/// radius, at most [`MAX_MEMBERS`], and, unless `allow_disconnected`, one connected piece,
+/// two members being linked when they overlap or touch (`|c_i - c_j| <= r_i + r_j`, touching
+/// within a relative 1e-12 of rounding).
+pub fn check_members(
+    spheres: &[(Vector3<f64>, f64)],
+    allow_disconnected: bool,
+) -> Result<(), ShapeError> {
+    check_values(spheres)?;
+    if spheres.len() > MAX_MEMBERS {
+        return Err(ShapeError::TooManyMembers {
+            count: spheres.len(),
+            limit: MAX_MEMBERS,
+        });
+    }
+    if allow_disconnected {
+        return Ok(());
+    }
+    let reached = connected_to_first(spheres);
+    match reached.iter().position(|r| !r) {
+        None => Ok(()),
+        Some(member) => Err(ShapeError::Disconnected {
+            member,
+            reached: reached.iter().filter(|r| **r).count(),
+            count: spheres.len(),
+        }),
+    }
+}
+
+/// Non-empty, finite offsets and positive finite radii.
+fn check_values(spheres: &[(Vector3<f64>, f64)]) -> Result<(), ShapeError> {
+    if spheres.is_empty() {
+        return Err(ShapeError::Empty);
+    }
+    for (index, (c, r)) in spheres.iter().enumerate() {
+        if !(r.is_finite() && *r > 0.0) {
+            return Err(ShapeError::BadRadius { index, radius: *r });
+        }
+        if !c.iter().all(|v| v.is_finite()) {
+            return Err(ShapeError::BadOffset { index });
+        }
+    }
+    Ok(())
+}
+
+/// Which members the overlap-or-touch graph reaches from member 0.
+fn connected_to_first(spheres: &[(Vector3<f64>, f64)]) -> Vec<bool> {
+    let mut reached = vec![false; spheres.len()];
+    reached[0] = true;
+    let mut queue = vec![0];
+    while let Some(i) = queue.pop() {
+        let (ci, ri) = spheres[i];
+        for (j, (cj, rj)) in spheres.iter().enumerate() {
+            if !reached[j] && (ci - cj).norm() <= (ri + rj) * (1.0 + 1e-12) {
+                reached[j] = true;
+                queue.push(j);
+            }
+        }
+    }
+    reached
 }
 
 /// Names accepted by [`ClumpTemplate::named`].
@@ -71,17 +149,7 @@ pub fn jgs_tetra_directions() -> [Vector3<f64>; 4] {
 impl ClumpTemplate {
     /// Builds a template from member spheres `(centre, radius)` given in any frame.
     pub fn from_spheres(name: &str, spheres: &[(Vector3<f64>, f64)]) -> Result<Self, ShapeError> {
-        if spheres.is_empty() {
-            return Err(ShapeError::Empty);
-        }
-        for (index, (c, r)) in spheres.iter().enumerate() {
-            if !(r.is_finite() && *r > 0.0) {
-                return Err(ShapeError::BadRadius { index, radius: *r });
-            }
-            if !c.iter().all(|v| v.is_finite()) {
-                return Err(ShapeError::BadOffset { index });
-            }
-        }
+        check_values(spheres)?;
         let moments = if spheres.len() == 1 {
             UnionMoments::single_sphere(spheres[0].0, spheres[0].1)
         } else {

@@ -2,7 +2,8 @@
 //! convex rounded polyhedra given by a potential function. Shape and its derivatives
 //! (`shape`), mass properties by converged integration (`mass`), the grain as the kernel
 //! sees it (`grain`), the minimax contact problem (`minimax`), particle–particle and
-//! particle–wall geometry (`contact`, `wall_contact`) and the model a world holds of them:
+//! particle–wall geometry (`contact`, `wall_contact`), checks of a shape given as data
+//! (`validate`) and the model a world holds of them:
 //! the grains, their contact stores, broad phase and contact pass (`model`).
 
 pub mod contact;
@@ -11,6 +12,7 @@ pub mod mass;
 pub mod minimax;
 pub mod model;
 pub mod shape;
+pub mod validate;
 pub mod wall_contact;
 
 pub use contact::{Detection, detect};
@@ -19,3 +21,4 @@ pub use mass::PotentialMass;
 pub use minimax::{Minimax, NotConverged, Start, minimise_max};
 pub use model::{DetectionStats, PotentialModel};
 pub use shape::{Eval, Plane, Posed, PotentialError, PotentialShape};
+pub use validate::InvalidShape;
