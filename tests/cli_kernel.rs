@@ -67,6 +67,17 @@ fn shape_json_matches_the_reference_values() {
         .as_f64()
         .expect("number");
     assert!((diag - 2.584e-12).abs() <= 5e-3 * 2.584e-12);
+    // docs/physics.md#shape-indices: the cube of side 2a/sqrt(3) + 2 r_s, to 1e-9.
+    let side = 2.0 * 1.899e-3 / 3f64.sqrt() + 2.0 * 3.101e-3;
+    let dims = v["box_dims"].as_array().expect("three sides");
+    assert_eq!(dims.len(), 3);
+    for d in dims {
+        let d = d.as_f64().expect("number");
+        assert!((d - side).abs() <= 1e-9 * side, "box side {d} vs {side}");
+    }
+    for field in ["elongation", "flatness", "aspect_ratio"] {
+        close(field, 1.0, 1e-9);
+    }
     let unknown = aor(&["shape", "cube"]);
     assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown shape `cube`"));
 }

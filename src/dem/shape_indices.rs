@@ -143,7 +143,7 @@ fn surface_distance(shape: &PotentialShape, v: &Vector3<f64>, guess: f64) -> f64
     for _ in 0..50 {
         let e = shape.eval(&(v * t));
         let next = t - e.f / e.grad.dot(v);
-        if !(next < t) || t - next <= 1e-15 * t {
+        if next.is_nan() || next >= t || t - next <= 1e-15 * t {
             return next.min(t);
         }
         t = next;
