@@ -4,12 +4,14 @@ use crate::dem::ClumpTemplate;
 use crate::dem::potential::PotentialGrain;
 use crate::dem::shape_indices::ShapeIndices;
 use crate::dem::shape_metrics::ShapeMetrics;
+use crate::scene::grain::{Grain, GrainSpec, is_file_name, read_grain_file};
 use serde_json::json;
+use std::path::Path;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
 pub struct ShapeArgs {
-    /// Template name (`jgs-tetra`, `sphere`) or potential shape (`jgs-tetra-pp`).
+    /// A built-in grain (`jgs-tetra`, `sphere`, `jgs-tetra-pp`) or a grain file (`.json`).
     name: String,
     /// Print JSON.
     #[arg(long)]
@@ -17,10 +19,20 @@ pub struct ShapeArgs {
 }
 
 pub fn run(args: &ShapeArgs) -> anyhow::Result<ExitCode> {
-    if args.name == "jgs-tetra-pp" {
-        return print(args, potential(PotentialGrain::jgs_tetra_pp()));
-    }
-    print(args, clump(&ClumpTemplate::named(&args.name)?)?)
+    let spec = if is_file_name(&args.name) {
+        read_grain_file(Path::new(&args.name), &args.name).map_err(anyhow::Error::msg)?
+    } else {
+        GrainSpec::from_value(&serde_json::Value::String(args.name.clone()), "shape")
+            .map_err(anyhow::Error::msg)?
+    };
+    let grain = Grain::resolve(Some(&spec), spec.model()).map_err(anyhow::Error::msg)?;
+    let mut value = match grain.potential() {
+        Some(g) => potential(g.clone()),
+        None => clump(grain.template())?,
+    };
+    value["name"] = serde_json::Value::String(grain.name().to_string());
+    value["hash"] = serde_json::Value::String(grain.hash().to_string());
+    print(args, value)
 }
 
 /// A clump template's properties.

@@ -12,8 +12,8 @@ pub use file::{inline_grain_file, is_file_name, read_grain_file};
 pub use indices::GrainIndices;
 pub use spec::{BUILT_INS, GrainSpec};
 
-use crate::dem::potential::{PotentialGrain, PotentialShape};
-use crate::dem::shape::JGS_CLUMP_RADIUS;
+use crate::dem::potential::{Plane, PotentialGrain, PotentialShape};
+use crate::dem::shape::{JGS_CLUMP_RADIUS, check_members};
 use crate::dem::{ClumpTemplate, Params, World};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -131,7 +131,7 @@ impl Grain {
                 name,
                 spheres,
                 volume,
-                ..
+                allow_disconnected,
             } => {
                 let scaled = |s: f64| -> Vec<(Vector3<f64>, f64)> {
                     spheres
@@ -143,7 +143,10 @@ impl Grain {
                     ClumpTemplate::from_spheres(name, members)
                         .map_err(|e| format!("grain \"{name}\": {e}"))
                 };
-                let mut t = build(&scaled(1.0))?;
+                let given = scaled(1.0);
+                check_members(&given, *allow_disconnected)
+                    .map_err(|e| format!("grain \"{name}\": {e}"))?;
+                let mut t = build(&given)?;
                 if let Some(v) = volume {
                     // A union's volume scales with the cube of a uniform scaling.
                     t = build(&scaled((v / t.volume).cbrt()))?;
@@ -158,12 +161,22 @@ impl Grain {
                 k,
                 points,
             } => {
-                let planes: Vec<(Vector3<f64>, f64)> = planes
-                    .iter()
-                    .map(|p| (Vector3::new(p[0], p[1], p[2]), p[3]))
-                    .collect();
-                let shape = PotentialShape::new(name, &planes, *r, *big_r, *k)
-                    .map_err(|e| format!("grain \"{name}\": {e}"))?;
+                let shape = PotentialShape {
+                    name: name.clone(),
+                    planes: planes
+                        .iter()
+                        .map(|p| Plane {
+                            normal: Vector3::new(p[0], p[1], p[2]),
+                            distance: p[3],
+                        })
+                        .collect(),
+                    r: *r,
+                    big_r: *big_r,
+                    k: *k,
+                };
+                shape
+                    .validate()
+                    .map_err(|e| format!("grain \"{name}\".potential: {e}"))?;
                 let points: Vec<Vector3<f64>> = points
                     .iter()
                     .map(|p| Vector3::new(p[0], p[1], p[2]))

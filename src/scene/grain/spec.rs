@@ -46,6 +46,15 @@ impl GrainSpec {
         }
     }
 
+    /// The shape model the grain belongs to.
+    pub fn model(&self) -> super::Model {
+        match self {
+            Self::BuiltIn(n) if n == "jgs-tetra-pp" => super::Model::Potential,
+            Self::BuiltIn(_) | Self::Spheres { .. } => super::Model::Clump,
+            Self::Potential { .. } => super::Model::Potential,
+        }
+    }
+
     /// Parses the `grain` value of a job (`at` names it in errors, e.g. `grain`).
     pub fn from_value(v: &Value, at: &str) -> Result<Self, String> {
         match v {
