@@ -4,6 +4,7 @@
 
 use super::stats::{Summary, summarize};
 use crate::json_path;
+use crate::run::job::Model;
 use crate::store::JobRow;
 use crate::store::columns::numeric_columns;
 use serde::Serialize;
@@ -54,6 +55,7 @@ pub fn check_metrics(metrics: &[String]) -> Result<(), String> {
 /// The groups, in the order their first job has in the campaign.
 pub fn group_rows(rows: &[JobRow], by: &[String], metrics: &[String]) -> Vec<Group> {
     let mut keys: Vec<Vec<Value>> = Vec::new();
+    let mut shown: Vec<Vec<Value>> = Vec::new();
     let mut members: Vec<Vec<&JobRow>> = Vec::new();
     for row in rows {
         let key: Vec<Value> = by
@@ -69,15 +71,50 @@ pub fn group_rows(rows: &[JobRow], by: &[String], metrics: &[String]) -> Vec<Gro
         match keys.iter().position(|k| *k == key) {
             Some(i) => members[i].push(row),
             None => {
+                shown.push(
+                    by.iter()
+                        .zip(&key)
+                        .map(|(p, v)| shown_value(row, p, v))
+                        .collect(),
+                );
                 keys.push(key);
                 members.push(vec![row]);
             }
         }
     }
-    keys.into_iter()
+    // Two different grains under one name keep their whole descriptions apart.
+    for i in 0..shown.len() {
+        for (j, p) in by.iter().enumerate() {
+            if p == "grain"
+                && (0..shown.len()).any(|o| o != i && shown[o] == shown[i] && keys[o] != keys[i])
+            {
+                shown[i][j] = keys[i][j].clone();
+            }
+        }
+    }
+    shown
+        .into_iter()
         .zip(members)
         .map(|(values, rows)| summarize_group(values, &rows, metrics))
         .collect()
+}
+
+/// A grouping value as a table shows it: a job's `grain` by its name (the model's own grain
+/// where the job names none), not its whole description.
+fn shown_value(row: &JobRow, path: &str, value: &Value) -> Value {
+    if path != "grain" {
+        return value.clone();
+    }
+    let name = match value {
+        Value::Null => Some(match row.job.get("model").and_then(Value::as_str) {
+            Some("potential") => Model::Potential.default_grain(),
+            _ => Model::Clump.default_grain(),
+        }),
+        Value::String(s) => Some(s.as_str()),
+        Value::Object(o) => o.get("name").and_then(Value::as_str),
+        _ => None,
+    };
+    name.map_or_else(|| value.clone(), |n| Value::String(n.to_string()))
 }
 
 fn summarize_group(values: Vec<Value>, rows: &[&JobRow], metrics: &[String]) -> Group {
@@ -117,4 +154,55 @@ fn summarize_group(values: Vec<Value>, rows: &[&JobRow], metrics: &[String]) -> 
         })
         .collect();
     g
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::{Map, json};
+
+    fn row(job: Value) -> JobRow {
+        JobRow {
+            id: 0,
+            campaign: "c".into(),
+            key: "k".into(),
+            state: "pending".into(),
+            attempts: 0,
+            seed: 1,
+            replicate: 0,
+            params: Map::new(),
+            job,
+            error: None,
+            result: Map::new(),
+        }
+    }
+
+    #[test]
+    fn grains_are_shown_by_name_and_kept_apart_by_description() {
+        let a = json!({"name": "dimer", "spheres": [[0, 0, 0, 1], [0, 0, 1, 1]]});
+        let b = json!({"name": "dimer", "spheres": [[0, 0, 0, 1], [0, 0, 2, 1]]});
+        let rows = vec![
+            row(json!({"model": "clump"})),
+            row(json!({"model": "potential"})),
+            row(json!({"model": "clump", "grain": "sphere"})),
+            row(json!({"model": "clump", "grain": {"name": "plate", "spheres": [[0, 0, 0, 1]]}})),
+            row(json!({"model": "clump", "grain": a.clone()})),
+            row(json!({"model": "clump", "grain": b.clone()})),
+        ];
+        let shown: Vec<Value> = group_rows(&rows, &["grain".to_string()], &[])
+            .into_iter()
+            .map(|g| g.values[0].clone())
+            .collect();
+        assert_eq!(
+            shown,
+            vec![
+                json!("jgs-tetra"),
+                json!("jgs-tetra-pp"),
+                json!("sphere"),
+                json!("plate"),
+                a,
+                b
+            ]
+        );
+    }
 }
