@@ -2,7 +2,6 @@
 
 use crate::dem::ClumpTemplate;
 use crate::dem::potential::PotentialGrain;
-use crate::dem::shape_indices::ShapeIndices;
 use crate::dem::shape_metrics::ShapeMetrics;
 use crate::scene::grain::{Grain, GrainSpec, is_file_name, read_grain_file};
 use serde_json::json;
@@ -32,6 +31,16 @@ pub fn run(args: &ShapeArgs) -> anyhow::Result<ExitCode> {
     };
     value["name"] = serde_json::Value::String(grain.name().to_string());
     value["hash"] = serde_json::Value::String(grain.hash().to_string());
+    // The indices a run records (convexity at most 1: a sphere's sampled hull is a hair
+    // smaller than the sphere).
+    let indices = grain.indices().map_err(anyhow::Error::msg)?;
+    let o = value.as_object_mut().expect("an object");
+    o.insert("convexity".into(), json!(indices.convexity));
+    o.insert("sphericity".into(), json!(indices.sphericity));
+    o.insert("box_dims".into(), json!(indices.box_dims));
+    o.insert("elongation".into(), json!(indices.elongation));
+    o.insert("flatness".into(), json!(indices.flatness));
+    o.insert("aspect_ratio".into(), json!(indices.aspect_ratio));
     print(args, value)
 }
 
@@ -40,7 +49,7 @@ fn clump(t: &ClumpTemplate) -> anyhow::Result<serde_json::Value> {
     let m = ShapeMetrics::of(t).map_err(anyhow::Error::msg)?;
     let i = t.inertia_per_density;
     let rows: Vec<[f64; 3]> = (0..3).map(|r| [i[(r, 0)], i[(r, 1)], i[(r, 2)]]).collect();
-    let mut value = json!({
+    let value = json!({
         "name": t.name,
         "members": t.members.len(),
         "volume": t.volume,
@@ -49,10 +58,7 @@ fn clump(t: &ClumpTemplate) -> anyhow::Result<serde_json::Value> {
         "bounding_radius": t.bounding_radius,
         "surface_area": m.surface_area,
         "convex_hull_volume": m.convex_hull_volume,
-        "convexity": m.convexity,
-        "sphericity": m.sphericity,
     });
-    add_indices(&mut value, &ShapeIndices::of_clump(t));
     Ok(value)
 }
 
@@ -60,7 +66,7 @@ fn clump(t: &ClumpTemplate) -> anyhow::Result<serde_json::Value> {
 fn potential(g: PotentialGrain) -> serde_json::Value {
     let (m, i) = (&g.mass, g.mass.inertia_per_density);
     let rows: Vec<[f64; 3]> = (0..3).map(|r| [i[(r, 0)], i[(r, 1)], i[(r, 2)]]).collect();
-    let mut value = json!({
+    let value = json!({
         "name": g.shape.name,
         "model": "potential",
         "planes": g.shape.planes.len(),
@@ -72,24 +78,12 @@ fn potential(g: PotentialGrain) -> serde_json::Value {
         "principal_inertia_per_density": [g.template.principal_inertia_per_density.x, g.template.principal_inertia_per_density.y, g.template.principal_inertia_per_density.z],
         "bounding_radius": m.bounding_radius,
         "surface_area": m.surface_area,
-        "convexity": 1.0,
-        "sphericity": m.sphericity,
         "quadrature_polar_nodes": m.grid,
         "volume_change_last_refinement": m.volume_change,
         "tracking_points": g.template.members.len(),
         "tracking_radius": g.template.members[0].radius,
     });
-    add_indices(&mut value, &ShapeIndices::of_potential(&g));
     value
-}
-
-/// Minimal bounding box and Zingg's ratios (docs/physics.md#shape-indices).
-fn add_indices(value: &mut serde_json::Value, s: &ShapeIndices) {
-    let o = value.as_object_mut().expect("an object");
-    o.insert("box_dims".into(), json!(s.box_dims));
-    o.insert("elongation".into(), json!(s.elongation));
-    o.insert("flatness".into(), json!(s.flatness));
-    o.insert("aspect_ratio".into(), json!(s.aspect_ratio));
 }
 
 fn print(args: &ShapeArgs, value: serde_json::Value) -> anyhow::Result<ExitCode> {

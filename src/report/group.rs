@@ -55,66 +55,62 @@ pub fn check_metrics(metrics: &[String]) -> Result<(), String> {
 /// The groups, in the order their first job has in the campaign.
 pub fn group_rows(rows: &[JobRow], by: &[String], metrics: &[String]) -> Vec<Group> {
     let mut keys: Vec<Vec<Value>> = Vec::new();
-    let mut shown: Vec<Vec<Value>> = Vec::new();
     let mut members: Vec<Vec<&JobRow>> = Vec::new();
     for row in rows {
-        let key: Vec<Value> = by
-            .iter()
-            .map(|p| {
-                // A job path, or else a result column (`grain_name`, `grain_hash`).
-                json_path::get(&row.job, p)
-                    .or_else(|| row.result.get(p))
-                    .cloned()
-                    .unwrap_or(Value::Null)
-            })
-            .collect();
+        let key: Vec<Value> = by.iter().map(|p| group_value(row, p)).collect();
         match keys.iter().position(|k| *k == key) {
             Some(i) => members[i].push(row),
             None => {
-                shown.push(
-                    by.iter()
-                        .zip(&key)
-                        .map(|(p, v)| shown_value(row, p, v))
-                        .collect(),
-                );
                 keys.push(key);
                 members.push(vec![row]);
             }
         }
     }
+    let named: Vec<Vec<Value>> = keys
+        .iter()
+        .map(|k| by.iter().zip(k).map(|(p, v)| shown_value(p, v)).collect())
+        .collect();
     // Two different grains under one name keep their whole descriptions apart.
-    for i in 0..shown.len() {
-        for (j, p) in by.iter().enumerate() {
-            if p == "grain"
-                && (0..shown.len()).any(|o| o != i && shown[o] == shown[i] && keys[o] != keys[i])
-            {
-                shown[i][j] = keys[i][j].clone();
-            }
+    let shown = (0..keys.len()).map(|i| {
+        let clash = (0..keys.len()).any(|o| named[o] == named[i] && keys[o] != keys[i]);
+        if clash {
+            keys[i].clone()
+        } else {
+            named[i].clone()
         }
-    }
+    });
     shown
-        .into_iter()
         .zip(members)
         .map(|(values, rows)| summarize_group(values, &rows, metrics))
         .collect()
 }
 
-/// A grouping value as a table shows it: a job's `grain` by its name (the model's own grain
-/// where the job names none), not its whole description.
-fn shown_value(row: &JobRow, path: &str, value: &Value) -> Value {
-    if path != "grain" {
-        return value.clone();
+/// A job path, or else a result column (`grain_name`, `grain_hash`); a job that names no
+/// grain has its model's.
+fn group_value(row: &JobRow, path: &str) -> Value {
+    let v = json_path::get(&row.job, path)
+        .or_else(|| row.result.get(path))
+        .cloned()
+        .unwrap_or(Value::Null);
+    match (path, v) {
+        ("grain", Value::Null) => {
+            let model = match row.job.get("model").and_then(Value::as_str) {
+                Some("potential") => Model::Potential,
+                _ => Model::Clump,
+            };
+            Value::String(model.default_grain().to_string())
+        }
+        (_, v) => v,
     }
-    let name = match value {
-        Value::Null => Some(match row.job.get("model").and_then(Value::as_str) {
-            Some("potential") => Model::Potential.default_grain(),
-            _ => Model::Clump.default_grain(),
-        }),
-        Value::String(s) => Some(s.as_str()),
-        Value::Object(o) => o.get("name").and_then(Value::as_str),
-        _ => None,
-    };
-    name.map_or_else(|| value.clone(), |n| Value::String(n.to_string()))
+}
+
+/// A grouping value as a table shows it: a job's `grain` by its name, not its whole
+/// description.
+fn shown_value(path: &str, value: &Value) -> Value {
+    match (path, value) {
+        ("grain", Value::Object(o)) => o.get("name").cloned().unwrap_or_else(|| value.clone()),
+        _ => value.clone(),
+    }
 }
 
 fn summarize_group(values: Vec<Value>, rows: &[&JobRow], metrics: &[String]) -> Group {

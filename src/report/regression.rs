@@ -10,8 +10,10 @@ use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
-/// A predictor whose spread is below this share of its size is constant.
-const CONSTANT: f64 = 1e-12;
+/// A predictor whose spread is below this share of its size is constant: shape indices
+/// come out of numerical searches (the minimal box, the hull) good to about 1e-12, so a
+/// grain set whose flatness differs by that much has one flatness.
+const CONSTANT: f64 = 1e-9;
 /// A unit-norm centred predictor whose part outside the others' span is below this is
 /// collinear with them.
 const COLLINEAR: f64 = 1e-9;
@@ -292,8 +294,8 @@ fn scaled(names: &[String], x: &[Vec<f64>]) -> Result<Scaled, RegressionError> {
     let (mut centre, mut norm) = (Vec::new(), Vec::new());
     for (j, name) in names.iter().enumerate() {
         let mean = x.iter().map(|r| r[j]).sum::<f64>() / n as f64;
-        let spread = x.iter().map(|r| (r[j] - mean).abs()).fold(0.0, f64::max);
-        if spread <= CONSTANT * mean.abs().max(f64::MIN_POSITIVE) {
+        let column: Vec<f64> = x.iter().map(|r| r[j]).collect();
+        if !varies(&column) {
             return Err(RegressionError::Constant(name.clone()));
         }
         let len = x.iter().map(|r| (r[j] - mean).powi(2)).sum::<f64>().sqrt();
@@ -304,6 +306,16 @@ fn scaled(names: &[String], x: &[Vec<f64>]) -> Result<Scaled, RegressionError> {
         norm.push(len);
     }
     Ok(Scaled { z, centre, norm })
+}
+
+/// Whether the values are not all the same, to [`CONSTANT`] of their size.
+pub fn varies(v: &[f64]) -> bool {
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(*x), b.max(*x))
+        });
+    hi - lo > CONSTANT * lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE)
 }
 
 /// Each centred predictor against the span of those before it: the first that lies in

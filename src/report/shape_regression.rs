@@ -4,7 +4,7 @@
 //! group is dropped there with a note, so one device's table does not fail the others.
 
 use super::grains::{self, INDICES};
-use super::regression::{Logo, Regression, leave_one_group_out, ols};
+use super::regression::{Logo, Regression, leave_one_group_out, ols, varies};
 use super::series::{LeftOut, left_out, metric, split_rows};
 use crate::store::JobRow;
 use serde::Serialize;
@@ -89,6 +89,12 @@ fn one(
         logo: None,
         notes: Vec::new(),
     };
+    if usable.is_empty() {
+        s.notes.push(format!(
+            "{group}, {y}: no settled run with the values: no fit"
+        ));
+        return s;
+    }
     if !dropped.is_empty() {
         s.notes.push(format!(
             "{group}, {y}: {} constant over the group's runs, dropped",
@@ -128,16 +134,6 @@ fn one(
         }
     }
     s
-}
-
-/// Whether the values are not all the same (to the regression's tolerance).
-fn varies(v: &[f64]) -> bool {
-    let (lo, hi) = v
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-            (a.min(*x), b.max(*x))
-        });
-    hi - lo > 1e-12 * lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE)
 }
 
 #[cfg(test)]

@@ -161,6 +161,13 @@ fn bad_designs_are_refused_by_name() {
         ols(&names(&["a", "c"]), &pick(&[0, 2]), &y),
         Err(RegressionError::Constant("c".into()))
     );
+    // A flatness of 1 that the box search returns as 1 - 1.6e-12 for some grains is 1.
+    let mut noisy = pick(&[0, 2]);
+    noisy[2][1] = 0.7 * (1.0 - 1.6e-12);
+    assert_eq!(
+        ols(&names(&["a", "c"]), &noisy, &y),
+        Err(RegressionError::Constant("c".into()))
+    );
     let e = ols(&names(&["a", "b", "d"]), &pick(&[0, 1, 3]), &y).unwrap_err();
     assert_eq!(
         e,

@@ -300,6 +300,9 @@ mod tests {
         assert_eq!(clump.contact_radius(), crate::dem::shape::JGS_SPHERE_RADIUS);
         let pp = Grain::default_of(Model::Potential);
         assert_eq!(pp.contact_radius(), PotentialShape::jgs_tetra_pp().r);
-        assert!((clump.circumscribed_radius() - JGS_CLUMP_RADIUS).abs() < 1e-15);
+        let r = clump.circumscribed_radius();
+        // The members sit about the union's computed centre of mass, which the symmetric
+        // tetrahedron has at its centre to ~1e-8 of the radius.
+        assert!((r - JGS_CLUMP_RADIUS).abs() < 1e-9, "{r}");
     }
 }
