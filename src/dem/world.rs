@@ -15,7 +15,7 @@ use super::contact::id::Worst;
 use super::contact::list::KeyedContacts;
 use super::energy::Ledger;
 use super::material::ContactModel;
-use super::potential::{DetectionStats, PotentialGrain, PotentialModel};
+use super::potential::{DetectionStats, PassCounters, PotentialGrain, PotentialModel};
 use super::shape::ClumpTemplate;
 use super::walls::Wall;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -127,6 +127,28 @@ impl World {
     /// Detection counters of a potential-particle world (`None` for clumps).
     pub fn potential_stats(&self) -> Option<DetectionStats> {
         self.potential.as_ref().map(|p| p.stats())
+    }
+
+    /// The benchmark's counters of the potential particles' contact pass since the last
+    /// [`World::reset_stage_times`] (`None` for clumps): diagnostics, in no result.
+    pub fn potential_counters(&self) -> Option<PassCounters> {
+        self.potential.as_ref().map(|p| p.counters())
+    }
+
+    /// Times every minimax solve of a potential-particle world (two clock reads a solve,
+    /// into [`PassCounters::solver_ns`]); off when built. Nothing else changes.
+    pub fn set_potential_clock(&mut self, on: bool) {
+        if let Some(p) = &mut self.potential {
+            p.set_clock(on);
+        }
+    }
+
+    /// The potential particles' broad phase: their lists rebuilt when due (nothing in a
+    /// clump world).
+    fn potential_broad_phase(&mut self) {
+        if let Some(pm) = &mut self.potential {
+            pm.rebuild_if_due(&self.bodies, &self.walls, &self.params);
+        }
     }
 
     /// The potential particles' contact pass (nothing in a clump world).

@@ -77,8 +77,8 @@ pub struct RunResult {
     pub sample_from_cache: bool,
     pub sample_file: Option<String>,
     pub diagnostics: Diagnostics,
-    /// Wall time of the collapse by kernel stage, s (broad_phase, pair_law, wall_law,
-    /// integrate, poses, checks).
+    /// Wall time of the collapse by kernel stage, s (broad-phase, pair-law, wall-law,
+    /// potential, integrate, poses, checks).
     #[serde(default)]
     pub stage_s_collapse: std::collections::BTreeMap<String, f64>,
     /// Contact-list rebuilds in the collapse (removals of lost grains included).

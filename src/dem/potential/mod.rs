@@ -19,6 +19,6 @@ pub use contact::{Detection, detect};
 pub use grain::{GrainError, PotentialGrain};
 pub use mass::PotentialMass;
 pub use minimax::{Minimax, NotConverged, Start, minimise_max};
-pub use model::{DetectionStats, PotentialModel};
+pub use model::{DetectionStats, PassCounters, PotentialModel};
 pub use shape::{Eval, Plane, Posed, PotentialError, PotentialShape};
 pub use validate::InvalidShape;

@@ -19,8 +19,11 @@ use crate::dem::neighbors::{candidate_pairs, in_key_order};
 use crate::dem::walls::Wall;
 use nalgebra::{UnitQuaternion, Vector3};
 
+mod counters;
 mod pass;
 mod saved;
+
+pub use counters::PassCounters;
 
 /// Counters of the contact detection since the world was built.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -68,6 +71,10 @@ pub struct PotentialModel {
     skin: f64,
     stale: bool,
     stats: DetectionStats,
+    /// The benchmark's counters since the last reset (not saved).
+    counters: PassCounters,
+    /// Time each solve (`PassCounters::solver_ns`).
+    clock: bool,
     /// Energy of slots dropped from the lists.
     closed: ClosedContacts,
 }
@@ -83,6 +90,8 @@ impl PotentialModel {
             skin: 0.0,
             stale: true,
             stats: DetectionStats::default(),
+            counters: PassCounters::default(),
+            clock: false,
             closed: ClosedContacts::default(),
         }
     }
@@ -93,6 +102,19 @@ impl PotentialModel {
 
     pub fn stats(&self) -> DetectionStats {
         self.stats
+    }
+
+    pub fn counters(&self) -> PassCounters {
+        self.counters
+    }
+
+    pub fn reset_counters(&mut self) {
+        self.counters = PassCounters::default();
+    }
+
+    /// Times each solve from now on (or no longer).
+    pub fn set_clock(&mut self, on: bool) {
+        self.clock = on;
     }
 
     /// The broad phase's skin for a world whose skin is `fraction` of the smallest radius:
@@ -136,6 +158,7 @@ impl PotentialModel {
     /// pair's state by its key (body uids).
     /// `k`: the contact model's springs (a dropped contact's energy is booked).
     pub fn rebuild(&mut self, bodies: &Bodies, walls: &[Wall], skin: f64, k: Stiffness) {
+        self.counters.rebuilds += 1;
         self.skin = skin;
         let n = bodies.len();
         let radius: Vec<f64> = (0..n).map(|k| bound(&self.grains, bodies, k)).collect();

@@ -15,6 +15,9 @@ pub struct StageTimes {
     pub pair_law: Duration,
     /// Sphere–wall contact law.
     pub wall_law: Duration,
+    /// The potential particles' contact pass: the minimax solves and the contact law (their
+    /// lists' rebuild is in `broad_phase`).
+    pub potential: Duration,
     /// Gather per body, gravity, damping, leapfrog, wall motion.
     pub integrate: Duration,
     /// Member-sphere poses from body poses.
@@ -35,11 +38,12 @@ impl StageTimes {
     }
 
     /// `(name, seconds)` for each stage.
-    pub fn seconds(&self) -> [(&'static str, f64); 6] {
+    pub fn seconds(&self) -> [(&'static str, f64); 7] {
         [
             ("broad-phase", self.broad_phase),
             ("pair-law", self.pair_law),
             ("wall-law", self.wall_law),
+            ("potential", self.potential),
             ("integrate", self.integrate),
             ("poses", self.poses),
             ("checks", self.checks),
@@ -84,8 +88,10 @@ impl World {
         self.stage_times.pair_law += watch.lap();
         let walls = self.sphere_wall_pass();
         self.stage_times.wall_law += watch.lap();
+        self.potential_broad_phase();
+        self.stage_times.broad_phase += watch.lap();
         let potential = self.potential_pass();
-        self.stage_times.pair_law += watch.lap();
+        self.stage_times.potential += watch.lap();
         self.check_overlap(potential.max(pairs.max(walls)))?;
         self.open_energy_balance();
         self.integrate()?;
@@ -109,7 +115,11 @@ impl World {
         &self.stage_times
     }
 
+    /// Resets the stage timers, and the potential pass's counters with them.
     pub fn reset_stage_times(&mut self) {
         self.stage_times = StageTimes::default();
+        if let Some(p) = &mut self.potential {
+            p.reset_counters();
+        }
     }
 }

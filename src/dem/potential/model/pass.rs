@@ -4,6 +4,7 @@
 use super::super::contact::detect;
 use super::super::minimax::{Minimax, NotConverged, Start};
 use super::super::wall_contact::detect_wall;
+use super::counters::{PassCounters, SolveClock};
 use super::{DetectionStats, PotentialModel, Warm, bound, posed};
 use crate::dem::bodies::{Bodies, Spheres};
 use crate::dem::contact::geometry::ContactGeometry;
@@ -20,63 +21,93 @@ use rayon::prelude::*;
 
 type PotentialSlot = Slot<(u32, u32), Option<Warm>>;
 
+/// A detection's answer: the geometry when touching, and the minimax point when solved.
+type Touch = (Option<ContactGeometry>, Option<Minimax>);
+
+/// A slot's counters: the saved ones and the benchmark's.
+#[derive(Clone, Copy, Default)]
+struct Tally {
+    stats: DetectionStats,
+    counters: PassCounters,
+}
+
+impl Tally {
+    fn add(self, o: Self) -> Self {
+        Self {
+            stats: self.stats.add(o.stats),
+            counters: self.counters + o.counters,
+        }
+    }
+}
+
 impl PotentialModel {
-    /// Detection and contact law over every candidate (after a rebuild when one is due);
-    /// returns the largest overlap over the smaller rounding radius and where it is.
+    /// The candidate lists of the bounding spheres, rebuilt when a surface may have moved
+    /// half the skin since the last build (the step's broad phase of the potential
+    /// particles, timed apart from their contact pass).
+    pub(crate) fn rebuild_if_due(&mut self, bodies: &Bodies, walls: &[Wall], params: &Params) {
+        if self.needs_rebuild(bodies, walls) {
+            let skin = self.skin_for(params.skin_fraction);
+            self.rebuild(bodies, walls, skin, params.contact.stiffness());
+        }
+    }
+
+    /// Detection and contact law over every candidate of the lists as they are (after
+    /// [`Self::rebuild_if_due`]); returns the largest overlap over the smaller rounding
+    /// radius and where it is.
     pub(crate) fn contact_pass(
         &mut self,
         bodies: &Bodies,
         walls: &[Wall],
         params: &Params,
     ) -> Worst {
-        if self.needs_rebuild(bodies, walls) {
-            let skin = self.skin_for(params.skin_fraction);
-            self.rebuild(bodies, walls, skin, params.contact.stiffness());
-        }
-        let grains = &self.grains;
-        let (worst_p, stats_p) = (self.pairs.slots.par_iter_mut())
+        let (grains, clock) = (&self.grains, self.clock);
+        let (worst_p, tally_p) = (self.pairs.slots.par_iter_mut())
             .zip(self.pairs.out.par_iter_mut())
             .enumerate()
             .with_min_len(piece(POTENTIAL_PIECE))
             .map(|(s, (slot, out))| {
-                let (ratio, stats) = pair_contact(grains, bodies, params, slot, out);
+                let (ratio, tally) = pair_contact(grains, bodies, params, clock, slot, out);
                 let at = ContactId::PotentialPair(s as u32);
-                (Worst { ratio, at }, stats)
+                (Worst { ratio, at }, tally)
             })
             .reduce(
                 || (Worst::none(ContactId::PotentialPair(0)), Default::default()),
                 |a, b| (a.0.max(b.0), a.1.add(b.1)),
             );
-        let (worst_w, stats_w) = (self.walls.slots.par_iter_mut())
+        let (worst_w, tally_w) = (self.walls.slots.par_iter_mut())
             .zip(self.walls.out.par_iter_mut())
             .enumerate()
             .with_min_len(piece(POTENTIAL_PIECE))
             .map(|(s, (slot, out))| {
-                let (ratio, stats) = wall_contact(grains, bodies, walls, params, slot, out);
+                let (ratio, tally) = wall_contact(grains, bodies, walls, params, clock, slot, out);
                 let at = ContactId::PotentialWall(s as u32);
-                (Worst { ratio, at }, stats)
+                (Worst { ratio, at }, tally)
             })
             .reduce(
                 || (Worst::none(ContactId::PotentialWall(0)), Default::default()),
                 |a, b| (a.0.max(b.0), a.1.add(b.1)),
             );
-        self.stats = self.stats.add(stats_p).add(stats_w);
+        let tally = tally_p.add(tally_w);
+        self.stats = self.stats.add(tally.stats);
+        self.counters = self.counters + tally.counters;
         worst_p.max(worst_w)
     }
 }
 
 /// One pair: returns its overlap over the smaller rounding radius (0 apart) and the solver's
-/// counters.
+/// counters; `clock`: time the solve.
 fn pair_contact(
     grains: &[PotentialGrain],
     b: &Bodies,
     p: &Params,
+    clock: bool,
     slot: &mut PotentialSlot,
     out: &mut ContactOut,
-) -> (f64, DetectionStats) {
+) -> (f64, Tally) {
     let (ka, kb) = (slot.a as usize, slot.b as usize);
     let (pa, pb) = (posed(grains, b, ka), posed(grains, b, kb));
-    let mut stats = DetectionStats::default();
+    let mut tally = Tally::default();
+    tally.counters.slots = 1;
     let reach = bound(grains, b, ka) + bound(grains, b, kb);
     let touch = if (pb.center - pa.center).norm() >= reach {
         Ok(None)
@@ -89,7 +120,7 @@ fn pair_contact(
             point: pa.center + pa.orientation * w.local,
             lambda_a: Some(w.lambda_a),
         });
-        solve(&mut stats, warm, cold, |s| {
+        solve(&mut tally, clock, warm, cold, |s| {
             detect(&pa, &pb, s).map(|d| (d.touch, Some(d.minimax)))
         })
         .map(|(touch, m)| {
@@ -102,7 +133,7 @@ fn pair_contact(
         })
     };
     let Some(g) = settle(touch, slot, out, p.dt) else {
-        return (0.0, stats);
+        return (0.0, tally);
     };
     let (kya, kyb) = (
         Spheres::key_of(slot.key.0, 0),
@@ -116,7 +147,7 @@ fn pair_contact(
     let (o, dissipated) = between_bodies(&mut slot.state, springs, &g, &ma, &mb, p.dt);
     slot.dissipated += dissipated;
     *out = o;
-    (g.overlap / pa.shape.r.min(pb.shape.r), stats)
+    (g.overlap / pa.shape.r.min(pb.shape.r), tally)
 }
 
 /// One body against one wall, as [`pair_contact`].
@@ -125,14 +156,16 @@ fn wall_contact(
     b: &Bodies,
     walls: &[Wall],
     p: &Params,
+    clock: bool,
     slot: &mut PotentialSlot,
     out: &mut ContactOut,
-) -> (f64, DetectionStats) {
+) -> (f64, Tally) {
     let k = slot.a as usize;
     let wall = &walls[slot.b as usize];
     let posed = posed(grains, b, k);
     let bound = bound(grains, b, k);
-    let mut stats = DetectionStats::default();
+    let mut tally = Tally::default();
+    tally.counters.slots = 1;
     let warm = slot.extra.map(|w| Start {
         point: posed.center + posed.orientation * w.local,
         lambda_a: Some(w.lambda_a),
@@ -141,7 +174,7 @@ fn wall_contact(
         point: posed.center,
         lambda_a: None,
     };
-    let touch = solve(&mut stats, warm, cold, |s| {
+    let touch = solve(&mut tally, clock, warm, cold, |s| {
         // A cold start lets the face choose its own start point.
         let start = s.lambda_a.is_some().then_some(s);
         detect_wall(&posed, bound, wall, start).map(|d| (d.touch, d.minimax))
@@ -154,7 +187,7 @@ fn wall_contact(
         touch
     });
     let Some(g) = settle(touch, slot, out, p.dt) else {
-        return (0.0, stats);
+        return (0.0, tally);
     };
     let key = Spheres::key_of(slot.key.1, 0);
     draw_once(&mut slot.state, p, wall_identity(key, slot.b), true, || {
@@ -166,7 +199,7 @@ fn wall_contact(
     slot.dissipated += dissipated;
     slot.work += o.force.dot(&wall.velocity) * p.dt;
     *out = o;
-    (g.overlap / posed.shape.r, stats)
+    (g.overlap / posed.shape.r, tally)
 }
 
 /// The geometry of a touching contact; a contact found apart is released (its output
@@ -188,27 +221,44 @@ fn settle(
     }
 }
 
-/// Runs `detect` from the warm start if any, then cold if that failed; counts both.
+/// Runs `detect` from the warm start if any, then cold if that failed; counts both (a
+/// detection that returns no minimax point, a wall out of reach, is no solve).
 /// `Err(())` when both failed (the caller keeps the previous force).
-fn solve<T>(
-    stats: &mut DetectionStats,
+fn solve(
+    tally: &mut Tally,
+    clock: bool,
     warm: Option<Start>,
     cold: Start,
-    mut detect: impl FnMut(Start) -> Result<(T, Option<Minimax>), NotConverged>,
-) -> Result<(T, Option<Minimax>), ()> {
+    mut detect: impl FnMut(Start) -> Result<Touch, NotConverged>,
+) -> Result<Touch, ()> {
+    let clock = SolveClock::start(clock);
+    let (stats, c) = (&mut tally.stats, &mut tally.counters);
+    let mut solved = false;
+    let mut found = Err(());
     for start in warm.into_iter().chain(std::iter::once(cold)) {
         stats.detections += 1;
         match detect(start) {
             Ok(v) => {
-                stats.iterations += v.1.map_or(0, |m| m.iterations) as u64;
-                return Ok(v);
+                let iterations = v.1.map_or(0, |m| m.iterations) as u64;
+                stats.iterations += iterations;
+                c.iterations += iterations;
+                solved |= v.1.is_some();
+                c.apart += (v.1.is_some() && v.0.is_none()) as u64;
+                found = Ok(v);
+                break;
             }
             Err(e) => {
                 stats.failures += 1;
                 stats.iterations += e.iterations as u64;
+                c.iterations += e.iterations as u64;
+                solved = true;
             }
         }
     }
-    stats.unresolved += 1;
-    Err(())
+    if found.is_err() {
+        stats.unresolved += 1;
+    }
+    c.solves += solved as u64;
+    c.solver_ns += clock.stop();
+    found
 }
