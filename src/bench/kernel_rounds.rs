@@ -2,8 +2,9 @@
 //! saved), timed in rounds over every packing and thread count in turn, each measurement
 //! the same sphere-steps, with the stage split and the checks the command prints.
 
-use super::{Settle, SettlePhase, dense_packing, packings, time_steps};
+use super::{Settle, SettlePhase, box_of, packings, settle_packing, time_steps};
 use crate::dem::{Unstable, World};
+use crate::scene::grain::Model;
 use std::io::Write;
 
 /// One packing's figures across the rounds.
@@ -76,13 +77,27 @@ pub fn settled_packing(
     settle: Settle,
     dir: Option<&std::path::Path>,
 ) -> anyhow::Result<World> {
+    settled_packing_of(Model::Clump, n, settle, dir)
+}
+
+/// [`settled_packing`] of `model`'s study grain.
+pub fn settled_packing_of(
+    model: Model,
+    n: usize,
+    settle: Settle,
+    dir: Option<&std::path::Path>,
+) -> anyhow::Result<World> {
     const SEED: u64 = 1;
+    let grains = match model {
+        Model::Clump => format!("{n} grains"),
+        other => format!("{n} {} grains", other.name()),
+    };
     if let Some(dir) = dir {
-        match packings::load(dir, n, SEED, &settle) {
+        match packings::load(dir, model, n, SEED, &settle) {
             Ok(Some(w)) => {
                 eprintln!(
-                    "{n} grains restored from {} (settled to t = {:.3} s, {} steps)",
-                    packings::path_for(dir, n, SEED, &settle).display(),
+                    "{grains} restored from {} (settled to t = {:.3} s, {} steps)",
+                    packings::path_for(dir, model, n, SEED, &settle).display(),
                     w.time(),
                     w.step_count()
                 );
@@ -94,23 +109,24 @@ pub fn settled_packing(
         }
     }
     let mut last_ratio = f64::NAN;
-    let w = dense_packing(n, SEED, settle, |phase, step, ratio| {
+    let empty = box_of(model, n, SEED);
+    let w = settle_packing(empty, n, SEED, settle, |phase, step, ratio| {
         last_ratio = ratio;
         let phase = match phase {
             SettlePhase::Damped => "damped",
             SettlePhase::Undamped => "undamped",
         };
-        eprint!("\rsettling {n} grains ({phase}): step {step}, KE/peak {ratio:.1e}   ");
+        eprint!("\rsettling {grains} ({phase}): step {step}, KE/peak {ratio:.1e}   ");
         let _ = std::io::stderr().flush();
     })?;
     eprintln!();
     eprintln!(
-        "{n} grains settled at t = {:.3} s ({} steps), KE/peak {last_ratio:.1e}",
+        "{grains} settled at t = {:.3} s ({} steps), KE/peak {last_ratio:.1e}",
         w.time(),
         w.step_count()
     );
     if let Some(dir) = dir {
-        let path = packings::store(dir, n, SEED, &settle, &w)?;
+        let path = packings::store(dir, model, n, SEED, &settle, &w)?;
         eprintln!("saved to {}", path.display());
     }
     Ok(w)

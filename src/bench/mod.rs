@@ -7,8 +7,11 @@ pub mod compare_rounds;
 pub mod kernel_rounds;
 pub mod packings;
 
-pub use crate::dem::packing_scene::{Lattice, RHO, box_side, packing_box, packing_params};
+pub use crate::dem::packing_scene::{
+    Lattice, RHO, box_side, packing_box, packing_params, potential_packing_box,
+};
 use crate::dem::{Unstable, World};
+use crate::scene::grain::Model;
 use std::time::Instant;
 
 /// How far [`dense_packing`] settles. First with local damping, until the kinetic energy is
@@ -52,15 +55,33 @@ pub enum SettlePhase {
     Undamped,
 }
 
+/// The empty box of `n` grains of `model`'s study grain.
+pub fn box_of(model: Model, n: usize, seed: u64) -> World {
+    match model {
+        Model::Clump => packing_box(n, seed),
+        Model::Potential => potential_packing_box(n, seed),
+    }
+}
+
 /// `n` grains dropped from a loose lattice into a square box and settled by `settle`; the
 /// packing comes back without local damping, as in a collapse.
 pub fn dense_packing(
     n: usize,
     seed: u64,
     settle: Settle,
+    progress: impl FnMut(SettlePhase, u64, f64),
+) -> Result<World, Unstable> {
+    settle_packing(packing_box(n, seed), n, seed, settle, progress)
+}
+
+/// [`dense_packing`] of the grains of `w`, an empty box of [`box_of`].
+pub fn settle_packing(
+    mut w: World,
+    n: usize,
+    seed: u64,
+    settle: Settle,
     mut progress: impl FnMut(SettlePhase, u64, f64),
 ) -> Result<World, Unstable> {
-    let mut w = packing_box(n, seed);
     let l = box_side(n);
     let spacing = 2.05 * 5e-3;
     Lattice {

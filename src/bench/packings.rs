@@ -2,19 +2,22 @@
 //! seed and settling saved by an earlier run is restored instead of settled again (12–19
 //! minutes for 50,000 grains), so that two builds of the program can time the very same
 //! packing, one after the other. The file holds its key (checked on loading: a stale or
-//! colliding file is settled again) and the world's state (`dem::world::saved`).
+//! colliding file is settled again) and the world's state (`dem::world::saved`). A packing
+//! of potential particles (`bench models`) has the model in its key and its name.
 
-use super::{Settle, packing_box};
+use super::{Settle, box_of};
 use crate::codec::{Reader, Writer, write_atomically};
 use crate::dem::World;
+use crate::scene::grain::Model;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"AORPACK\0";
 
-/// The packing's identity: what [`super::dense_packing`] builds it from.
-pub fn key_json(n: usize, seed: u64, settle: &Settle) -> String {
-    serde_json::json!({
+/// The packing's identity: what [`super::dense_packing`] builds it from (a clump packing's
+/// key has no model: the files saved before there were two stay valid).
+pub fn key_json(model: Model, n: usize, seed: u64, settle: &Settle) -> String {
+    let mut key = serde_json::json!({
         "grains": n,
         "seed": seed,
         "settle": {
@@ -23,21 +26,34 @@ pub fn key_json(n: usize, seed: u64, settle: &Settle) -> String {
             "rest_ratio": settle.rest_ratio,
             "rest_max_time_s": settle.rest_max_time_s,
         },
-    })
-    .to_string()
+    });
+    if model != Model::Clump {
+        key["model"] = model.name().into();
+    }
+    key.to_string()
 }
 
 /// The file a packing is kept in.
-pub fn path_for(dir: &Path, n: usize, seed: u64, settle: &Settle) -> PathBuf {
-    let hash = Sha256::digest(key_json(n, seed, settle).as_bytes());
+pub fn path_for(dir: &Path, model: Model, n: usize, seed: u64, settle: &Settle) -> PathBuf {
+    let hash = Sha256::digest(key_json(model, n, seed, settle).as_bytes());
     let short: String = hash[..8].iter().map(|b| format!("{b:02x}")).collect();
-    dir.join(format!("packing-{n}-seed{seed}-{short}.bin"))
+    let kind = match model {
+        Model::Clump => String::new(),
+        other => format!("{}-", other.name()),
+    };
+    dir.join(format!("packing-{kind}{n}-seed{seed}-{short}.bin"))
 }
 
 /// The saved packing, or `None` when there is none; a file that holds another key or
 /// cannot be read is the error (its path and why), for the caller to settle again.
-pub fn load(dir: &Path, n: usize, seed: u64, settle: &Settle) -> Result<Option<World>, String> {
-    let path = path_for(dir, n, seed, settle);
+pub fn load(
+    dir: &Path,
+    model: Model,
+    n: usize,
+    seed: u64,
+    settle: &Settle,
+) -> Result<Option<World>, String> {
+    let path = path_for(dir, model, n, seed, settle);
     let Ok(bytes) = std::fs::read(&path) else {
         return Ok(None);
     };
@@ -46,10 +62,10 @@ pub fn load(dir: &Path, n: usize, seed: u64, settle: &Settle) -> Result<Option<W
     if r.take(8).map_err(in_file)? != MAGIC {
         return Err(in_file("not a saved packing".into()));
     }
-    if r.blob().map_err(in_file)? != key_json(n, seed, settle).as_bytes() {
+    if r.blob().map_err(in_file)? != key_json(model, n, seed, settle).as_bytes() {
         return Err(in_file("it holds another packing".into()));
     }
-    let mut w = packing_box(n, seed);
+    let mut w = box_of(model, n, seed);
     // Saved after the settling, which ends without local damping.
     w.set_local_damping(0.0);
     w.restore_state(r.rest()).map_err(in_file)?;
@@ -59,15 +75,16 @@ pub fn load(dir: &Path, n: usize, seed: u64, settle: &Settle) -> Result<Option<W
 /// Saves a settled packing; returns its file.
 pub fn store(
     dir: &Path,
+    model: Model,
     n: usize,
     seed: u64,
     settle: &Settle,
     w: &World,
 ) -> anyhow::Result<PathBuf> {
-    let path = path_for(dir, n, seed, settle);
+    let path = path_for(dir, model, n, seed, settle);
     let mut out = Writer::default();
     out.bytes.extend_from_slice(MAGIC);
-    out.blob(key_json(n, seed, settle).as_bytes());
+    out.blob(key_json(model, n, seed, settle).as_bytes());
     out.bytes
         .extend_from_slice(&w.save_state().map_err(anyhow::Error::msg)?);
     write_atomically(&path, &out.bytes)?;
@@ -77,6 +94,8 @@ pub fn store(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const CLUMP: Model = Model::Clump;
 
     /// A short settling of 150 grains, saved and loaded: the same bodies, the same contacts,
     /// and the next 200 steps bit for bit; another settling is another file.
@@ -89,10 +108,10 @@ mod tests {
             rest_ratio: 1e-3,
             rest_max_time_s: 0.0,
         };
-        assert!(load(&dir, 150, 2, &settle).unwrap().is_none());
+        assert!(load(&dir, CLUMP, 150, 2, &settle).unwrap().is_none());
         let mut settled = super::super::dense_packing(150, 2, settle, |_, _, _| {}).unwrap();
-        store(&dir, 150, 2, &settle, &settled).unwrap();
-        let mut loaded = load(&dir, 150, 2, &settle).unwrap().expect("saved");
+        store(&dir, CLUMP, 150, 2, &settle, &settled).unwrap();
+        let mut loaded = load(&dir, CLUMP, 150, 2, &settle).unwrap().expect("saved");
         assert_eq!(loaded.params(), settled.params());
         assert_eq!(loaded.contacts().count(), settled.contacts().count());
         settled.run(200).unwrap();
@@ -103,14 +122,14 @@ mod tests {
             max_time_s: 0.5,
             ..settle
         };
-        assert!(load(&dir, 150, 2, &other).unwrap().is_none());
+        assert!(load(&dir, CLUMP, 150, 2, &other).unwrap().is_none());
         // A file under the right name holding another key is named, not trusted.
         std::fs::copy(
-            path_for(&dir, 150, 2, &settle),
-            path_for(&dir, 150, 2, &other),
+            path_for(&dir, CLUMP, 150, 2, &settle),
+            path_for(&dir, CLUMP, 150, 2, &other),
         )
         .unwrap();
-        let why = load(&dir, 150, 2, &other)
+        let why = load(&dir, CLUMP, 150, 2, &other)
             .err()
             .expect("a stale file refused");
         assert!(why.contains("another packing"), "{why}");

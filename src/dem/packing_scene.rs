@@ -1,7 +1,9 @@
 //! The dense packing's scene: grains of the study's shape dropped from a loose simple-cubic
 //! lattice into an open square box, with the study's contact set. The kernel's own tests,
-//! the verification cases and the benchmarks build their scenes from it.
+//! the verification cases and the benchmarks build their scenes from it; the benchmark of
+//! the shape models fills the same box with the study's potential particle.
 
+use super::potential::PotentialGrain;
 use super::walls::open_box;
 use super::{ClumpTemplate, ContactModel, Params, World};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -72,6 +74,17 @@ pub fn packing_params(seed: u64) -> Params {
 /// The empty box that the benchmarks' dense packing fills with `n` grains.
 pub fn packing_box(n: usize, seed: u64) -> World {
     let mut w = World::new(packing_params(seed), vec![ClumpTemplate::jgs_tetra()]);
+    for wall in open_box(box_side(n)) {
+        w.add_wall(wall);
+    }
+    w
+}
+
+/// The same box for `jgs-tetra-pp`, the potential particle of the study's grain, with the
+/// same contact set and time step (the clump's: the particle is a little heavier, so the
+/// step is a little further below its own `0.3 t_ref`).
+pub fn potential_packing_box(n: usize, seed: u64) -> World {
+    let mut w = World::potential(packing_params(seed), vec![PotentialGrain::jgs_tetra_pp()]);
     for wall in open_box(box_side(n)) {
         w.add_wall(wall);
     }
