@@ -135,10 +135,13 @@ pub fn settled_packing_of(
 /// The stage shares of the last measurement, and how often it rebuilt the lists (none in a
 /// packing at rest).
 pub fn stage_split(w: &World, rebuilds: u64) -> String {
+    // A clump world has no potential pass.
+    let clumps = w.potential_counters().is_none();
     let split: Vec<String> = w
         .stage_times()
         .shares()
         .iter()
+        .filter(|(n, _)| !(clumps && *n == "potential"))
         .map(|(n, s)| format!("{n} {:.0}%", 100.0 * s))
         .chain(std::iter::once(format!("{rebuilds} rebuilds")))
         .collect();

@@ -5,6 +5,8 @@ pub mod checkpoint_cost;
 pub mod compare;
 pub mod compare_rounds;
 pub mod kernel_rounds;
+pub mod models;
+pub mod models_report;
 pub mod packings;
 
 pub use crate::dem::packing_scene::{

@@ -13,6 +13,9 @@ pub enum BenchCommand {
     Kernel(KernelArgs),
     /// Ours against LAMMPS (dense packing) and YADE (plane-strain run), alternately, 1 thread.
     Compare(super::bench_compare::CompareArgs),
+    /// The clump and the potential particle of the study's grain on the same settled scene,
+    /// alternately: grain-steps per second, their ratio, the potential step's stages.
+    Models(super::bench_models::ModelsArgs),
     /// What a run's checkpoint costs: its size and write time on packings of the study's
     /// grain, and the overhead at a checkpoint interval.
     Checkpoint(CheckpointArgs),
@@ -93,6 +96,7 @@ pub fn run(cmd: &BenchCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         BenchCommand::Kernel(a) => kernel(a),
         BenchCommand::Compare(a) => super::bench_compare::run(a),
+        BenchCommand::Models(a) => super::bench_models::run(a),
         BenchCommand::Checkpoint(a) => checkpoint(a),
     }
 }

@@ -2,6 +2,7 @@
 
 mod bench;
 mod bench_compare;
+mod bench_models;
 mod calibrate;
 mod chart;
 mod collect;
