@@ -79,7 +79,30 @@ fn shape_json_matches_the_reference_values() {
         close(field, 1.0, 1e-9);
     }
     let unknown = aor(&["shape", "cube"]);
-    assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown shape `cube`"));
+    assert!(!unknown.status.success());
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("unknown grain \"cube\""));
+}
+
+#[test]
+fn shape_reads_a_grain_file() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/grains/dimer-long.json");
+    let out = aor(&["shape", file, "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON object");
+    assert_eq!(v["name"], "dimer-long");
+    assert_eq!(v["members"], 2);
+    assert_eq!(v["hash"].as_str().map(str::len), Some(16));
+    // Two unit spheres 1.6 apart: a box 3.6 x 2 x 2, elongation 2 / 3.6, to 1e-9.
+    let e = v["elongation"].as_f64().expect("elongation");
+    assert!((e - 2.0 / 3.6).abs() < 1e-9, "{e}");
+    assert!((v["volume"].as_f64().expect("volume") - 3.3304e-7).abs() < 1e-15);
+    let missing = aor(&["shape", "no-such-grain.json"]);
+    assert!(!missing.status.success());
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("no-such-grain.json"));
 }
 
 #[test]
