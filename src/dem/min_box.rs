@@ -152,7 +152,7 @@ fn flush_axes(n: &Vector3<f64>, vertices: &[Vector3<f64>]) -> [Vector3<f64>; 3] 
 }
 
 /// An orthonormal basis of the plane normal to the unit vector `n`.
-fn plane_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+pub(crate) fn plane_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     let helper = if n.x.abs() < 0.9 {
         Vector3::x()
     } else {

@@ -8,7 +8,7 @@
 //! then placed exactly by maximising `x . u` over the surface.
 
 pub use super::min_box::{OrientedBox, minimal_bounding_box, minimal_bounding_box_with};
-use super::min_box::{point_extent, refine};
+use super::min_box::{plane_basis, point_extent, refine};
 use super::potential::{PotentialGrain, PotentialShape};
 use super::shape::ClumpTemplate;
 use nalgebra::Vector3;
@@ -109,13 +109,7 @@ fn support(shape: &PotentialShape, u: &Vector3<f64>, from: &Vector3<f64>) -> f64
     let mut best = rho * v.dot(u);
     let mut step = 0.04;
     while step > 1e-8 {
-        let helper = if v.x.abs() < 0.9 {
-            Vector3::x()
-        } else {
-            Vector3::y()
-        };
-        let p = v.cross(&helper).normalize();
-        let q = v.cross(&p);
+        let (p, q) = plane_basis(&v);
         let mut moved = false;
         for d in [p, -p, q, -q] {
             let trial = (v + d * step).normalize();

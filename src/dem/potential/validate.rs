@@ -8,6 +8,7 @@
 //! (`PotentialShape::new` normalises the planes code builds.)
 
 use super::shape::PotentialShape;
+use crate::dem::min_box::plane_basis;
 use nalgebra::Vector3;
 
 /// How far a normal's length may be from 1.
@@ -125,13 +126,6 @@ fn flat_normal(normals: &[Vector3<f64>]) -> Vector3<f64> {
         .iter()
         .map(|n| first.cross(n))
         .find(|c| c.norm() > 1e-9)
-        .unwrap_or_else(|| {
-            let helper = if first.x.abs() < 0.9 {
-                Vector3::x()
-            } else {
-                Vector3::y()
-            };
-            first.cross(&helper)
-        })
-        .normalize()
+        .map(|c| c.normalize())
+        .unwrap_or_else(|| plane_basis(&first).0)
 }
