@@ -123,7 +123,7 @@ fn check_run_reads_its_grain(job: &Job, what: &str) -> RunResult {
     );
     // The free-fall overlap with this grain's mass and smallest member radius.
     let free_fall = aor_campaign::scene::free_fall_overlap(
-        &grain,
+        &aor_campaign::scene::GrainMix::single(grain.clone()),
         job.rho,
         filled.contact.kn,
         &filled.device_geometry(),

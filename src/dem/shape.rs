@@ -184,6 +184,30 @@ impl ClumpTemplate {
         })
     }
 
+    /// The same union scaled by `s` about its centre of mass: offsets and radii times `s`,
+    /// the volume times `s^3`, the inertia per density times `s^5`, the frame kept (exact,
+    /// no new integration; `s = 1` keeps every bit).
+    pub fn scaled(&self, name: &str, s: f64) -> Self {
+        let s5 = s.powi(5);
+        Self {
+            name: name.to_string(),
+            members: self
+                .members
+                .iter()
+                .map(|m| MemberSphere {
+                    offset: m.offset * s,
+                    radius: m.radius * s,
+                })
+                .collect(),
+            volume: self.volume * s.powi(3),
+            principal_inertia_per_density: self.principal_inertia_per_density * s5,
+            inertia_per_density: self.inertia_per_density * s5,
+            principal_axes: self.principal_axes,
+            center_of_mass: self.center_of_mass * s,
+            bounding_radius: self.bounding_radius * s,
+        }
+    }
+
     /// A single sphere, the clump of one.
     pub fn sphere(radius: f64) -> Result<Self, ShapeError> {
         Self::from_spheres("sphere", &[(Vector3::zeros(), radius)])

@@ -87,8 +87,24 @@ impl OutermostGrid {
 /// The outer surface of a state: in each cell, the outermost member-sphere centre (largest
 /// `z` over an `(x, y)` grid in plane strain; largest `r` over a `(theta, z)` grid in the
 /// axisymmetric device). Points come in cell order.
+///
+/// With grains of several sizes a centre lies a sphere's radius under its top, and a heap
+/// that sorts its sizes along the slope would tilt a line through centres: each sphere
+/// then counts by its top less the largest radius of the state (its centre moved outward
+/// by `r - r_max`), which is the centre itself for spheres of the largest radius.
 pub fn outer_surface(snapshot: &Snapshot) -> Vec<SurfacePoint> {
     let d = snapshot.grain_diameter;
+    let mixed = snapshot
+        .bodies
+        .iter()
+        .any(|b| b.volume != snapshot.bodies[0].volume);
+    let r_max = snapshot
+        .bodies
+        .iter()
+        .flat_map(|b| &b.spheres)
+        .map(|s| s.radius)
+        .fold(0.0, f64::max);
+    let lift = |radius: f64| if mixed { radius - r_max } else { 0.0 };
     let mut grid = match &snapshot.device {
         Device::PlaneStrain { l_par, w_par, .. } => OutermostGrid::new(*l_par, *w_par, d),
         Device::Axisymmetric { r_cyl, h_cyl, .. } => {
@@ -98,11 +114,12 @@ pub fn outer_surface(snapshot: &Snapshot) -> Vec<SurfacePoint> {
     for (b, body) in snapshot.bodies.iter().enumerate() {
         for (s, sphere) in body.spheres.iter().enumerate() {
             let c = &sphere.center;
+            let lift = lift(sphere.radius);
             match &snapshot.device {
-                Device::PlaneStrain { .. } => grid.offer(c.x, c.y, c.z, b, s),
+                Device::PlaneStrain { .. } => grid.offer(c.x, c.y, c.z + lift, b, s),
                 Device::Axisymmetric { r_cyl, .. } => {
                     let theta = c.y.atan2(c.x).rem_euclid(2.0 * PI);
-                    grid.offer(r_cyl * theta, c.z, c.x.hypot(c.y), b, s);
+                    grid.offer(r_cyl * theta, c.z, c.x.hypot(c.y) + lift, b, s);
                 }
             }
         }
@@ -111,7 +128,8 @@ pub fn outer_surface(snapshot: &Snapshot) -> Vec<SurfacePoint> {
         .iter()
         .flatten()
         .map(|&(_, b, s)| {
-            let position = snapshot.bodies[b].spheres[s].center;
+            let sphere = &snapshot.bodies[b].spheres[s];
+            let position = outward(&snapshot.device, sphere.center, lift(sphere.radius));
             SurfacePoint {
                 body: b,
                 position,
@@ -120,6 +138,22 @@ pub fn outer_surface(snapshot: &Snapshot) -> Vec<SurfacePoint> {
             }
         })
         .collect()
+}
+
+/// `c` moved `by` outward: up in plane strain, away from the axis in the axisymmetric
+/// device (`c` itself when `by` is 0).
+fn outward(device: &Device, c: Point3<f64>, by: f64) -> Point3<f64> {
+    if by == 0.0 {
+        return c;
+    }
+    match device {
+        Device::PlaneStrain { .. } => Point3::new(c.x, c.y, c.z + by),
+        Device::Axisymmetric { .. } => {
+            let rho = c.x.hypot(c.y);
+            let f = if rho > 0.0 { (rho + by) / rho } else { 1.0 };
+            Point3::new(c.x * f, c.y * f, c.z)
+        }
+    }
 }
 
 #[cfg(test)]
@@ -132,6 +166,60 @@ mod tests {
         assert_eq!(interval_count(0.10, 0.01), 9);
         // L_theta = 2 pi 0.08 m = 0.5027 m: round(50.27) - 1 = 49.
         assert_eq!(interval_count(2.0 * PI * 0.08, 0.01), 49);
+    }
+
+    /// A slope of single spheres at 30 degrees, their tops on the line, large spheres at the
+    /// toe and small ones up the slope (a heap that sorted its sizes): the surface points lie
+    /// on the tops' line less the largest radius, so the slope is the tops', where the
+    /// centres alone would tilt it.
+    #[test]
+    fn mixed_sizes_count_by_their_tops() {
+        use crate::measure::snapshot::{Body, Sphere};
+        let (l, w) = (0.1, 0.01);
+        let slope = 30f64.to_radians().tan();
+        let mut bodies = Vec::new();
+        for i in 0..9 {
+            let x = l * (i as f64 + 0.5) / 9.0;
+            let r = if x > l / 2.0 { 0.004 } else { 0.002 };
+            let top = 0.01 + (l - x) * slope;
+            let c = Point3::new(x, w / 2.0, top - r);
+            bodies.push(Body {
+                id: i,
+                center: c,
+                mass: r.powi(3),
+                volume: r.powi(3),
+                spheres: vec![Sphere {
+                    center: c,
+                    radius: r,
+                }],
+            });
+        }
+        let snap = Snapshot {
+            device: Device::PlaneStrain {
+                l_par: l,
+                w_par: w,
+                h_par: 0.2,
+                ridge_height: 0.005,
+            },
+            gravity: nalgebra::Vector3::new(0.0, 0.0, -9.81),
+            grain_diameter: l / 10.0,
+            bodies,
+            contacts: Vec::new(),
+        };
+        let points = outer_surface(&snap);
+        assert_eq!(points.len(), 9);
+        for p in &points {
+            let want = 0.01 + p.x_tilde * slope - 0.004;
+            assert!((p.y_tilde - want).abs() < 1e-15, "{} {want}", p.y_tilde);
+        }
+        // One size: the centres themselves.
+        let mut one = snap.clone();
+        for b in &mut one.bodies {
+            b.volume = 1.0;
+        }
+        for p in outer_surface(&one) {
+            assert_eq!(p.position, one.bodies[p.body].spheres[0].center);
+        }
     }
 
     #[test]

@@ -17,6 +17,9 @@ pub fn group_label<'a>(params: impl IntoIterator<Item = (&'a String, &'a Value)>
         .into_iter()
         .map(|(k, v)| match v {
             Value::String(s) => format!("{k}={s}"),
+            Value::Object(_) if k == "sizes" => {
+                format!("{k}={}", crate::scene::SizeSpec::label_of(v))
+            }
             other => format!("{k}={other}"),
         })
         .collect();

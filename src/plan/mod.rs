@@ -149,7 +149,10 @@ fn group_plan<'a>(
     let job = &members[0].job;
     let (dt, _) = job.time_step();
     let grains = job.n_part();
-    let spheres = grains * job.grain().template().members.len();
+    let mix = job.mix();
+    let spheres: usize = (mix.counts(grains).iter().zip(mix.classes()))
+        .map(|(n, c)| n * c.grain.template().members.len())
+        .sum();
     let (times, times_source) = match mean_times(runs) {
         Some(t) => (t, TimesSource::StoredRuns),
         None => (PhaseTimes::model(job), TimesSource::Model),

@@ -49,10 +49,10 @@ impl PhaseTimes {
     /// The model's times for a filled job.
     pub fn model(job: &Job) -> Self {
         let geom = job.device_geometry();
-        let template = job.grain().template().clone();
-        let r = crate::scene::circumscribed_radius(&template);
+        let mix = job.mix();
+        let r = mix.largest_circumscribed_radius();
         let n = job.n_part();
-        let height = generation_height(&geom, n, r);
+        let height = generation_height(&geom, &mix, n);
         let s = &job.stop;
         let g_eff = if s.generation_damping_in_flight {
             (1.0 - s.generation_damping) * G
@@ -63,7 +63,7 @@ impl PhaseTimes {
         let generation_s =
             (GENERATION_PER_FALL * fall).clamp(s.generation_min_time_s, s.generation_max_time_s);
         let sample_top =
-            n as f64 * template.volume * (1.0 + SAMPLE_VOID_RATIO_TO_TOP) / geom.base_area();
+            n as f64 * mix.mean_volume() * (1.0 + SAMPLE_VOID_RATIO_TO_TOP) / geom.base_area();
         let travel = match job.device {
             DeviceKind::PlaneStrain => {
                 PLATE_TRAVEL_FRACTION * (sample_top.min(geom.container_height()) + 2.0 * r)

@@ -86,7 +86,7 @@ pub fn group_rows(rows: &[JobRow], by: &[String], metrics: &[String]) -> Vec<Gro
 }
 
 /// A job path, or else a result column (`grain_name`, `grain_hash`); a job that names no
-/// grain has its model's.
+/// grain has its model's, and one without `sizes` the size ratio 1.
 fn group_value(row: &JobRow, path: &str) -> Value {
     let v = json_path::get(&row.job, path)
         .or_else(|| row.result.get(path))
@@ -100,15 +100,19 @@ fn group_value(row: &JobRow, path: &str) -> Value {
             };
             Value::String(model.default_grain().to_string())
         }
+        // A run of one size has no size table: its ratio is 1.
+        ("size_ratio", Value::Null) if row.job.get("sizes").is_none() => Value::from(1.0),
         (_, v) => v,
     }
 }
 
-/// A grouping value as a table shows it: a job's `grain` by its name, not its whole
-/// description.
+/// A grouping value as a table shows it: a job's `grain` by its name, its `sizes` by a
+/// short label, not their whole descriptions.
 fn shown_value(path: &str, value: &Value) -> Value {
     match (path, value) {
         ("grain", Value::Object(o)) => o.get("name").cloned().unwrap_or_else(|| value.clone()),
+        ("sizes", Value::Object(_)) => Value::String(crate::scene::SizeSpec::label_of(value)),
+        ("sizes", Value::Null) => Value::String("one size".into()),
         _ => value.clone(),
     }
 }

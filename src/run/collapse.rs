@@ -8,7 +8,7 @@ use super::{RunError, RunOptions, interrupted, snapshot_of, write_snapshot};
 use crate::dem::{Params, World};
 use crate::measure::{Measurements, StateKind, measure_heap};
 use crate::scene::{
-    CollapseOutcome, CollapseState, DeviceGeometry, Grain, Sample, collapse, generation_height,
+    CollapseOutcome, CollapseState, DeviceGeometry, GrainMix, Sample, collapse, generation_height,
     run_world,
 };
 use std::time::Instant;
@@ -16,31 +16,32 @@ use std::time::Instant;
 /// What the collapse's world is built from.
 pub(super) struct CollapseContext {
     pub geom: DeviceGeometry,
-    pub grain: Grain,
+    pub mix: GrainMix,
     pub params: Params,
     pub height: f64,
 }
 
 pub(super) fn collapse_context(job: &Job) -> CollapseContext {
     let geom = job.device_geometry();
-    let grain = job.grain();
-    let r_clump = grain.circumscribed_radius();
+    let mix = job.mix();
     let (dt, _) = job.time_step();
     let mut params = Params {
         dt,
         seed: job.seed,
         contact: job.contact.model(),
         local_damping: 0.0,
-        sleep: job
-            .sleep
-            .rule(r_clump, Params::default().gravity.norm(), dt),
+        sleep: job.sleep.rule(
+            mix.smallest_circumscribed_radius(),
+            Params::default().gravity.norm(),
+            dt,
+        ),
         ..Params::default()
     };
     job.stability.apply(&mut params, job.free_fall_overlap());
-    let height = generation_height(&geom, job.n_part(), r_clump);
+    let height = generation_height(&geom, &mix, job.n_part());
     CollapseContext {
         geom,
-        grain,
+        mix,
         params,
         height,
     }
@@ -63,9 +64,7 @@ pub(super) fn start_collapse(
     sample: &Sample,
 ) -> Result<Option<CollapseStart>, RunError> {
     let ctx = collapse_context(job);
-    let mut world = run_world(
-        sample, job.rho, ctx.params, &ctx.geom, ctx.height, &ctx.grain,
-    );
+    let mut world = run_world(sample, job.rho, ctx.params, &ctx.geom, ctx.height, &ctx.mix);
     if let Err(u) = world.step() {
         r.diagnostics.unstable_step = Some(u.step);
         r.diagnostics.unstable_reason = Some(u.reason);

@@ -8,7 +8,7 @@ use super::{RunError, RunOptions, interrupted};
 use crate::scene::generation::GenerationError;
 use crate::scene::{
     DeviceGeometry, DeviceKind, GenerationSpec, GenerationStart, GrainSpec, RunStatus, Sample,
-    StabilityChecks, cache, generate,
+    SizeSpec, StabilityChecks, cache, generate,
 };
 use serde::Serialize;
 use std::time::Instant;
@@ -22,6 +22,9 @@ struct GenerationKey<'a> {
     /// The job's own grain (left out for the model's default, so older keys stand).
     #[serde(skip_serializing_if = "Option::is_none")]
     grain: Option<&'a GrainSpec>,
+    /// The size distribution (left out for one size).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sizes: Option<&'a SizeSpec>,
     geometry: &'a DeviceGeometry,
     n_part: usize,
     rho: f64,
@@ -52,6 +55,7 @@ pub fn generation_key(job: &Job, dt: f64) -> String {
         device: job.device,
         model: job.model,
         grain: job.grain.as_ref(),
+        sizes: job.sizes.as_ref(),
         geometry: &job.device_geometry(),
         n_part: job.n_part(),
         rho: job.rho,
@@ -87,7 +91,7 @@ pub fn generation_spec(job: &Job) -> GenerationSpec {
         seed: job.seed,
         stop: job.stop.clone(),
         stability: job.stability.clone(),
-        grain: job.grain(),
+        mix: job.mix(),
     }
 }
 
@@ -198,6 +202,9 @@ impl GenerationReport {
                 d.energy_error_generation = Some(s.energy_error);
                 d.phase = "collapse".into();
                 r.initial_particles = sample.bodies.len();
+                if let Some(sizes) = &mut r.sizes {
+                    sizes.count_sample(sample.bodies.iter().map(|b| b.template));
+                }
                 Some(sample)
             }
             Err(GenerationError::NotSettled {

@@ -10,7 +10,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 mod fill;
 
-pub use crate::scene::{Grain, GrainSpec, Model};
+pub use crate::scene::{Grain, GrainMix, GrainSpec, Model, SizeSpec};
 
 /// The moving wall's speed-up factor `V / V_ref`, or an instant release.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -192,6 +192,11 @@ pub struct Job {
     /// their keys.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grain: Option<GrainSpec>,
+    /// The size distribution (docs/physics.md#size-distributions): classes of the grain (or
+    /// of other grains) with mass or number fractions, or a continuous law cut into
+    /// classes; left out for one size.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sizes: Option<SizeSpec>,
     /// Grains placed by the generation; default: the device's reference count.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub n_part: Option<usize>,
@@ -291,6 +296,7 @@ impl Job {
             device,
             model: Model::Clump,
             grain: None,
+            sizes: None,
             n_part: None,
             seed: 0,
             rho: default_rho(),
@@ -319,25 +325,26 @@ impl Job {
         serde_json::from_str(text).map_err(|e| format!("invalid job: {e}"))
     }
 
-    /// Parses a job file's text, reading a grain file it names from `folder` (the job
-    /// file's own) into the job.
+    /// Parses a job file's text, reading the grain files it names (its own grain, a size
+    /// class's) from `folder` (the job file's own) into the job.
     pub fn from_json_beside(text: &str, folder: &std::path::Path) -> Result<Self, String> {
         let mut job = Self::from_json(text);
         if job.is_err()
             && let Ok(mut v) = serde_json::from_str::<serde_json::Value>(text)
-            && v.get("grain")
-                .and_then(|g| g.as_str())
-                .is_some_and(crate::scene::grain::is_file_name)
         {
+            let before = v.clone();
             crate::scene::grain::inline_grain_file(&mut v, folder)?;
-            job = serde_json::from_value(v).map_err(|e| format!("invalid job: {e}"));
+            if v != before {
+                job = serde_json::from_value(v).map_err(|e| format!("invalid job: {e}"));
+            }
         }
         job
     }
 
-    /// The time step of a filled job and `t_ref = sqrt(m_min / K_n)`, s.
+    /// The time step of a filled job and `t_ref = sqrt(m_min / K_n)`, s (`m_min`: the
+    /// lightest size class's grain).
     pub fn time_step(&self) -> (f64, f64) {
-        let t_ref = (self.rho * self.grain().volume() / self.contact.kn).sqrt();
+        let t_ref = (self.rho * self.mix().lightest_volume() / self.contact.kn).sqrt();
         let dt = self
             .dt
             .unwrap_or_else(|| self.dt_fraction.expect("filled job") * t_ref);
@@ -348,7 +355,7 @@ impl Job {
     /// the generation container, which is the longest fall of both phases.
     pub fn free_fall_overlap(&self) -> f64 {
         crate::scene::free_fall_overlap(
-            &self.grain(),
+            &self.mix(),
             self.rho,
             self.contact.kn,
             &self.device_geometry(),
@@ -364,6 +371,20 @@ impl Job {
     /// The job's grain, resolved (of a filled job: always valid).
     pub fn grain(&self) -> Grain {
         Grain::resolve(self.grain.as_ref(), self.model).expect("a filled job's grain resolves")
+    }
+
+    /// The job's size classes: its grain alone, or the classes of `sizes` (of a filled job:
+    /// always valid).
+    pub fn mix(&self) -> GrainMix {
+        self.mix_checked().expect("a filled job's sizes resolve")
+    }
+
+    pub(crate) fn mix_checked(&self) -> Result<GrainMix, String> {
+        let grain = Grain::resolve(self.grain.as_ref(), self.model)?;
+        match &self.sizes {
+            None => Ok(GrainMix::single(grain)),
+            Some(s) => GrainMix::resolve(&grain, s, self.model),
+        }
     }
 
     /// The resolved device lengths (of a filled job, its `geometry` as given).

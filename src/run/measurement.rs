@@ -74,7 +74,8 @@ impl MeasurementReport {
     }
 }
 
-/// `N_side = L_eta / (v_grain (1 + e_0))^(1/3)` ([`RunResult::n_side`]).
+/// `N_side = L_eta / (v_grain (1 + e_0))^(1/3)` ([`RunResult::n_side`]), `v_grain` the
+/// mean grain volume by number.
 fn n_side(job: &Job, m: &Measurements) -> Option<f64> {
     if job.model != Model::Clump {
         return None;
@@ -84,7 +85,7 @@ fn n_side(job: &Job, m: &Measurements) -> Option<f64> {
         DeviceGeometry::Axisymmetric { r_cyl, .. } => r_cyl,
     };
     let e0 = m.void_ratio_initial_reference.or(m.void_ratio_initial)?;
-    let v = job.grain().volume();
+    let v = job.mix().mean_volume();
     Some(l_eta / (v * (1.0 + e0)).cbrt())
 }
 

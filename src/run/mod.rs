@@ -190,7 +190,7 @@ fn resume(
             stage_s,
         } => {
             let ctx = collapse_context(job);
-            let mut world = empty_run_world(ctx.params.clone(), &ctx.geom, ctx.height, &ctx.grain);
+            let mut world = empty_run_world(ctx.params.clone(), &ctx.geom, ctx.height, &ctx.mix);
             world
                 .restore_state(&saved.world)
                 .map_err(Resume::Unusable)?;
@@ -248,6 +248,8 @@ pub(crate) fn fresh_result(job: &Job, warnings: Vec<String>) -> RunResult {
         grain_elongation: index(|i| i.elongation),
         grain_flatness: index(|i| i.flatness),
         grain_aspect_ratio: index(|i| i.aspect_ratio),
+        size_ratio: job.sizes.as_ref().map(|_| job.mix().size_ratio()),
+        sizes: result::SizesReport::of(job),
         sample_from_cache: false,
         sample_file: None,
         diagnostics: Diagnostics {
@@ -264,6 +266,7 @@ pub(crate) fn fresh_result(job: &Job, warnings: Vec<String>) -> RunResult {
             .err()
             .map(|e| format!("the grain's shape indices are missing: {e}"))
             .into_iter()
+            .chain(job.mix().notes().iter().cloned())
             .collect(),
         warnings,
         measurements: Measurements::default(),

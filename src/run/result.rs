@@ -74,6 +74,13 @@ pub struct RunResult {
     pub grain_flatness: Option<f64>,
     #[serde(default)]
     pub grain_aspect_ratio: Option<f64>,
+    /// The size classes (docs/physics.md#size-distributions): largest over smallest
+    /// volume-equivalent diameter, and the table of classes with what the sample realised.
+    /// Left out for one size.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size_ratio: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sizes: Option<SizesReport>,
     pub sample_from_cache: bool,
     pub sample_file: Option<String>,
     pub diagnostics: Diagnostics,
@@ -102,6 +109,90 @@ pub struct RunResult {
     /// The filled job (kept in the jobs table, so no part of the schema).
     #[schemars(skip)]
     pub job: Job,
+}
+
+/// A run's size classes, largest first (the world's templates in order).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct SizesReport {
+    /// What the given fractions counted: `mass` or `number`.
+    pub basis: String,
+    /// How a continuous law was cut into the classes (none for a table).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub discretisation: Option<String>,
+    pub classes: Vec<SizeClassReport>,
+}
+
+/// One size class: its grain and size, its shares as asked, and what the generation placed
+/// and the settled sample kept.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct SizeClassReport {
+    pub grain_name: String,
+    pub grain_hash: String,
+    /// Factor on the grain the class was made from.
+    pub scale: f64,
+    /// Diameter of the sphere of the class's volume, m.
+    pub diameter_m: f64,
+    pub volume_m3: f64,
+    pub mass_fraction: f64,
+    pub number_fraction: f64,
+    /// Grains placed by the generation (the counts follow the number fractions).
+    pub placed: usize,
+    /// Grains of the class in the settled sample, and their share of its mass (0 before
+    /// the sample exists).
+    pub in_sample: usize,
+    pub sample_mass_fraction: f64,
+}
+
+impl SizesReport {
+    /// The classes of a job with `sizes`, before the generation.
+    pub fn of(job: &Job) -> Option<Self> {
+        job.sizes.as_ref()?;
+        let mix = job.mix();
+        let placed = mix.counts(job.n_part());
+        Some(Self {
+            basis: mix.basis().name().to_string(),
+            discretisation: mix.discretisation().map(str::to_string),
+            classes: mix
+                .classes()
+                .iter()
+                .zip(placed)
+                .map(|(c, placed)| SizeClassReport {
+                    grain_name: c.grain.name().to_string(),
+                    grain_hash: c.grain.hash().to_string(),
+                    scale: c.scale,
+                    diameter_m: c.grain.volume_diameter(),
+                    volume_m3: c.grain.volume(),
+                    mass_fraction: c.mass_fraction,
+                    number_fraction: c.number_fraction,
+                    placed,
+                    in_sample: 0,
+                    sample_mass_fraction: 0.0,
+                })
+                .collect(),
+        })
+    }
+
+    /// Counts the settled sample's grains by class (`templates`: each grain's class).
+    pub fn count_sample(&mut self, templates: impl Iterator<Item = u32>) {
+        for c in &mut self.classes {
+            c.in_sample = 0;
+        }
+        for t in templates {
+            self.classes[t as usize].in_sample += 1;
+        }
+        let mass: f64 = self
+            .classes
+            .iter()
+            .map(|c| c.in_sample as f64 * c.volume_m3)
+            .sum();
+        for c in &mut self.classes {
+            c.sample_mass_fraction = if mass > 0.0 {
+                c.in_sample as f64 * c.volume_m3 / mass
+            } else {
+                0.0
+            };
+        }
+    }
 }
 
 /// The fields of a result that depend on the machine, the file system or the run's

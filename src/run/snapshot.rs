@@ -6,7 +6,7 @@ use nalgebra::Point3;
 
 /// The grains (with their member spheres) and touching contacts of `world` in `device`.
 pub fn snapshot_of(world: &mut World, device: Device) -> Snapshot {
-    let grain_diameter = 2.0 * crate::scene::circumscribed_radius(&world.templates()[0]);
+    let grain_diameter = grain_diameter(world);
     let spheres = world.spheres().clone();
     let b = world.bodies();
     let mut bodies: Vec<Body> = (0..b.len())
@@ -43,4 +43,21 @@ pub fn snapshot_of(world: &mut World, device: Device) -> Snapshot {
         bodies,
         contacts,
     }
+}
+
+/// The grain diameter the measurements' grids and windows use (`d_clump`): the
+/// circumscribed diameter of the one grain, or of a mix the mean over its grains weighted
+/// by mass (the grains that make up most of the heap set its scale).
+fn grain_diameter(world: &World) -> f64 {
+    let radii = crate::scene::circumscribed_radii(world);
+    if radii.len() == 1 {
+        return 2.0 * radii[0];
+    }
+    let b = world.bodies();
+    let (mut md, mut m) = (0.0, 0.0);
+    for k in 0..b.len() {
+        md += b.mass[k] * 2.0 * radii[b.template[k] as usize];
+        m += b.mass[k];
+    }
+    if m > 0.0 { md / m } else { 2.0 * radii[0] }
 }

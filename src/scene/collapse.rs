@@ -60,9 +60,9 @@ pub fn run_world(
     params: Params,
     geom: &DeviceGeometry,
     wall_height: f64,
-    grain: &super::Grain,
+    mix: &super::GrainMix,
 ) -> World {
-    let mut world = empty_run_world(params, geom, wall_height, grain);
+    let mut world = empty_run_world(params, geom, wall_height, mix);
     sample.add_to(&mut world, rho);
     world
 }
@@ -72,9 +72,9 @@ pub fn empty_run_world(
     params: Params,
     geom: &DeviceGeometry,
     wall_height: f64,
-    grain: &super::Grain,
+    mix: &super::GrainMix,
 ) -> World {
-    let mut world = grain.world(params);
+    let mut world = mix.world(params);
     for wall in device_walls(geom, wall_height, Stage::Run) {
         world.add_wall(wall);
     }
@@ -96,11 +96,13 @@ pub fn collapse(
     stop: &StopRules,
     observer: &mut dyn Observer,
 ) -> Result<CollapseOutcome, Interrupted> {
-    let r_clump = super::circumscribed_radius(&world.templates()[0]);
+    let radii = super::circumscribed_radii(world);
     let mut s = state;
     // The stopping rule watches the grains still in the container.
     let kinetic_energy = |b: &crate::dem::Bodies| {
-        kinetic_energy_of(b, |k| is_in_container(geom, &b.position[k], r_clump))
+        kinetic_energy_of(b, |k| {
+            is_in_container(geom, &b.position[k], radii[b.template[k] as usize])
+        })
     };
     let mut unstable = None;
     let progress = |world: &mut World, s: &CollapseState, ke: f64| Progress {
@@ -129,7 +131,8 @@ pub fn collapse(
                 unstable = Some(e);
                 break 'run RunStatus::Unstable;
             }
-            if let Some(mask) = lost_mask(geom, &world.bodies().position, r_clump) {
+            let b = world.bodies();
+            if let Some(mask) = lost_mask(geom, &b.position, &b.template, &radii) {
                 s.lost += world.remove_bodies(&mask).len();
             }
             s.peak = s.peak.max(kinetic_energy(world.bodies()));

@@ -26,13 +26,14 @@ pub struct CollapseState {
 impl CollapseState {
     /// The state before the collapse's first step.
     pub fn start(world: &World, geom: &DeviceGeometry, release: Release) -> Self {
-        let r_clump = super::circumscribed_radius(&world.templates()[0]);
+        let radii = super::circumscribed_radii(world);
+        let b = world.bodies();
         Self {
             drive: WallDrive::new(geom, release, world),
             start_steps: world.step_count(),
             lost: 0,
-            peak: kinetic_energy_of(world.bodies(), |k| {
-                is_in_container(geom, &world.bodies().position[k], r_clump)
+            peak: kinetic_energy_of(b, |k| {
+                is_in_container(geom, &b.position[k], radii[b.template[k] as usize])
             }),
             unbalanced: f64::INFINITY,
         }

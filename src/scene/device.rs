@@ -132,7 +132,13 @@ impl DeviceGeometry {
     /// The study's lengths, the container's scaled by `(n_part / N_ref)^(1/3)` (not the ridge
     /// or the rim), then the overrides.
     pub fn resolve(kind: DeviceKind, n_part: usize, o: &Geometry) -> Self {
-        let s = (n_part as f64 / kind.reference_count() as f64).cbrt();
+        Self::resolve_scaled(kind, n_part as f64 / kind.reference_count() as f64, o)
+    }
+
+    /// The lengths scaled by the cube root of `volume_ratio`, the sample's solid volume
+    /// over the reference sample's.
+    pub fn resolve_scaled(kind: DeviceKind, volume_ratio: f64, o: &Geometry) -> Self {
+        let s = volume_ratio.cbrt();
         let cloud_fraction = o.cloud_fraction.unwrap_or(DEFAULT_CLOUD_FRACTION);
         match kind {
             DeviceKind::PlaneStrain => Self::PlaneStrain {

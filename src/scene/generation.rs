@@ -9,10 +9,10 @@
 //! energy below `generation_ke_ratio_unbalanced` of its peak.
 
 use super::device::DeviceGeometry;
-use super::grain::Grain;
 use super::kinetic::kinetic_energy;
 use super::observer::{Flow, Observer, Phase, PhaseState, Progress};
 use super::sample::{Sample, SettleReport};
+use super::sizes::GrainMix;
 use super::stability::free_fall_overlap;
 use super::stop::{StopRules, at_rest};
 use super::walls::{Stage, device_walls};
@@ -37,7 +37,8 @@ pub struct GenerationSpec {
     pub seed: u64,
     pub stop: StopRules,
     pub stability: super::StabilityChecks,
-    pub grain: Grain,
+    /// The size classes (one for a single grain); class `k` is the world's template `k`.
+    pub mix: GrainMix,
 }
 
 #[derive(Debug, Clone, thiserror::Error)]
@@ -67,19 +68,36 @@ pub enum GenerationError {
     Interrupted { step: u64 },
 }
 
-/// Height of the generation container: the cloud at `cloud_fraction` over the base, and at
-/// least the real container.
-pub fn generation_height(geom: &DeviceGeometry, n_part: usize, r_clump: f64) -> f64 {
-    let v_circ = 4.0 / 3.0 * std::f64::consts::PI * r_clump.powi(3);
-    let h = n_part as f64 * v_circ / (geom.cloud_fraction() * geom.base_area());
-    h.max(geom.container_height()) + 2.0 * r_clump
+/// Height of the generation container: the cloud of `n_part` grains' circumscribed
+/// spheres (by class) at `cloud_fraction` over the base, at least the real container, and
+/// the largest grain's diameter over it.
+pub fn generation_height(geom: &DeviceGeometry, mix: &GrainMix, n_part: usize) -> f64 {
+    let v_circ = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let radii = mix.circumscribed_radii();
+    let solid: f64 = mix
+        .counts(n_part)
+        .iter()
+        .zip(&radii)
+        .map(|(&n, &r)| n as f64 * v_circ(r))
+        .sum();
+    let h = solid / (geom.cloud_fraction() * geom.base_area());
+    h.max(geom.container_height()) + 2.0 * mix.largest_circumscribed_radius()
+}
+
+/// Each grain's class (its template), largest class first, as [`GrainMix::counts`] shares
+/// `n_part` out.
+fn class_of_each(mix: &GrainMix, n_part: usize) -> Vec<usize> {
+    mix.counts(n_part)
+        .iter()
+        .enumerate()
+        .flat_map(|(k, &n)| std::iter::repeat_n(k, n))
+        .collect()
 }
 
 /// The generation's world: the run's parameters with the generation friction and damping,
 /// the tall container, no grains yet.
 pub fn generation_world(spec: &GenerationSpec) -> World {
-    let r_clump = spec.grain.circumscribed_radius();
-    let height = generation_height(&spec.geometry, spec.n_part, r_clump);
+    let height = generation_height(&spec.geometry, &spec.mix, spec.n_part);
     let mut contact = spec.contact.clone();
     contact.friction_override_deg = Some(spec.phi_gen);
     contact.wall_friction_override_deg = spec.phi_gen_wall;
@@ -92,14 +110,14 @@ pub fn generation_world(spec: &GenerationSpec) -> World {
         ..Params::default()
     };
     let free_fall = free_fall_overlap(
-        &spec.grain,
+        &spec.mix,
         spec.rho,
         spec.contact.kn,
         &spec.geometry,
         spec.n_part,
     );
     spec.stability.apply(&mut params, free_fall);
-    let mut world = spec.grain.world(params);
+    let mut world = spec.mix.world(params);
     for wall in device_walls(&spec.geometry, height, Stage::Generation) {
         world.add_wall(wall);
     }
@@ -119,17 +137,19 @@ pub fn generate(
     start: GenerationStart,
     observer: &mut dyn Observer,
 ) -> Result<Sample, GenerationError> {
-    let r_clump = spec.grain.circumscribed_radius();
+    let radii = spec.mix.circumscribed_radii();
     let (mut world, peak) = match start {
         GenerationStart::Resumed { world, peak } => (*world, peak),
         GenerationStart::Fresh => {
             let mut world = generation_world(spec);
-            let height = generation_height(&spec.geometry, spec.n_part, r_clump);
+            let height = generation_height(&spec.geometry, &spec.mix, spec.n_part);
             let mut rng = ChaCha8Rng::seed_from_u64(spec.seed ^ 0x0c10_0d5e_ed00_0001);
-            let centres = random_cloud(&spec.geometry, spec.n_part, r_clump, height, &mut rng)?;
-            for c in centres {
+            let classes = class_of_each(&spec.mix, spec.n_part);
+            let r: Vec<f64> = classes.iter().map(|&k| radii[k]).collect();
+            let centres = random_cloud(&spec.geometry, &r, height, &mut rng)?;
+            for (c, &k) in centres.into_iter().zip(&classes) {
                 let q = random_orientation(&mut rng);
-                world.add_body(0, spec.rho, c, q, Vector3::zeros(), Vector3::zeros());
+                world.add_body(k, spec.rho, c, q, Vector3::zeros(), Vector3::zeros());
             }
             (world, 0.0)
         }
@@ -137,11 +157,9 @@ pub fn generate(
     let report = settle(&mut world, spec, peak, observer)?;
     // Keep what lies inside the real container: the whole grain below its top.
     let top = spec.geometry.container_height();
-    let keep: Vec<bool> = world
-        .bodies()
-        .position
-        .iter()
-        .map(|p| p.z + r_clump <= top)
+    let b = world.bodies();
+    let keep: Vec<bool> = (0..b.len())
+        .map(|k| b.position[k].z + radii[b.template[k] as usize] <= top)
         .collect();
     Ok(Sample::from_world(&world, &keep, report))
 }
@@ -238,17 +256,18 @@ fn random_orientation(rng: &mut ChaCha8Rng) -> UnitQuaternion<f64> {
     ))
 }
 
-/// Random sequential placement of `n` circumscribed spheres of radius `r`, none closer than
-/// `2r` to another and none through a wall, in the container of height `height`.
+/// Random sequential placement of circumscribed spheres of radii `radii`, in their order,
+/// none overlapping another and none through a wall, in the container of height `height`.
 fn random_cloud(
     geom: &DeviceGeometry,
-    n: usize,
-    r: f64,
+    radii: &[f64],
     height: f64,
     rng: &mut ChaCha8Rng,
 ) -> Result<Vec<Vector3<f64>>, GenerationError> {
     const TRIES_PER_GRAIN: usize = 20_000;
-    let cell = 2.0 * r;
+    let n = radii.len();
+    // Cells a largest diameter wide: every overlap lies within a cell's neighbours.
+    let cell = 2.0 * radii.iter().copied().fold(0.0, f64::max);
     let key = |p: &Vector3<f64>| {
         (
             (p.x / cell).floor() as i64,
@@ -258,7 +277,7 @@ fn random_cloud(
     };
     let mut grid: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
     let mut placed: Vec<Vector3<f64>> = Vec::with_capacity(n);
-    let draw = |rng: &mut ChaCha8Rng| -> Vector3<f64> {
+    let draw = |rng: &mut ChaCha8Rng, r: f64| -> Vector3<f64> {
         let z = rng.random_range(r..height - r);
         match *geom {
             DeviceGeometry::PlaneStrain { l_par, w_par, .. } => Vector3::new(
@@ -274,17 +293,19 @@ fn random_cloud(
             }
         }
     };
-    for _ in 0..n {
+    for &r in radii {
         let mut ok = None;
         for _ in 0..TRIES_PER_GRAIN {
-            let p = draw(rng);
+            let p = draw(rng, r);
             let (i, j, k) = key(&p);
             let free = (-1..=1).all(|di| {
                 (-1..=1).all(|dj| {
                     (-1..=1).all(|dk| {
                         grid.get(&(i + di, j + dj, k + dk)).is_none_or(|v| {
-                            v.iter()
-                                .all(|&q| (placed[q] - p).norm_squared() >= cell * cell)
+                            v.iter().all(|&q| {
+                                let gap = radii[q] + r;
+                                (placed[q] - p).norm_squared() >= gap * gap
+                            })
                         })
                     })
                 })
@@ -302,4 +323,36 @@ fn random_cloud(
         placed.push(p);
     }
     Ok(placed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Mixed radii, largest first: no two circumscribed spheres overlap and none crosses a
+    /// wall of the box or its floor.
+    #[test]
+    fn the_cloud_keeps_mixed_sizes_apart() {
+        let geom = DeviceGeometry::resolve(
+            super::super::DeviceKind::PlaneStrain,
+            2150,
+            &Default::default(),
+        );
+        let DeviceGeometry::PlaneStrain { l_par, w_par, .. } = geom else {
+            unreachable!()
+        };
+        let mut radii = vec![0.006; 50];
+        radii.extend(vec![0.002; 400]);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let height = 0.3;
+        let c = random_cloud(&geom, &radii, height, &mut rng).unwrap();
+        for i in 0..c.len() {
+            let (p, r) = (c[i], radii[i]);
+            assert!(p.x >= r && p.x <= l_par - r && p.y >= r && p.y <= w_par - r);
+            assert!(p.z >= r && p.z <= height - r);
+            for k in 0..i {
+                assert!((c[k] - p).norm() >= radii[k] + r, "{k} and {i} overlap");
+            }
+        }
+    }
 }

@@ -31,20 +31,41 @@ fn beyond(geom: &DeviceGeometry, p: &Vector3<f64>, margin: f64, r_clump: f64) ->
         }
 }
 
-/// One flag per body, lost or not; `None` (and no allocation) when none is, as in most
-/// steps.
+/// One flag per body, lost or not (body `k` of template `templates[k]`, whose
+/// circumscribed radius is `radii[templates[k]]`); `None` (and no allocation) when none
+/// is, as in most steps.
 pub fn lost_mask(
     geom: &DeviceGeometry,
     positions: &[Vector3<f64>],
-    r_clump: f64,
+    templates: &[u32],
+    radii: &[f64],
 ) -> Option<Vec<bool>> {
-    positions
-        .iter()
-        .any(|p| is_lost(geom, p, r_clump))
-        .then(|| {
-            positions
-                .iter()
-                .map(|p| is_lost(geom, p, r_clump))
-                .collect()
-        })
+    let lost = |k: usize| is_lost(geom, &positions[k], radii[templates[k] as usize]);
+    (0..positions.len())
+        .any(lost)
+        .then(|| (0..positions.len()).map(lost).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each grain is lost by its own class's radius: past the ridge by 1.5 small radii, a
+    /// small grain is lost and a large one (twice the radius) is not.
+    #[test]
+    fn each_grain_is_lost_by_its_own_radius() {
+        let geom = DeviceGeometry::resolve(
+            super::super::DeviceKind::PlaneStrain,
+            2150,
+            &Default::default(),
+        );
+        let DeviceGeometry::PlaneStrain { l_par, .. } = geom else {
+            unreachable!()
+        };
+        let radii = [0.005, 0.0025];
+        let p = Vector3::new(l_par + 1.5 * 0.0025, 0.05, 0.01);
+        let mask = lost_mask(&geom, &[p, p], &[0, 1], &radii).unwrap();
+        assert_eq!(mask, vec![false, true]);
+        assert!(lost_mask(&geom, &[p], &[0], &radii).is_none());
+    }
 }

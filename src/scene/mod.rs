@@ -12,6 +12,7 @@ pub mod kinetic;
 pub mod loss;
 pub mod observer;
 pub mod sample;
+pub mod sizes;
 pub mod sleep;
 pub mod stability;
 pub mod stop;
@@ -27,10 +28,16 @@ pub use generation::{
 pub use grain::{Grain, GrainSpec, Model};
 pub use observer::{Flow, Observer, Phase, PhaseState, Progress, Silent};
 pub use sample::{Sample, SampleBody, SettleReport};
+pub use sizes::{GrainMix, SizeSpec};
 pub use sleep::SleepSpec;
 pub use stability::{OverlapRule, StabilityChecks, free_fall_overlap};
 pub use stop::StopRules;
 pub use walls::{Release, Stage, WallDrive, device_walls};
+
+/// Each template's circumscribed radius (`r_clump` of each size class), by template index.
+pub fn circumscribed_radii(world: &crate::dem::World) -> Vec<f64> {
+    world.templates().iter().map(circumscribed_radius).collect()
+}
 
 /// Radius of the sphere about the centre of mass that holds the whole grain (`r_clump`).
 pub fn circumscribed_radius(t: &crate::dem::ClumpTemplate) -> f64 {

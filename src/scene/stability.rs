@@ -11,6 +11,7 @@
 
 use super::device::DeviceGeometry;
 use super::grain::Grain;
+use super::sizes::GrainMix;
 use crate::dem::Params;
 use serde::{Deserialize, Serialize};
 
@@ -59,17 +60,22 @@ impl Default for StabilityChecks {
 }
 
 /// The scene's free-fall overlap: [`impact_overlap`] after a fall through the whole
-/// generation container of `geometry` for `n_part` grains, the longest fall of both phases.
+/// generation container of `geometry` for `n_part` grains, the longest fall of both phases,
+/// for the size class that overlaps most (the overlap over the contact radius grows as the
+/// square root of a grain's scale).
 pub fn free_fall_overlap(
-    grain: &Grain,
+    mix: &GrainMix,
     rho: f64,
     kn: f64,
     geometry: &DeviceGeometry,
     n_part: usize,
 ) -> f64 {
-    let r_clump = grain.circumscribed_radius();
-    let height = super::generation_height(geometry, n_part, r_clump);
-    impact_overlap(grain, rho, kn, Params::default().gravity.norm(), height)
+    let height = super::generation_height(geometry, mix, n_part);
+    let g = Params::default().gravity.norm();
+    mix.classes()
+        .iter()
+        .map(|c| impact_overlap(&c.grain, rho, kn, g, height))
+        .fold(0.0, f64::max)
 }
 
 /// The largest overlap a `grain` (density `rho`, kg/m^3) makes on a contact of

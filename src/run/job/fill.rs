@@ -27,6 +27,7 @@ impl Job {
     /// explicitly is the default, left out so that the job's key is the default's.
     fn fill_grain(&mut self) -> Result<(), String> {
         Grain::resolve(self.grain.as_ref(), self.model)?;
+        self.mix_checked()?;
         if matches!(&self.grain, Some(GrainSpec::BuiltIn(n)) if n == self.model.default_grain()) {
             self.grain = None;
         }
@@ -35,7 +36,7 @@ impl Job {
 
     /// `n_part` (the device's reference count by default), `rho` and the wall speed.
     fn fill_size_and_speeds(&mut self, warnings: &mut Vec<String>) -> Result<(), String> {
-        let n_part = self.n_part.unwrap_or(self.device.reference_count());
+        let n_part = self.n_part.unwrap_or_else(|| self.reference_count());
         if n_part == 0 {
             return Err("n_part must be at least 1, got 0".into());
         }
@@ -118,11 +119,32 @@ impl Job {
         Ok(())
     }
 
-    /// The device's lengths for the filled `n_part`, as overrides.
+    /// The grains of the reference sample: the device's count, or with `sizes` as many as
+    /// have the solid volume of that many of the job's grains.
+    fn reference_count(&self) -> usize {
+        let n_ref = self.device.reference_count();
+        if self.sizes.is_none() {
+            return n_ref;
+        }
+        let grain = self.grain().volume();
+        (n_ref as f64 * grain / self.mix().mean_volume()).round() as usize
+    }
+
+    /// The device's lengths for the filled `n_part`, as overrides: scaled by
+    /// `(n_part / N_ref)^(1/3)`, with `sizes` by the cube root of the solid volume over the
+    /// reference sample's (`N_ref` of the job's grain).
     fn fill_geometry(&mut self) -> Result<(), String> {
         reject_other_device_lengths(self.device, &self.geometry)?;
         let n_part = self.n_part.expect("filled above");
-        let geometry = DeviceGeometry::resolve(self.device, n_part, &self.geometry);
+        let mean = self.mix().mean_volume();
+        // A table of the grain alone has the grain's mean volume: it scales as without.
+        let geometry = if self.sizes.is_some() && mean != self.grain().volume() {
+            let solid = n_part as f64 * mean;
+            let reference = self.device.reference_count() as f64 * self.grain().volume();
+            DeviceGeometry::resolve_scaled(self.device, solid / reference, &self.geometry)
+        } else {
+            DeviceGeometry::resolve(self.device, n_part, &self.geometry)
+        };
         validate_geometry(&geometry)?;
         self.geometry = geometry.as_overrides();
         Ok(())

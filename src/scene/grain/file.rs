@@ -12,16 +12,27 @@ pub fn is_file_name(s: &str) -> bool {
 }
 
 /// Replaces a `grain` that names a file, read relative to `folder`, with the grain it holds
-/// (its `name` defaults to the file's stem). Anything else is left as it is.
+/// (its `name` defaults to the file's stem), the job's own and each size class's
+/// (`sizes.classes[i].grain`). Anything else is left as it is.
 pub fn inline_grain_file(job: &mut Value, folder: &Path) -> Result<(), String> {
-    let Some(Value::String(name)) = job.get("grain") else {
+    inline_one(job, folder)?;
+    if let Some(Value::Array(classes)) = job.pointer_mut("/sizes/classes") {
+        for class in classes {
+            inline_one(class, folder)?;
+        }
+    }
+    Ok(())
+}
+
+fn inline_one(holder: &mut Value, folder: &Path) -> Result<(), String> {
+    let Some(Value::String(name)) = holder.get("grain") else {
         return Ok(());
     };
     if !is_file_name(name) {
         return Ok(());
     }
     let spec = read_grain_file(&folder.join(name), name)?;
-    job["grain"] = spec.to_value();
+    holder["grain"] = spec.to_value();
     Ok(())
 }
 

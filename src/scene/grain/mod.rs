@@ -251,6 +251,37 @@ impl Grain {
             .clone()
     }
 
+    /// The grain scaled by `s` about its centre of mass (a size class), named
+    /// `"{name} x{s}"`; `s = 1` is the grain itself. Clumps only: a potential particle's
+    /// rounding and shadow sphere do not scale with a size class.
+    pub fn scaled(&self, s: f64) -> Result<Self, String> {
+        if s == 1.0 {
+            return Ok(self.clone());
+        }
+        if self.0.potential.is_some() {
+            return Err(format!(
+                "grain \"{}\" is a potential particle: size classes scale clump grains only",
+                self.0.name
+            ));
+        }
+        let name = format!("{} x{}", self.0.name, s);
+        let template = self.0.template.scaled(&name, s);
+        let hash = content_hash(&template, None);
+        Ok(Self(Arc::new(Resolved {
+            name,
+            model: self.0.model,
+            hash,
+            template,
+            potential: None,
+            indices: OnceLock::new(),
+        })))
+    }
+
+    /// The diameter of the sphere of the grain's volume, m (the size a size class names).
+    pub fn volume_diameter(&self) -> f64 {
+        (6.0 * self.volume() / std::f64::consts::PI).cbrt()
+    }
+
     /// An empty world of this grain (template 0).
     pub fn world(&self, params: Params) -> World {
         match &self.0.potential {
