@@ -1,8 +1,10 @@
 //! `bench kernel`'s measurement: the settled packings (restored from disk or settled and
 //! saved), timed in rounds over every packing and thread count in turn, each measurement
-//! the same sphere-steps, with the stage split and the checks the command prints.
+//! the same sphere-steps, with the stage split, what explains a rate (spheres per cell,
+//! candidates and contacts per sphere, list rebuilds) and the checks the command prints.
 
-use super::{Settle, SettlePhase, box_of, packings, settle_packing, time_steps};
+use super::{Settle, SettlePhase, box_of_sized, packings, settle_packing_sized, time_steps};
+use crate::dem::neighbors::CellCounts;
 use crate::dem::{Unstable, World};
 use crate::scene::grain::Model;
 use std::io::Write;
@@ -11,12 +13,18 @@ use std::io::Write;
 pub struct Timed {
     pub world: World,
     pub spheres: usize,
+    /// Contacts (with the walls too) and candidate pairs per sphere, before the first round.
     pub contacts: f64,
     pub candidates: f64,
+    /// The broad phase's cell grid before the first round.
+    pub cells: CellCounts,
     /// Per thread count (in `--threads` order): the rate of each round, and the stage split
     /// of the last round.
     pub rates: Vec<Vec<f64>>,
     pub split: Vec<String>,
+    /// Steps run and list rebuilds over every measurement.
+    pub steps_run: u64,
+    pub rebuilds: u64,
 }
 
 impl Timed {
@@ -26,11 +34,19 @@ impl Timed {
         Self {
             contacts: world.contacts().count() as f64 / spheres as f64,
             candidates: world.candidate_pair_count() as f64 / spheres as f64,
+            cells: world.cell_counts(),
             spheres,
             world,
             rates: vec![Vec::new(); threads],
             split: vec![String::new(); threads],
+            steps_run: 0,
+            rebuilds: 0,
         }
+    }
+
+    /// List rebuilds per 1,000 steps over every measurement.
+    pub fn rebuilds_per_1000_steps(&self) -> f64 {
+        1000.0 * self.rebuilds as f64 / self.steps_run.max(1) as f64
     }
 }
 
@@ -55,9 +71,12 @@ pub fn time_rounds(
         for (p, &steps) in packings.iter_mut().zip(&steps) {
             for (t, &threads) in threads.iter().enumerate() {
                 p.world.reset_stage_times();
-                let rebuilds = p.world.rebuild_count();
+                let (rebuilds, step) = (p.world.rebuild_count(), p.world.step_count());
                 p.rates[t].push(time_steps(&mut p.world, steps, threads)?);
-                p.split[t] = stage_split(&p.world, p.world.rebuild_count() - rebuilds);
+                let rebuilt = p.world.rebuild_count() - rebuilds;
+                p.split[t] = stage_split(&p.world, rebuilt);
+                p.rebuilds += rebuilt;
+                p.steps_run += p.world.step_count() - step;
             }
         }
     }
@@ -87,17 +106,34 @@ pub fn settled_packing_of(
     settle: Settle,
     dir: Option<&std::path::Path>,
 ) -> anyhow::Result<World> {
+    settled_packing_sized(model, n, 1.0, settle, dir)
+}
+
+/// [`settled_packing_of`] at size ratio `ratio` (`super::dense_packing_sized`; 1: one size).
+pub fn settled_packing_sized(
+    model: Model,
+    n: usize,
+    ratio: f64,
+    settle: Settle,
+    dir: Option<&std::path::Path>,
+) -> anyhow::Result<World> {
     const SEED: u64 = 1;
-    let grains = match model {
+    if let Some(why) = super::size_ratio_error(ratio) {
+        anyhow::bail!(why);
+    }
+    let mut grains = match model {
         Model::Clump => format!("{n} grains"),
         other => format!("{n} {} grains", other.name()),
     };
+    if ratio != 1.0 {
+        grains = format!("{grains} at size ratio {ratio}");
+    }
     if let Some(dir) = dir {
-        match packings::load(dir, model, n, SEED, &settle) {
+        match packings::load(dir, model, n, SEED, ratio, &settle) {
             Ok(Some(w)) => {
                 eprintln!(
                     "{grains} restored from {} (settled to t = {:.3} s, {} steps)",
-                    packings::path_for(dir, model, n, SEED, &settle).display(),
+                    packings::path_for(dir, model, n, SEED, ratio, &settle).display(),
                     w.time(),
                     w.step_count()
                 );
@@ -109,14 +145,14 @@ pub fn settled_packing_of(
         }
     }
     let mut last_ratio = f64::NAN;
-    let empty = box_of(model, n, SEED);
-    let w = settle_packing(empty, n, SEED, settle, |phase, step, ratio| {
-        last_ratio = ratio;
+    let empty = box_of_sized(model, n, SEED, ratio);
+    let w = settle_packing_sized(empty, n, SEED, ratio, settle, |phase, step, ke| {
+        last_ratio = ke;
         let phase = match phase {
             SettlePhase::Damped => "damped",
             SettlePhase::Undamped => "undamped",
         };
-        eprint!("\rsettling {grains} ({phase}): step {step}, KE/peak {ratio:.1e}   ");
+        eprint!("\rsettling {grains} ({phase}): step {step}, KE/peak {ke:.1e}   ");
         let _ = std::io::stderr().flush();
     })?;
     eprintln!();
@@ -126,7 +162,7 @@ pub fn settled_packing_of(
         w.step_count()
     );
     if let Some(dir) = dir {
-        let path = packings::store(dir, model, n, SEED, &settle, &w)?;
+        let path = packings::store(dir, model, n, SEED, ratio, &settle, &w)?;
         eprintln!("saved to {}", path.display());
     }
     Ok(w)

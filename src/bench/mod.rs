@@ -10,7 +10,9 @@ pub mod models_report;
 pub mod packings;
 
 pub use crate::dem::packing_scene::{
-    Lattice, RHO, box_side, packing_box, packing_params, potential_packing_box,
+    LATTICE_SPACING, Lattice, RHO, box_side, class_counts, class_order, mixed_box_side,
+    mixed_packing_box, mixed_packing_params, mixed_templates, packing_box, packing_params,
+    potential_packing_box, size_ratio_error, small_per_site_side,
 };
 use crate::dem::{Unstable, World};
 use crate::scene::grain::Model;
@@ -65,6 +67,20 @@ pub fn box_of(model: Model, n: usize, seed: u64) -> World {
     }
 }
 
+/// The empty box of `n` grains of `model`'s study grain at size ratio `ratio` (two classes in
+/// equal mass fractions, `dem::packing_scene`): [`box_of`] at `ratio = 1`; the clump only
+/// otherwise.
+pub fn box_of_sized(model: Model, n: usize, seed: u64, ratio: f64) -> World {
+    if ratio == 1.0 {
+        return box_of(model, n, seed);
+    }
+    assert!(
+        model == Model::Clump,
+        "size ratios are for the clump packing"
+    );
+    mixed_packing_box(n, seed, ratio)
+}
+
 /// `n` grains dropped from a loose lattice into a square box and settled by `settle`; the
 /// packing comes back without local damping, as in a collapse.
 pub fn dense_packing(
@@ -76,16 +92,30 @@ pub fn dense_packing(
     settle_packing(packing_box(n, seed), n, seed, settle, progress)
 }
 
-/// [`dense_packing`] of the grains of `w`, an empty box of [`box_of`].
-pub fn settle_packing(
-    mut w: World,
+/// [`dense_packing`] at size ratio `ratio`: the two classes of `dem::packing_scene` in its
+/// box ([`mixed_packing_box`]); at `ratio = 1` [`dense_packing`] itself.
+pub fn dense_packing_sized(
     n: usize,
     seed: u64,
+    ratio: f64,
     settle: Settle,
-    mut progress: impl FnMut(SettlePhase, u64, f64),
+    progress: impl FnMut(SettlePhase, u64, f64),
 ) -> Result<World, Unstable> {
-    let l = box_side(n);
-    let spacing = 2.05 * 5e-3;
+    settle_packing_sized(
+        mixed_packing_box(n, seed, ratio),
+        n,
+        seed,
+        ratio,
+        settle,
+        progress,
+    )
+}
+
+/// The loose lattice the dense packing of `n` grains at size ratio `ratio` drops from: sites
+/// the study's grain fits, as many a side as fit the box.
+fn lattice_for(n: usize, ratio: f64) -> Lattice {
+    let l = mixed_box_side(n, ratio);
+    let spacing = LATTICE_SPACING;
     Lattice {
         per_side: ((l / spacing).floor() as usize).max(1),
         spacing,
@@ -93,7 +123,41 @@ pub fn settle_packing(
         jitter: 2e-4,
         speed: 0.0,
     }
-    .fill(&mut w, n, RHO, seed);
+}
+
+/// `n` grains at size ratio `ratio` on their lattice in `w`, an empty box of
+/// [`box_of_sized`] (the study's lattice of one class at `ratio = 1`).
+pub fn fill_packing(w: &mut World, n: usize, seed: u64, ratio: f64) {
+    let lattice = lattice_for(n, ratio);
+    if ratio == 1.0 {
+        lattice.fill(w, n, RHO, seed);
+    } else {
+        let classes = class_order(n, ratio, seed);
+        lattice.fill_mixed(w, &classes, small_per_site_side(ratio), RHO, seed);
+    }
+}
+
+/// [`dense_packing`] of the grains of `w`, an empty box of [`box_of`].
+pub fn settle_packing(
+    w: World,
+    n: usize,
+    seed: u64,
+    settle: Settle,
+    progress: impl FnMut(SettlePhase, u64, f64),
+) -> Result<World, Unstable> {
+    settle_packing_sized(w, n, seed, 1.0, settle, progress)
+}
+
+/// [`dense_packing_sized`] of the grains of `w`, an empty box of [`box_of_sized`].
+pub fn settle_packing_sized(
+    mut w: World,
+    n: usize,
+    seed: u64,
+    ratio: f64,
+    settle: Settle,
+    mut progress: impl FnMut(SettlePhase, u64, f64),
+) -> Result<World, Unstable> {
+    fill_packing(&mut w, n, seed, ratio);
     let mut peak: f64 = 0.0;
     for (phase, allowance, enough) in [
         (SettlePhase::Damped, settle.max_time_s, settle.ke_ratio),

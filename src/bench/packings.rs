@@ -3,9 +3,10 @@
 //! minutes for 50,000 grains), so that two builds of the program can time the very same
 //! packing, one after the other. The file holds its key (checked on loading: a stale or
 //! colliding file is settled again) and the world's state (`dem::world::saved`). A packing
-//! of potential particles (`bench models`) has the model in its key and its name.
+//! of potential particles (`bench models`) has the model in its key and its name, and a
+//! polydisperse packing (`bench kernel --size-ratio`) its size ratio.
 
-use super::{Settle, box_of};
+use super::{Settle, box_of_sized};
 use crate::codec::{Reader, Writer, write_atomically};
 use crate::dem::World;
 use crate::scene::grain::Model;
@@ -14,9 +15,10 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"AORPACK\0";
 
-/// The packing's identity: what [`super::dense_packing`] builds it from (a clump packing's
-/// key has no model: the files saved before there were two stay valid).
-pub fn key_json(model: Model, n: usize, seed: u64, settle: &Settle) -> String {
+/// The packing's identity: what [`super::dense_packing_sized`] builds it from (a clump
+/// packing's key has no model, and one of a single size no size ratio: the files saved
+/// before there were two stay valid).
+pub fn key_json(model: Model, n: usize, seed: u64, ratio: f64, settle: &Settle) -> String {
     let mut key = serde_json::json!({
         "grains": n,
         "seed": seed,
@@ -30,18 +32,33 @@ pub fn key_json(model: Model, n: usize, seed: u64, settle: &Settle) -> String {
     if model != Model::Clump {
         key["model"] = model.name().into();
     }
+    if ratio != 1.0 {
+        key["size_ratio"] = ratio.into();
+    }
     key.to_string()
 }
 
 /// The file a packing is kept in.
-pub fn path_for(dir: &Path, model: Model, n: usize, seed: u64, settle: &Settle) -> PathBuf {
-    let hash = Sha256::digest(key_json(model, n, seed, settle).as_bytes());
+pub fn path_for(
+    dir: &Path,
+    model: Model,
+    n: usize,
+    seed: u64,
+    ratio: f64,
+    settle: &Settle,
+) -> PathBuf {
+    let hash = Sha256::digest(key_json(model, n, seed, ratio, settle).as_bytes());
     let short: String = hash[..8].iter().map(|b| format!("{b:02x}")).collect();
     let kind = match model {
         Model::Clump => String::new(),
         other => format!("{}-", other.name()),
     };
-    dir.join(format!("packing-{kind}{n}-seed{seed}-{short}.bin"))
+    let sizes = if ratio == 1.0 {
+        String::new()
+    } else {
+        format!("ratio{ratio}-")
+    };
+    dir.join(format!("packing-{kind}{n}-{sizes}seed{seed}-{short}.bin"))
 }
 
 /// The saved packing, or `None` when there is none; a file that holds another key or
@@ -51,9 +68,10 @@ pub fn load(
     model: Model,
     n: usize,
     seed: u64,
+    ratio: f64,
     settle: &Settle,
 ) -> Result<Option<World>, String> {
-    let path = path_for(dir, model, n, seed, settle);
+    let path = path_for(dir, model, n, seed, ratio, settle);
     let Ok(bytes) = std::fs::read(&path) else {
         return Ok(None);
     };
@@ -62,10 +80,10 @@ pub fn load(
     if r.take(8).map_err(in_file)? != MAGIC {
         return Err(in_file("not a saved packing".into()));
     }
-    if r.blob().map_err(in_file)? != key_json(model, n, seed, settle).as_bytes() {
+    if r.blob().map_err(in_file)? != key_json(model, n, seed, ratio, settle).as_bytes() {
         return Err(in_file("it holds another packing".into()));
     }
-    let mut w = box_of(model, n, seed);
+    let mut w = box_of_sized(model, n, seed, ratio);
     // Saved after the settling, which ends without local damping.
     w.set_local_damping(0.0);
     w.restore_state(r.rest()).map_err(in_file)?;
@@ -78,13 +96,14 @@ pub fn store(
     model: Model,
     n: usize,
     seed: u64,
+    ratio: f64,
     settle: &Settle,
     w: &World,
 ) -> anyhow::Result<PathBuf> {
-    let path = path_for(dir, model, n, seed, settle);
+    let path = path_for(dir, model, n, seed, ratio, settle);
     let mut out = Writer::default();
     out.bytes.extend_from_slice(MAGIC);
-    out.blob(key_json(model, n, seed, settle).as_bytes());
+    out.blob(key_json(model, n, seed, ratio, settle).as_bytes());
     out.bytes
         .extend_from_slice(&w.save_state().map_err(anyhow::Error::msg)?);
     write_atomically(&path, &out.bytes)?;
@@ -108,10 +127,12 @@ mod tests {
             rest_ratio: 1e-3,
             rest_max_time_s: 0.0,
         };
-        assert!(load(&dir, CLUMP, 150, 2, &settle).unwrap().is_none());
+        assert!(load(&dir, CLUMP, 150, 2, 1.0, &settle).unwrap().is_none());
         let mut settled = super::super::dense_packing(150, 2, settle, |_, _, _| {}).unwrap();
-        store(&dir, CLUMP, 150, 2, &settle, &settled).unwrap();
-        let mut loaded = load(&dir, CLUMP, 150, 2, &settle).unwrap().expect("saved");
+        store(&dir, CLUMP, 150, 2, 1.0, &settle, &settled).unwrap();
+        let mut loaded = load(&dir, CLUMP, 150, 2, 1.0, &settle)
+            .unwrap()
+            .expect("saved");
         assert_eq!(loaded.params(), settled.params());
         assert_eq!(loaded.contacts().count(), settled.contacts().count());
         settled.run(200).unwrap();
@@ -122,14 +143,14 @@ mod tests {
             max_time_s: 0.5,
             ..settle
         };
-        assert!(load(&dir, CLUMP, 150, 2, &other).unwrap().is_none());
+        assert!(load(&dir, CLUMP, 150, 2, 1.0, &other).unwrap().is_none());
         // A file under the right name holding another key is named, not trusted.
         std::fs::copy(
-            path_for(&dir, CLUMP, 150, 2, &settle),
-            path_for(&dir, CLUMP, 150, 2, &other),
+            path_for(&dir, CLUMP, 150, 2, 1.0, &settle),
+            path_for(&dir, CLUMP, 150, 2, 1.0, &other),
         )
         .unwrap();
-        let why = load(&dir, CLUMP, 150, 2, &other)
+        let why = load(&dir, CLUMP, 150, 2, 1.0, &other)
             .err()
             .expect("a stale file refused");
         assert!(why.contains("another packing"), "{why}");

@@ -3,8 +3,10 @@
 use crate::bench::Settle;
 use crate::bench::compare::median;
 use crate::bench::kernel_rounds::{
-    Timed, peak_rss_kib, per_round, same_on_1_and_2_threads, settled_packing, time_rounds,
+    Timed, peak_rss_kib, per_round, same_on_1_and_2_threads, settled_packing,
+    settled_packing_sized, time_rounds,
 };
+use crate::scene::grain::Model;
 use std::process::ExitCode;
 
 #[derive(clap::Subcommand)]
@@ -54,6 +56,13 @@ pub struct KernelArgs {
     /// Packing sizes (grains).
     #[arg(long, value_delimiter = ',', default_value = "2000,20000")]
     sizes: Vec<usize>,
+    /// Size ratios, the largest over the smallest grain diameter (finite, at least 1): two
+    /// classes in equal mass fractions, the study's grain and it scaled by 1/R (R^3 small
+    /// grains to a large one, --sizes grains in all, in a box of the same solid volume per
+    /// unit area, at 0.3 t_ref of the small grain); 1 is the study's packing of one size.
+    /// Each size is packed at each ratio; the ratios are timed in turn within each round.
+    #[arg(long, value_delimiter = ',', default_value = "1", value_parser = parse_size_ratio)]
+    size_ratio: Vec<f64>,
     /// Thread counts.
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
     threads: Vec<usize>,
@@ -90,6 +99,16 @@ pub struct KernelArgs {
     /// bit), and a packing settled now is saved there.
     #[arg(long)]
     packings: Option<std::path::PathBuf>,
+}
+
+/// A `--size-ratio` value: a finite number of at least 1.
+fn parse_size_ratio(s: &str) -> Result<f64, String> {
+    let rule =
+        "a size ratio is the largest over the smallest diameter, a finite number of at least 1";
+    match s.trim().parse::<f64>() {
+        Ok(r) if crate::bench::size_ratio_error(r).is_none() => Ok(r),
+        _ => Err(format!("{s} is not a size ratio ({rule})")),
+    }
 }
 
 pub fn run(cmd: &BenchCommand) -> anyhow::Result<ExitCode> {
@@ -156,33 +175,29 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
         rest_ratio: a.rest_ratio,
         rest_max_time_s: a.rest_max_time,
     };
+    // Every size at every ratio, size-major: a round times the ratios of a size in turn.
     let mut packings = Vec::new();
+    let mut labels = Vec::new();
     for &n in &a.sizes {
-        packings.push(Timed::new(
-            settled_packing(n, settle, a.packings.as_deref())?,
-            a.threads.len(),
-        ));
+        for &ratio in &a.size_ratio {
+            let world =
+                settled_packing_sized(Model::Clump, n, ratio, settle, a.packings.as_deref())?;
+            packings.push(Timed::new(world, a.threads.len()));
+            labels.push((n, ratio));
+        }
     }
     let rounds = a.repeat.max(1);
     let steps = time_rounds(&mut packings, &a.threads, rounds, a.steps)?;
     eprintln!();
-    println!(
-        "grains  spheres  contacts/sphere  candidates/sphere  threads  sphere-steps/s (median of {rounds})"
-    );
-    for (p, &n) in packings.iter().zip(&a.sizes) {
-        for (t, &threads) in a.threads.iter().enumerate() {
-            println!(
-                "{n:>6}  {:>7}  {:>15.2}  {:>17.2}  {threads:>7}  {:>14.3e}   {}",
-                p.spheres,
-                p.contacts,
-                p.candidates,
-                median(&p.rates[t]),
-                p.split[t]
-            );
-        }
-    }
-    let per_size: Vec<String> = (a.sizes.iter().zip(&steps))
-        .map(|(n, s)| format!("{s} for {n} grains"))
+    print_table(a, &packings, &labels, rounds);
+    let per_size: Vec<String> = (labels.iter().zip(&steps))
+        .map(|((n, ratio), s)| {
+            if a.size_ratio.len() > 1 {
+                format!("{s} for {n} grains at ratio {ratio}")
+            } else {
+                format!("{s} for {n} grains")
+            }
+        })
         .collect();
     println!("timed steps per measurement: {}", per_size.join(", "));
     print_ratios(a, &packings);
@@ -200,10 +215,15 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
         );
     }
     if a.check_threads > 0 {
-        for (p, &n) in packings.iter().zip(&a.sizes) {
+        for (p, &(n, ratio)) in packings.iter().zip(&labels) {
             let same = same_on_1_and_2_threads(&p.world, a.check_threads)?;
+            let at = if ratio == 1.0 {
+                String::new()
+            } else {
+                format!(" at size ratio {ratio}")
+            };
             println!(
-                "{n} grains, {} steps on 1 and on 2 threads from the same state: {}",
+                "{n} grains{at}, {} steps on 1 and on 2 threads from the same state: {}",
                 a.check_threads,
                 if same {
                     "identical positions and velocities"
@@ -219,6 +239,51 @@ fn kernel(a: &KernelArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Median and range, `m [lo, hi]`, with `fmt` for each.
+fn median_range(v: &[f64], fmt: impl Fn(f64) -> String) -> String {
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    format!("{} [{}, {}]", fmt(median(v)), fmt(lo), fmt(hi))
+}
+
+/// Per packing and thread count: its time step; what explains the rate (spheres per occupied cell,
+/// candidates and contacts per sphere, list rebuilds per 1,000 timed steps), the rate's
+/// median and range over the rounds, the rate over the same size's at size ratio 1 (or the
+/// first ratio given), the median and range of per-round ratios, and the last round's
+/// stage split.
+fn print_table(a: &KernelArgs, packings: &[Timed], labels: &[(usize, f64)], rounds: usize) {
+    let base_ratio = if a.size_ratio.contains(&1.0) {
+        1.0
+    } else {
+        a.size_ratio[0]
+    };
+    println!(
+        "grains  size ratio  dt, us  spheres  spheres/cell  candidates/sphere  contacts/sphere  rebuilds/1000 steps  threads  sphere-steps/s, median [min, max] of {rounds}  vs ratio {base_ratio}, median [min, max]"
+    );
+    for (p, &(n, ratio)) in packings.iter().zip(labels) {
+        let base = (packings.iter().zip(labels)).find(|(_, l)| **l == (n, base_ratio));
+        for (t, &threads) in a.threads.iter().enumerate() {
+            let against = match base {
+                Some((b, _)) => {
+                    median_range(&per_round(&p.rates[t], &b.rates[t]), |v| format!("{v:.2}"))
+                }
+                None => "-".into(),
+            };
+            println!(
+                "{n:>6}  {ratio:>10}  {:>6.2}  {:>7}  {:>12.2}  {:>17.2}  {:>15.2}  {:>19.2}  {threads:>7}  {:>38}  {against:>24}   {}",
+                1e6 * p.world.params().dt,
+                p.spheres,
+                p.cells.spheres_per_occupied_cell(),
+                p.candidates,
+                p.contacts,
+                p.rebuilds_per_1000_steps(),
+                median_range(&p.rates[t], |v| format!("{v:.3e}")),
+                p.split[t]
+            );
+        }
+    }
+}
+
 /// The two scaling ratios, each the median of its per-round ratios: the last packing
 /// against the first on the first thread count (linear cost), and every other thread count
 /// against the first on the last packing (parallel gain).
@@ -227,12 +292,19 @@ fn print_ratios(a: &KernelArgs, packings: &[Timed]) {
         let rounds: Vec<String> = r.iter().map(|v| format!("{v:.2}")).collect();
         println!("{what}: {:.2} (rounds {})", median(&r), rounds.join(", "));
     };
+    // At the first size ratio: every `size_ratio.len()`-th packing.
+    let packings: Vec<&Timed> = packings.iter().step_by(a.size_ratio.len()).collect();
+    let at = if a.size_ratio.len() > 1 {
+        format!(", size ratio {}", a.size_ratio[0])
+    } else {
+        String::new()
+    };
     if let (Some(first), Some(last)) = (packings.first(), packings.last())
         && packings.len() > 1
     {
         show(
             format!(
-                "{} against {} grains, {} thread(s)",
+                "{} against {} grains, {} thread(s){at}",
                 a.sizes[a.sizes.len() - 1],
                 a.sizes[0],
                 a.threads[0]
@@ -244,7 +316,7 @@ fn print_ratios(a: &KernelArgs, packings: &[Timed]) {
         for t in 1..a.threads.len() {
             show(
                 format!(
-                    "{} against {} thread(s), {} grains",
+                    "{} against {} thread(s), {} grains{at}",
                     a.threads[t],
                     a.threads[0],
                     a.sizes[a.sizes.len() - 1]

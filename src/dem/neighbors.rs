@@ -45,6 +45,49 @@ pub fn candidate_pairs(
     sort_rows(n, chunks)
 }
 
+/// The cell grid [`candidate_pairs`] builds over these spheres, counted (the benchmark's
+/// statistics; the scan does not use it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellCounts {
+    /// The cells' width, m.
+    pub width: f64,
+    /// Cells of the grid (without its empty border).
+    pub cells: usize,
+    /// Cells that hold a sphere.
+    pub occupied: usize,
+    pub spheres: usize,
+}
+
+impl CellCounts {
+    /// Mean spheres per cell that holds one.
+    pub fn spheres_per_occupied_cell(&self) -> f64 {
+        self.spheres as f64 / self.occupied.max(1) as f64
+    }
+}
+
+/// [`CellCounts`] of the grid over these spheres for a skin of `skin`.
+pub fn cell_counts(position: &[Vector3<f64>], radius: &[f64], skin: f64) -> CellCounts {
+    if position.is_empty() {
+        return CellCounts {
+            width: 0.0,
+            cells: 0,
+            occupied: 0,
+            spheres: 0,
+        };
+    }
+    let grid = Grid::over(position, radius, skin);
+    let mut held = vec![false; grid.n_cells];
+    for p in position {
+        held[grid.cell(p)] = true;
+    }
+    CellCounts {
+        width: grid.h,
+        cells: grid.dims.iter().product(),
+        occupied: held.iter().filter(|h| **h).count(),
+        spheres: position.len(),
+    }
+}
+
 /// The cell grid: cells at least one cut-off wide, with a layer of empty cells on every
 /// side, so that a cell's neighbours need no bounds test; in z-major order the cells
 /// dx = -1, 0, 1 of a row are consecutive, and so are their spheres in the packed copy.

@@ -348,6 +348,14 @@ impl World {
         b.kinetic_at_step[k] - b.mass[k] * self.params.gravity.dot(&b.position[k])
     }
 
+    /// The broad phase's cell grid over the member spheres as they are now, counted (the
+    /// benchmark's statistics; the lists are not touched).
+    pub fn cell_counts(&mut self) -> super::neighbors::CellCounts {
+        self.refresh_layout();
+        let skin = self.skin();
+        super::neighbors::cell_counts(&self.spheres.position, &self.spheres.radius, skin)
+    }
+
     /// `sqrt(m_min / K_n)`, the time scale of the stiffest contact (docs/physics.md#time-step).
     pub fn t_ref(&self) -> f64 {
         let m_min = self
