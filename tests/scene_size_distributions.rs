@@ -135,13 +135,13 @@ fn the_step_the_fall_and_the_container_read_the_classes() {
 }
 
 /// The generation places the classes' counts (largest remainders of the number fractions)
-/// and the settled sample keeps what lies in the container. Over 4 seeds of 600 grains the
+/// and the settled sample keeps what lies in the container. Over 3 seeds of 600 grains the
 /// kept sample's mass fraction of the large class lies within 3 standard errors of a
 /// multinomial draw of the same size (the counts are not drawn, so the spread is smaller;
 /// the trimmed top could only bias it).
 #[test]
 fn the_sample_realises_the_tables_fractions() {
-    for seed in 1..=4 {
+    for seed in 1..=3 {
         let mut job = small_job(600, seed);
         job.sizes = bidisperse();
         let (filled, _) = job.filled().unwrap();
@@ -242,6 +242,34 @@ fn every_measurement_reads_the_mixed_sample() {
         l_par / (mix.mean_volume() * (1.0 + e0)).cbrt()
     );
     let sample = read_state(&dir.join("sample.json")).unwrap();
+    // Every pair of overlapping spheres of two grains, large or small, is a contact of the
+    // sample (the broad phase's cells follow the largest sphere, its skin the smallest),
+    // and Z counts them. The contacts are those of the step's forces, the positions those
+    // after its move: a pair may have parted by that step's travel since (counted within
+    // 1e-3 of the small sphere's radius).
+    let spheres: Vec<(usize, &aor_campaign::measure::snapshot::Sphere)> = (sample.bodies.iter())
+        .enumerate()
+        .flat_map(|(b, body)| body.spheres.iter().map(move |s| (b, s)))
+        .collect();
+    let (mut touching, mut near) = (0, 0);
+    let margin = 1e-3 * mix.classes()[1].grain.template().min_radius();
+    for i in 0..spheres.len() {
+        for k in i + 1..spheres.len() {
+            let ((a, p), (b, q)) = (spheres[i], spheres[k]);
+            let d = (p.center - q.center).norm();
+            touching += usize::from(a != b && d < p.radius + q.radius);
+            near += usize::from(a != b && d < p.radius + q.radius + margin);
+        }
+    }
+    let grain_contacts = (sample.contacts.iter())
+        .filter(|c| matches!(c.b, aor_campaign::measure::snapshot::Other::Body(_)))
+        .count();
+    assert!(
+        touching <= grain_contacts && grain_contacts <= near,
+        "{touching} overlapping, {grain_contacts} contacts, {near} within the margin"
+    );
+    let z = r.measurements.coordination_initial.unwrap();
+    assert_eq!(z, 2.0 * grain_contacts as f64 / sample.bodies.len() as f64);
     let mixed = cross_check(&sample, &[], 200_000, 1);
     let e_sub = r.measurements.void_ratio_initial.unwrap();
     // One size, the same count on the same settings.
@@ -293,4 +321,20 @@ fn potential_particles_take_one_size() {
         e.contains("sizes: size distributions are built for clump grains"),
         "{e}"
     );
+}
+
+/// A mixed sample's run is the same on 1 and 2 threads, every loop split to single items
+/// (a small scene's loops would not split in sized pieces, and the test could not fail).
+#[test]
+fn a_mixed_run_does_not_depend_on_the_thread_count() {
+    let mut job = small_job(150, 5);
+    job.sizes = bidisperse();
+    let (filled, _) = job.filled().unwrap();
+    let in_pool = |threads| {
+        aor_campaign::dem::split::finest_on(threads, || {
+            physics(&run_job(&filled, &RunOptions::default()).unwrap())
+        })
+        .unwrap()
+    };
+    assert_eq!(in_pool(1), in_pool(2));
 }

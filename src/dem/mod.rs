@@ -15,6 +15,7 @@ pub mod packing_scene;
 pub mod params;
 mod pieces;
 pub mod potential;
+pub mod quota;
 mod rows;
 pub mod shape;
 pub mod shape_indices;

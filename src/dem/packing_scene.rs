@@ -12,7 +12,7 @@
 
 use super::potential::PotentialGrain;
 use super::walls::open_box;
-use super::{ClumpTemplate, ContactModel, MemberSphere, Params, World};
+use super::{ClumpTemplate, ContactModel, Params, World};
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
@@ -172,32 +172,11 @@ pub fn size_ratio_error(ratio: f64) -> Option<String> {
     })
 }
 
-/// `t` scaled by `factor` about its centre of mass: member offsets and radii times `factor`,
-/// so the volume times `factor^3` and the inertia times `factor^5` (exact: the union is the
-/// same shape).
-pub fn scaled_template(t: &ClumpTemplate, factor: f64) -> ClumpTemplate {
-    ClumpTemplate {
-        name: format!("{} x{factor}", t.name),
-        members: (t.members.iter())
-            .map(|m| MemberSphere {
-                offset: m.offset * factor,
-                radius: m.radius * factor,
-            })
-            .collect(),
-        volume: t.volume * factor.powi(3),
-        principal_inertia_per_density: t.principal_inertia_per_density * factor.powi(5),
-        inertia_per_density: t.inertia_per_density * factor.powi(5),
-        principal_axes: t.principal_axes,
-        center_of_mass: t.center_of_mass * factor,
-        bounding_radius: t.bounding_radius * factor,
-    }
-}
-
 /// The two classes' templates at size ratio `ratio`: the study's grain, and it scaled by
 /// `1 / ratio`.
 pub fn mixed_templates(ratio: f64) -> Vec<ClumpTemplate> {
     let large = ClumpTemplate::jgs_tetra();
-    let small = scaled_template(&large, 1.0 / ratio);
+    let small = large.scaled(&format!("{} x{}", large.name, 1.0 / ratio), 1.0 / ratio);
     vec![large, small]
 }
 
@@ -206,19 +185,8 @@ pub fn mixed_templates(ratio: f64) -> Vec<ClumpTemplate> {
 /// remainder (a tie to the large class).
 pub fn class_counts(n: usize, ratio: f64) -> [usize; 2] {
     let r3 = ratio.powi(3);
-    let quota = [n as f64 / (1.0 + r3), n as f64 * r3 / (1.0 + r3)];
-    let mut counts = quota.map(|q| q.floor() as usize);
-    let short = n - counts[0] - counts[1];
-    if short > 0 {
-        let first = if quota[0].fract() >= quota[1].fract() {
-            0
-        } else {
-            1
-        };
-        counts[first] += 1;
-        counts[1 - first] += short - 1;
-    }
-    counts
+    let c = super::quota::largest_remainder(n, &[1.0 / (1.0 + r3), r3 / (1.0 + r3)]);
+    [c[0], c[1]]
 }
 
 /// Each grain's class (0: large, 1: small) in fill order: [`class_counts`] of each, shuffled

@@ -242,22 +242,8 @@ impl GrainMix {
     /// Grains of each class among `n`: `n` times the number fractions, rounded by the
     /// largest remainders (ties to the larger class), so that the counts sum to `n`.
     pub fn counts(&self, n: usize) -> Vec<usize> {
-        let exact: Vec<f64> = self
-            .classes
-            .iter()
-            .map(|c| c.number_fraction * n as f64)
-            .collect();
-        let mut counts: Vec<usize> = exact.iter().map(|x| x.floor() as usize).collect();
-        let mut order: Vec<usize> = (0..counts.len()).collect();
-        order.sort_by(|&a, &b| {
-            let (ra, rb) = (exact[a] - exact[a].floor(), exact[b] - exact[b].floor());
-            rb.total_cmp(&ra).then(a.cmp(&b))
-        });
-        let short = n.saturating_sub(counts.iter().sum());
-        for &k in order.iter().cycle().take(short) {
-            counts[k] += 1;
-        }
-        counts
+        let shares: Vec<f64> = self.classes.iter().map(|c| c.number_fraction).collect();
+        crate::dem::quota::largest_remainder(n, &shares)
     }
 }
 
