@@ -105,8 +105,10 @@ fn the_step_the_fall_and_the_container_read_the_classes() {
         }
         _ => unreachable!(),
     }
-    // A fall through the mix's generation container: the overlap over the contact radius,
-    // v sqrt(m / K_n) / r, grows as sqrt(scale), so the large class's is the mix's.
+    // A fall through the mix's generation container, v sqrt(m / K_n) / r: the large grain
+    // landing on a small one at rest presses its contact with its whole mass, so the mix's
+    // is the large class's mass over the small class's radius, twice the large grain's own
+    // on a wall (its radius is twice the small one's).
     let height = generation_height(&filled.device_geometry(), &mix, filled.n_part());
     let v = (2.0 * 9.81 * height).sqrt();
     let overlap = |g: &aor_campaign::scene::Grain| {
@@ -121,7 +123,7 @@ fn the_step_the_fall_and_the_container_read_the_classes() {
     );
     assert_eq!(mixed, filled.free_fall_overlap());
     assert!((overlap(small) / overlap(large) - 0.5f64.sqrt()).abs() < 1e-12);
-    assert!((mixed / overlap(large) - 1.0).abs() < 1e-12, "{mixed}");
+    assert!((mixed / overlap(large) - 2.0).abs() < 1e-12, "{mixed}");
     // Twice the grains double the solid volume: the lengths grow by 2^(1/3).
     let mut twice = job.clone();
     twice.n_part = Some(2 * 9675);

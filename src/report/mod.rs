@@ -94,12 +94,20 @@ pub fn build(
             }
         };
         let rows = job_rows(store, Some(&c.name))?;
-        if let Some(missing) = by
-            .iter()
-            .find(|p| !rows.is_empty() && rows.iter().all(|r| json_path::get(&r.job, p).is_none()))
-        {
+        // A job path, or a result column (`grain_name`, `size_ratio`: a run of one size has
+        // none, and groups as 1).
+        let column = |p: &str| {
+            crate::store::columns::result_columns()
+                .iter()
+                .any(|c| c.name == p)
+        };
+        if let Some(missing) = by.iter().find(|p| {
+            !rows.is_empty()
+                && !column(p)
+                && rows.iter().all(|r| json_path::get(&r.job, p).is_none())
+        }) {
             anyhow::bail!(
-                "--by {missing}: no job of campaign {} has this parameter (a JSON path into the filled job, e.g. device, n_part, contact.phi_pp.normal.mean)",
+                "--by {missing}: no job of campaign {} has this parameter (a JSON path into the filled job, e.g. device, n_part, contact.phi_pp.normal.mean, or a result column such as grain_name or size_ratio)",
                 c.name
             );
         }

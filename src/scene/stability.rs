@@ -60,9 +60,10 @@ impl Default for StabilityChecks {
 }
 
 /// The scene's free-fall overlap: [`impact_overlap`] after a fall through the whole
-/// generation container of `geometry` for `n_part` grains, the longest fall of both phases,
-/// for the size class that overlaps most (the overlap over the contact radius grows as the
-/// square root of a grain's scale).
+/// generation container of `geometry` for `n_part` grains, the longest fall of both phases.
+/// With several size classes the heaviest grain may land on the smallest one resting on the
+/// floor, and press its contact with its whole mass: the mass is the heaviest class's, the
+/// radius the smallest contact radius of any class (with one size, the grain's own).
 pub fn free_fall_overlap(
     mix: &GrainMix,
     rho: f64,
@@ -71,23 +72,24 @@ pub fn free_fall_overlap(
     n_part: usize,
 ) -> f64 {
     let height = super::generation_height(geometry, mix, n_part);
+    let classes = mix.classes().iter().map(|c| &c.grain);
+    let heaviest = classes.clone().map(Grain::volume).fold(0.0, f64::max);
+    let smallest = classes
+        .map(Grain::contact_radius)
+        .fold(f64::INFINITY, f64::min);
     let g = Params::default().gravity.norm();
-    mix.classes()
-        .iter()
-        .map(|c| impact_overlap(&c.grain, rho, kn, g, height))
-        .fold(0.0, f64::max)
+    impact_overlap(rho * heaviest, smallest, kn, g, height)
 }
 
-/// The largest overlap a `grain` (density `rho`, kg/m^3) makes on a contact of
-/// normal stiffness `kn` (N/m) when it lands on a wall after falling `height` (m) under
-/// gravity `g` (m/s^2), as a fraction of its smallest contact radius: the undamped
-/// spring's `v sqrt(m / K_n)` at `v = sqrt(2 g height)`. A wall contact has the grain's
-/// whole mass as its reduced mass, the most any contact of the scene has; the moving walls
-/// slide along their faces, so they add no approach speed.
-fn impact_overlap(grain: &Grain, rho: f64, kn: f64, g: f64, height: f64) -> f64 {
-    let mass = rho * grain.volume();
+/// The largest overlap a grain of mass `mass` (kg) makes on a contact of normal stiffness
+/// `kn` (N/m) when it lands on a wall after falling `height` (m) under gravity `g`
+/// (m/s^2), as a fraction of the contact radius `radius` (m): the undamped spring's
+/// `v sqrt(m / K_n)` at `v = sqrt(2 g height)`. A wall contact has the grain's whole mass
+/// as its reduced mass, the most any contact of the scene has; the moving walls slide
+/// along their faces, so they add no approach speed.
+fn impact_overlap(mass: f64, radius: f64, kn: f64, g: f64, height: f64) -> f64 {
     let speed = (2.0 * g * height).sqrt();
-    speed * (mass / kn).sqrt() / grain.contact_radius()
+    speed * (mass / kn).sqrt() / radius
 }
 
 impl StabilityChecks {
@@ -129,7 +131,8 @@ impl StabilityChecks {
         if self.overlap_rule == OverlapRule::FreeFall && free_fall > 1.0 {
             tracing::warn!(
                 "a free fall through the container overlaps {free_fall:.2} of the contact radius \
-                 at this stiffness: the overlap limit stays at 1 (contact.kn too low for the scene?)"
+                 at this stiffness: the overlap limit stays at 1 (contact.kn too low for the scene, \
+                 or size classes far apart?)"
             );
         }
     }
@@ -145,11 +148,12 @@ mod tests {
         // v = 3.344 m/s, sqrt(m / K_n) = 5.553e-4 s, 1.857e-3 m = 0.599 of the member radius
         // 3.101e-3 m (hand values, to their 4 digits).
         let clump = Grain::default_of(crate::scene::Model::Clump);
-        let f = impact_overlap(&clump, 1111.0, 1200.0, 9.81, 0.57);
+        let (m, r) = (1111.0 * clump.volume(), clump.contact_radius());
+        let f = impact_overlap(m, r, 1200.0, 9.81, 0.57);
         assert!((f - 0.599).abs() < 1e-3, "{f}");
         // Four times the stiffness halves it; four times the height doubles it.
-        let stiff = impact_overlap(&clump, 1111.0, 4800.0, 9.81, 0.57);
-        let tall = impact_overlap(&clump, 1111.0, 1200.0, 9.81, 4.0 * 0.57);
+        let stiff = impact_overlap(m, r, 4800.0, 9.81, 0.57);
+        let tall = impact_overlap(m, r, 1200.0, 9.81, 4.0 * 0.57);
         assert!((stiff / f - 0.5).abs() < 1e-12 && (tall / f - 2.0).abs() < 1e-12);
     }
 

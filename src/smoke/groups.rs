@@ -139,7 +139,12 @@ pub fn covering_set(campaigns: &[Campaign]) -> Vec<SmokeGroup> {
 fn group_of(campaign: &str, params: &BTreeMap<String, Value>, job: &Job) -> SmokeGroup {
     let label = params
         .iter()
-        .map(|(k, v)| format!("{k}={v}"))
+        .map(|(k, v)| match v {
+            Value::Object(_) if k == "sizes" => {
+                format!("{k}={}", crate::scene::SizeSpec::label_of(v))
+            }
+            _ => format!("{k}={v}"),
+        })
         .collect::<Vec<_>>()
         .join(" ");
     let mut job = job.clone();
