@@ -205,4 +205,25 @@ mod tests {
             ]
         );
     }
+
+    /// `sizes` is shown by its label, a job without it as one size; `size_ratio`, a result
+    /// column, groups a run of one size (which records none) as 1.
+    #[test]
+    fn sizes_are_shown_by_label_and_one_size_groups_as_ratio_one() {
+        let two = json!({"classes": [{"scale": 0.5, "fraction": 1}, {"fraction": 1}]});
+        let mut sized = row(json!({"model": "clump", "sizes": two}));
+        sized.result.insert("size_ratio".into(), json!(2.0));
+        let rows = vec![row(json!({"model": "clump"})), sized];
+        let shown = |by: &str| -> Vec<Value> {
+            group_rows(&rows, &[by.to_string()], &[])
+                .into_iter()
+                .map(|g| g.values[0].clone())
+                .collect()
+        };
+        assert_eq!(
+            shown("sizes"),
+            vec![json!("one size"), json!("2 classes x0.500-x1.000 by mass")]
+        );
+        assert_eq!(shown("size_ratio"), vec![json!(1.0), json!(2.0)]);
+    }
 }

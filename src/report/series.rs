@@ -64,13 +64,25 @@ pub struct Series {
     pub points: Vec<Point>,
 }
 
-/// The series parameters: the campaign's varying ones and `device`, without `exclude`.
+/// The series parameters: the campaign's varying ones and `device`, without `exclude` and
+/// without the job parameter that sets an excluded result column (`sizes` for
+/// `size_ratio`, `grain` for a `grain_*` column: a chart against the column is a chart
+/// against that parameter).
 pub fn series_params(campaign: &CampaignRow, exclude: &[&str]) -> Vec<String> {
+    let set_by = |column: &str| match column {
+        "size_ratio" => Some("sizes"),
+        c if c.starts_with("grain_") => Some("grain"),
+        _ => None,
+    };
     let mut by = campaign.varying.clone();
     if !by.iter().any(|p| p == "device") {
         by.insert(0, "device".into());
     }
-    by.retain(|p| !exclude.contains(&p.as_str()));
+    by.retain(|p| {
+        !exclude
+            .iter()
+            .any(|&x| x == p.as_str() || set_by(x) == Some(p.as_str()))
+    });
     by
 }
 
@@ -217,5 +229,32 @@ pub(crate) fn test_row(id: i64, job: Value, result: Value) -> JobRow {
         job,
         error: None,
         result: result.as_object().cloned().unwrap_or_default(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_chart_against_a_result_column_leaves_out_the_parameter_that_sets_it() {
+        let campaign = CampaignRow {
+            name: "c".into(),
+            description: String::new(),
+            file_path: String::new(),
+            varying: vec!["sizes".into(), "grain".into(), "rho".into()],
+        };
+        assert_eq!(
+            series_params(&campaign, &["size_ratio"]),
+            vec!["device", "grain", "rho"]
+        );
+        assert_eq!(
+            series_params(&campaign, &["grain_convexity"]),
+            vec!["device", "sizes", "rho"]
+        );
+        assert_eq!(
+            series_params(&campaign, &["rho"]),
+            vec!["device", "sizes", "grain"]
+        );
     }
 }
