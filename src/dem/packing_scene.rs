@@ -36,23 +36,12 @@ impl Lattice {
         let s = self.per_side;
         for k in 0..n {
             let (i, j, h) = (k % s, (k / s) % s, k / (s * s));
-            let mut p = Vector3::new(
+            let p = Vector3::new(
                 (i as f64 + 0.5) * self.spacing,
                 (j as f64 + 0.5) * self.spacing,
                 (h as f64 + 0.5) * self.spacing + self.z0,
             );
-            if self.jitter > 0.0 {
-                p.x += rng.random_range(-self.jitter..self.jitter);
-                p.y += rng.random_range(-self.jitter..self.jitter);
-            }
-            let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
-            let q = UnitQuaternion::from_scaled_axis(axis * 3.0);
-            let v = if self.speed > 0.0 {
-                Vector3::from_fn(|_, _| rng.random_range(-self.speed..self.speed))
-            } else {
-                Vector3::zeros()
-            };
-            w.add_body(0, rho, p, q, v, Vector3::zeros());
+            self.add_drawn(w, &mut rng, 0, rho, p, self.jitter);
         }
     }
 
@@ -96,7 +85,7 @@ impl Lattice {
                 j as f64 * self.spacing,
                 h as f64 * self.spacing + self.z0,
             );
-            let (mut p, jitter) = match sub {
+            let (p, jitter) = match sub {
                 None => (corner + Vector3::repeat(0.5 * self.spacing), self.jitter),
                 Some(m) => {
                     let step = self.spacing / k as f64;
@@ -105,19 +94,33 @@ impl Lattice {
                     (corner + offset * step, self.jitter / k as f64)
                 }
             };
-            if jitter > 0.0 {
-                p.x += rng.random_range(-jitter..jitter);
-                p.y += rng.random_range(-jitter..jitter);
-            }
-            let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
-            let q = UnitQuaternion::from_scaled_axis(axis * 3.0);
-            let v = if self.speed > 0.0 {
-                Vector3::from_fn(|_, _| rng.random_range(-self.speed..self.speed))
-            } else {
-                Vector3::zeros()
-            };
-            w.add_body(class, rho, p, q, v, Vector3::zeros());
+            self.add_drawn(w, &mut rng, class, rho, p, jitter);
         }
+    }
+
+    /// Adds a body of `template` at `p`, drawing from `rng` its horizontal jitter (within
+    /// `±jitter`), then its orientation, then its velocity (within `±speed`).
+    fn add_drawn(
+        &self,
+        w: &mut World,
+        rng: &mut rand_chacha::ChaCha8Rng,
+        template: usize,
+        rho: f64,
+        mut p: Vector3<f64>,
+        jitter: f64,
+    ) {
+        if jitter > 0.0 {
+            p.x += rng.random_range(-jitter..jitter);
+            p.y += rng.random_range(-jitter..jitter);
+        }
+        let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let q = UnitQuaternion::from_scaled_axis(axis * 3.0);
+        let v = if self.speed > 0.0 {
+            Vector3::from_fn(|_, _| rng.random_range(-self.speed..self.speed))
+        } else {
+            Vector3::zeros()
+        };
+        w.add_body(template, rho, p, q, v, Vector3::zeros());
     }
 }
 
