@@ -133,14 +133,16 @@ fn bench_models_json_has_both_models_and_consistent_counters() {
 
 #[test]
 fn bench_models_text_names_the_figures() {
-    let out = tiny(&[]);
+    let out = tiny(&["--potential-solver", "newton,interior-point"]);
     let text = String::from_utf8_lossy(&out.stdout);
     for want in [
         "50 grains each, 1 thread(s), 2 rounds of 20 steps",
-        "potential/clump, time per grain-step:",
-        "potential step by stage, per grain-step:",
+        "potential (newton)/clump, time per grain-step:",
+        "potential (interior-point)/clump, time per grain-step:",
+        "potential/newton step by stage, per grain-step:",
+        "potential/interior-point solver:",
         "minimax",
-        "Newton iterations per solve",
+        "iterations per solve",
         "of solves with no contact",
     ] {
         assert!(text.contains(want), "no `{want}` in\n{text}");
@@ -158,6 +160,13 @@ fn bench_models_names_a_bad_flag() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         err.contains("--potential-settle-max-time") && err.contains("-1"),
+        "{err}"
+    );
+    let out = aor(&["bench", "models", "--potential-solver", "newton,simplex"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--potential-solver") && err.contains("simplex"),
         "{err}"
     );
     let out = aor(&["bench", "models", "--rest-ratio", "2"]);

@@ -43,11 +43,14 @@ fn group_statistics_match_a_hand_computation() {
         Some(Ok(with(RunStatus::Settled, 25.0))),
         None,
     ];
-    for outcome in plan.into_iter().flatten() {
+    // Jobs are claimed seed by seed; each gets the outcome of its place in expansion order
+    // (the last in either order stays pending).
+    for _ in 0..7 {
         let Claim::Job(job) = store.claim(&me, None, &[]).unwrap() else {
             panic!("a job")
         };
-        match outcome {
+        let i = (campaign.jobs.iter().position(|j| j.key == job.key)).expect("a job of the file");
+        match plan[i].clone().expect("a job with an outcome") {
             Ok(r) => assert!(
                 store
                     .complete(job.id, &me, &serde_json::to_value(&r).unwrap())

@@ -48,6 +48,36 @@ fn submitting_twice_adds_no_job_and_an_edit_adds_only_its_jobs() {
     assert_eq!(store.consistency().unwrap().0, 12);
 }
 
+/// Jobs are claimed seed by seed: every group's first seed before any group's second, in
+/// expansion order within a seed, so that a campaign stopped part way has as many seeds in
+/// every group.
+#[test]
+fn every_groups_first_seed_is_claimed_before_any_second() {
+    let dir = temp_dir("store-order");
+    let mut store = Store::open(&dir.join("aor.sqlite")).unwrap();
+    let campaign = expand("tiny.json", TINY).unwrap();
+    store
+        .register(&campaign.registration(), "tiny.json")
+        .unwrap();
+    let me = Owner::this_process();
+    let order: Vec<(usize, usize)> = (0..campaign.jobs.len())
+        .map(|_| {
+            let key = claimed(&mut store, &me).key;
+            let j = campaign.jobs.iter().find(|j| j.key == key).unwrap();
+            (j.replicate, j.position)
+        })
+        .collect();
+    let mut expected: Vec<(usize, usize)> = (campaign.jobs.iter())
+        .map(|j| (j.replicate, j.position))
+        .collect();
+    expected.sort();
+    assert_eq!(order, expected);
+    assert!(
+        order.windows(2).any(|w| w[1].1 < w[0].1),
+        "the order differs from expansion order: {order:?}"
+    );
+}
+
 #[test]
 fn a_dead_workers_lease_is_reclaimed_at_once_and_a_silent_ones_when_it_expires() {
     let dir = temp_dir("store-lease");

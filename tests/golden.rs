@@ -158,6 +158,16 @@ fn golden_plane_strain_potential() {
     check_on_1_and_2_threads("plane-strain-potential", &plane_strain_potential());
 }
 
+/// The same scene with the interior-point solver, the default before the Newton solver:
+/// its pin is the one that scene had then, so that its runs (campaigns/pp-solver.json's
+/// reference) are the earlier ones bit for bit.
+#[test]
+fn golden_plane_strain_potential_interior_point() {
+    let mut job = plane_strain_potential();
+    job.potential_solver = aor_campaign::dem::potential::Solver::InteriorPoint;
+    check_on_1_and_2_threads("plane-strain-potential-interior-point", &job);
+}
+
 /// The YADE-like reference run of `bench compare` (plane strain, 2,150 grains, seed 1),
 /// whose angle and lost grains the performance figures quote.
 #[test]

@@ -2,7 +2,7 @@
 //! agree with a dense sampling of `max(f_A, f_B)`, the overlap with a dense sampling of the
 //! chord, and no solve fails (checks in `verify::pp_poses`).
 
-use aor_campaign::dem::potential::{Posed, PotentialShape, Start, detect};
+use aor_campaign::dem::potential::{Posed, PotentialShape, Solver, Start, detect};
 use aor_campaign::verify::pp_poses::{check_pose, random_rotation};
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -77,6 +77,7 @@ fn k_one_overlap_is_exact() {
                 point: dir * (0.5 * d),
                 lambda_a: None,
             },
+            Solver::default(),
         )
         .unwrap();
         let t = det.touch.expect("overlapping spheres");

@@ -5,7 +5,7 @@
 
 use super::Settle;
 use super::kernel_rounds::settled_packing_of;
-use crate::dem::potential::PassCounters;
+use crate::dem::potential::{PassCounters, Solver};
 use crate::dem::{Unstable, World};
 use crate::scene::grain::Model;
 use std::io::Write;
@@ -27,11 +27,15 @@ pub struct Plan {
     pub threads: usize,
     /// Per model, in [`MODELS`] order.
     pub settle: [Settle; 2],
+    /// The potential particles' solvers, each timed on the same packing (at least one).
+    pub solvers: Vec<Solver>,
 }
 
 /// One model's packing and its figures across the rounds.
 pub struct ModelRun {
     pub model: Model,
+    /// The potential particles' solver (`None` for clumps).
+    pub solver: Option<Solver>,
     pub world: World,
     pub settle: Settle,
     /// Simulated time and steps of the settling.
@@ -54,6 +58,7 @@ impl ModelRun {
         let grains = world.bodies().len().max(1) as f64;
         Self {
             model,
+            solver: (model == Model::Potential).then(|| world.params().potential_solver),
             settle,
             settled_s: world.time(),
             settled_steps: world.step_count(),
@@ -73,13 +78,26 @@ impl ModelRun {
     }
 }
 
-/// Settles (or restores from `packings`) both packings, then times the rounds.
+/// Settles (or restores from `packings`) both packings, then times the rounds: the clumps,
+/// then the potential packing once per solver of the plan (a copy of the same packing).
 pub fn measure(plan: &Plan, packings: Option<&Path>) -> anyhow::Result<Vec<ModelRun>> {
+    anyhow::ensure!(
+        !plan.solvers.is_empty(),
+        "give at least one potential solver"
+    );
     let mut runs = Vec::new();
     for (model, settle) in MODELS.into_iter().zip(plan.settle) {
         let mut world = settled_packing_of(model, plan.grains, settle, packings)?;
         world.set_potential_clock(true);
-        runs.push(ModelRun::new(model, world, settle));
+        if model == Model::Clump {
+            runs.push(ModelRun::new(model, world, settle));
+            continue;
+        }
+        for &solver in &plan.solvers {
+            let mut copy = world.clone();
+            copy.set_potential_solver(solver);
+            runs.push(ModelRun::new(model, copy, settle));
+        }
     }
     time_rounds(&mut runs, plan)?;
     Ok(runs)

@@ -63,6 +63,9 @@ pub struct SettleFigures {
 #[derive(Clone, Debug, Serialize)]
 pub struct ModelFigures {
     pub model: String,
+    /// The potential particles' solver (`bench models --potential-solver`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub potential_solver: Option<String>,
     pub grain: String,
     pub grains: usize,
     pub settle: SettleFigures,
@@ -78,6 +81,13 @@ pub struct ModelFigures {
     pub solver: Option<Solver>,
 }
 
+/// One solver's potential-over-clump ratio.
+#[derive(Clone, Debug, Serialize)]
+pub struct SolverRatio {
+    pub potential_solver: String,
+    pub over_clump: Spread,
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct ModelsReport {
     pub grains: usize,
@@ -85,8 +95,10 @@ pub struct ModelsReport {
     pub rounds: usize,
     pub steps_per_round: u64,
     pub models: Vec<ModelFigures>,
-    /// Potential over clump, wall time per grain-step, per round.
+    /// Potential (the first solver) over clump, wall time per grain-step, per round.
     pub potential_over_clump: Spread,
+    /// The same for every solver timed, in the order given.
+    pub solvers_over_clump: Vec<SolverRatio>,
     pub notes: Vec<String>,
 }
 
@@ -94,18 +106,24 @@ impl ModelsReport {
     pub fn new(plan: &Plan, runs: &[ModelRun]) -> Self {
         let models: Vec<ModelFigures> = runs.iter().map(|r| figures(plan, r)).collect();
         // Cost per grain-step is the inverse rate: clump rate over potential rate.
-        let ratio: Vec<f64> = runs[0]
-            .rates
-            .iter()
-            .zip(&runs[1].rates)
-            .map(|(clump, pp)| clump / pp)
+        let ratio = |pp: &ModelRun| -> Vec<f64> {
+            (runs[0].rates.iter().zip(&pp.rates))
+                .map(|(clump, pp)| clump / pp)
+                .collect()
+        };
+        let solvers_over_clump: Vec<SolverRatio> = (runs[1..].iter())
+            .map(|r| SolverRatio {
+                potential_solver: solver_name(r),
+                over_clump: Spread::of(&ratio(r)),
+            })
             .collect();
         Self {
             grains: plan.grains,
             threads: plan.threads,
             rounds: plan.rounds,
             steps_per_round: plan.steps,
-            potential_over_clump: Spread::of(&ratio),
+            potential_over_clump: solvers_over_clump[0].over_clump.clone(),
+            solvers_over_clump,
             notes: notes(plan, runs),
             models,
         }
@@ -128,7 +146,7 @@ impl ModelsReport {
             let _ = writeln!(
                 out,
                 "{:<9}  {:<12}  {:>14.2}  {:>16.2}  {:>7.3} s {:>7}  {:>8}  {:.3e} [{:.3e}, {:.3e}]",
-                m.model,
+                m.label(),
                 m.grain,
                 m.contacts_per_grain,
                 m.candidates_per_grain,
@@ -140,16 +158,19 @@ impl ModelsReport {
                 r.max
             );
         }
-        let q = &self.potential_over_clump;
-        let rounds: Vec<String> = q.rounds.iter().map(|v| format!("{v:.2}")).collect();
-        let _ = writeln!(
-            out,
-            "potential/clump, time per grain-step: {:.2}x (median of the rounds' ratios; range {:.2}-{:.2}; rounds {})",
-            q.median,
-            q.min,
-            q.max,
-            rounds.join(", ")
-        );
+        for s in &self.solvers_over_clump {
+            let q = &s.over_clump;
+            let rounds: Vec<String> = q.rounds.iter().map(|v| format!("{v:.2}")).collect();
+            let _ = writeln!(
+                out,
+                "potential ({})/clump, time per grain-step: {:.2}x (median of the rounds' ratios; range {:.2}-{:.2}; rounds {})",
+                s.potential_solver,
+                q.median,
+                q.min,
+                q.max,
+                rounds.join(", ")
+            );
+        }
         for m in &self.models {
             let stages: Vec<String> = (m.stages.iter())
                 .filter(|s| s.us_per_grain_step > 0.0)
@@ -165,14 +186,14 @@ impl ModelsReport {
             let _ = writeln!(
                 out,
                 "{} step by stage, per grain-step: {}",
-                m.model,
+                m.label(),
                 stages.join(", ")
             );
             if let Some(s) = &m.solver {
                 let _ = writeln!(
                     out,
-                    "{} solver: {:.2} solves per grain-step ({} of {} slots), {:.2} Newton iterations per solve, {:.1}% of solves with no contact ({} of {})",
-                    m.model,
+                    "{} solver: {:.2} solves per grain-step ({} of {} slots), {:.2} iterations per solve, {:.1}% of solves with no contact ({} of {})",
+                    m.label(),
                     s.solves_per_grain_step,
                     s.solves,
                     s.slots,
@@ -188,6 +209,25 @@ impl ModelsReport {
         }
         out
     }
+}
+
+impl ModelFigures {
+    /// The model, with its solver for potential particles.
+    fn label(&self) -> String {
+        match &self.potential_solver {
+            Some(s) => format!("{}/{s}", self.model),
+            None => self.model.clone(),
+        }
+    }
+}
+
+/// A potential run's solver as its job field names it.
+fn solver_name(r: &ModelRun) -> String {
+    let s = r.solver.expect("a potential run");
+    serde_json::to_value(s)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .expect("a name")
 }
 
 fn figures(plan: &Plan, r: &ModelRun) -> ModelFigures {
@@ -225,6 +265,7 @@ fn figures(plan: &Plan, r: &ModelRun) -> ModelFigures {
     let grain = crate::scene::grain::Grain::default_of(r.model);
     ModelFigures {
         model: r.model.name().to_string(),
+        potential_solver: r.solver.map(|_| solver_name(r)),
         grain: grain.name().to_string(),
         grains,
         settle: SettleFigures {

@@ -112,7 +112,7 @@ pub fn expand(file: &str, text: &str) -> Result<Campaign, CampaignError> {
     let mut warnings = BTreeSet::new();
     for (mut value, picked) in combos {
         let device = device_of(&value).expect("product() resolved the device");
-        blame_values(&picked, device, folder).map_err(|(p, m)| err(&p, m))?;
+        blame_values(&spec.base, &picked, device, folder).map_err(|(p, m)| err(&p, m))?;
         if let Some(overrides) = spec.device_overrides.get(&device) {
             for (path, v) in overrides {
                 let at = format!("device_overrides.{}.{path}", device.name());
@@ -305,21 +305,34 @@ fn check_base(base: &Map<String, Value>, folder: &Path) -> Result<(), String> {
     job_from(v, folder)?.filled().map(drop)
 }
 
-/// Each picked value on its own, in a default job of the device: the error then names the
-/// value's place in the file, not the job.
+/// Each picked value on its own, in the base job on the device (a valid job, `check_base`):
+/// the error then names the value's place in the file, not the job. The base, not a
+/// default job, so that a value that needs one of the base's settings (a potential
+/// particle's `potential_solver`) is judged with it.
 fn blame_values(
+    base: &Map<String, Value>,
     picked: &Picked,
     device: DeviceKind,
     folder: &Path,
 ) -> Result<(), (String, String)> {
+    let mut start = Value::Object(base.clone());
+    start["device"] = serde_json::to_value(device).expect("plain data");
     for (source, assigned) in picked {
-        probe(device, assigned, folder).map_err(|m| (source.clone(), m))?;
+        probe_on(start.clone(), assigned, folder).map_err(|m| (source.clone(), m))?;
     }
     Ok(())
 }
 
+/// `assigned` in a default job of `device`.
 fn probe(device: DeviceKind, assigned: &[(String, Value)], folder: &Path) -> Result<(), String> {
-    let mut v = serde_json::to_value(Job::new(device)).expect("plain data");
+    probe_on(
+        serde_json::to_value(Job::new(device)).expect("plain data"),
+        assigned,
+        folder,
+    )
+}
+
+fn probe_on(mut v: Value, assigned: &[(String, Value)], folder: &Path) -> Result<(), String> {
     for (path, value) in assigned {
         json_path::set(&mut v, path, value.clone())?;
     }

@@ -44,6 +44,10 @@ pub struct ModelsArgs {
     /// there with the same model, size and settling is restored instead of settled again.
     #[arg(long)]
     packings: Option<std::path::PathBuf>,
+    /// The potential particles' solvers to time, each on a copy of the same packing
+    /// (`newton`, `interior-point`; comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "newton")]
+    potential_solver: Vec<String>,
     /// Print the figures as JSON.
     #[arg(long)]
     json: bool,
@@ -74,7 +78,17 @@ impl ModelsArgs {
                 rest_max_time_s: time(rest_max_time.0, rest_max_time.1)?,
             })
         };
+        let solvers = (self.potential_solver.iter())
+            .map(|s| {
+                serde_json::from_value(serde_json::Value::String(s.clone())).map_err(|_| {
+                    anyhow::anyhow!(
+                        "--potential-solver: unknown solver `{s}` (known: newton, interior-point)"
+                    )
+                })
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?;
         Ok(Plan {
+            solvers,
             grains: self.grains as usize,
             rounds: self.rounds as usize,
             steps: self.steps,

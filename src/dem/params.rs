@@ -30,6 +30,8 @@ pub struct Params {
     pub energy_growth_tolerance: f64,
     /// Sleeping bodies (`None`: every body is integrated every step); see `world::sleep`.
     pub sleep: Option<SleepRule>,
+    /// How potential particles' warm-started contacts are solved (nothing for clumps).
+    pub potential_solver: crate::dem::potential::Solver,
 }
 
 impl Default for Params {
@@ -46,6 +48,7 @@ impl Default for Params {
             check_interval: 100,
             energy_growth_tolerance: 0.1,
             sleep: None,
+            potential_solver: Default::default(),
         }
     }
 }

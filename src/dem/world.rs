@@ -143,6 +143,12 @@ impl World {
         }
     }
 
+    /// How the potential particles' contacts are solved from the next step on (nothing
+    /// changes in a clump world).
+    pub fn set_potential_solver(&mut self, solver: crate::dem::potential::Solver) {
+        self.params.potential_solver = solver;
+    }
+
     /// The potential particles' broad phase: their lists rebuilt when due (nothing in a
     /// clump world).
     fn potential_broad_phase(&mut self) {

@@ -151,9 +151,16 @@ fn machine_tag() -> String {
     )
 }
 
+/// Raised whenever the kernel's cost per grain-step changes on purpose (a new default
+/// solver), so that a calibration of the earlier kernel is measured again, not reused.
+const KERNEL_REVISION: u32 = 1;
+
 #[derive(Serialize, Deserialize)]
 struct CachedRates {
     machine: String,
+    /// [`KERNEL_REVISION`] when measured (0: before it was recorded).
+    #[serde(default)]
+    kernel: u32,
     job: Job,
     rates: Rates,
 }
@@ -174,7 +181,7 @@ pub fn cached(device: DeviceKind, model: Model, cache_dir: &Path) -> Option<Rate
     std::fs::read_to_string(cache_file(cache_dir, device, model))
         .ok()
         .and_then(|t| serde_json::from_str::<CachedRates>(&t).ok())
-        .filter(|c| c.machine == machine && c.job == job)
+        .filter(|c| c.machine == machine && c.kernel == KERNEL_REVISION && c.job == job)
         .map(|c| c.rates)
 }
 
@@ -188,6 +195,7 @@ pub fn calibrated(device: DeviceKind, model: Model, cache_dir: &Path) -> Result<
     let rates = calibrate(&job)?;
     let record = CachedRates {
         machine: machine_tag(),
+        kernel: KERNEL_REVISION,
         job,
         rates,
     };

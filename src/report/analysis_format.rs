@@ -2,7 +2,7 @@
 //! (or Markdown) with the runs counted and left out, or JSON.
 
 use super::compare::{Comparison, Selector};
-use super::equivalence::{DeviceEquivalence, EquivalenceSpec, MetricTest};
+use super::equivalence::{DeviceEquivalence, EquivalenceSpec, Level, MetricTest};
 use super::format::{Format, grid, short};
 use super::size_effect::SizeSeries;
 use serde_json::json;
@@ -164,7 +164,7 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
             ));
         }
         for s in &d.steps {
-            rows.extend(s.tests.iter().map(|t| test_row(&d.device, s.x, t)));
+            rows.extend(s.tests.iter().map(|t| test_row(&d.device, &s.x, t)));
             if s.left_out.total() > 0 {
                 notes.push(format!(
                     "{} {} = {}: {} (a step with runs left out is not free)",
@@ -179,9 +179,11 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
             "{}: largest free {}: {}",
             d.device,
             spec.x,
-            d.largest_free.map_or("none".to_string(), |x| format!(
-                "{x} (every metric equivalent at it and at every smaller step)"
-            ))
+            d.largest_free
+                .as_ref()
+                .map_or("none".to_string(), |x| format!(
+                    "{x} (every metric equivalent at it and at every smaller step)"
+                ))
         ));
     }
     let level = 100.0 * (1.0 - 2.0 * spec.alpha);
@@ -199,7 +201,7 @@ pub fn equivalence(spec: &EquivalenceSpec, list: &[DeviceEquivalence], format: F
 
 /// One metric's test at one step: the counts, means, difference with its interval, the
 /// margin, p and the verdict.
-fn test_row(device: &str, x: f64, t: &MetricTest) -> Vec<String> {
+fn test_row(device: &str, x: &Level, t: &MetricTest) -> Vec<String> {
     let cell = |v: Option<f64>| v.map_or("-".to_string(), short);
     let verdict = match t.tost {
         Some(x) if x.equivalent => "equivalent",

@@ -4,7 +4,7 @@
 //! runs. A step is free when every metric is equivalent, none of its runs was left out,
 //! and the same holds for every smaller step tested.
 
-use super::series::{LeftOut, by_value, device, left_out, settled_summary};
+use super::series::{LeftOut, device, left_out, settled_summary};
 use super::stats::Summary;
 use super::welch::welch;
 use crate::store::JobRow;
@@ -23,7 +23,8 @@ pub struct EquivalenceSpec {
     pub description: String,
     /// The job parameter that varies (a JSON path, e.g. `dt_fraction`).
     pub x: String,
-    pub reference: f64,
+    /// The reference value: a number, or a name (`"interior-point"`).
+    pub reference: Level,
     /// Each one-sided test's level.
     #[serde(default = "default_alpha")]
     pub alpha: f64,
@@ -32,6 +33,64 @@ pub struct EquivalenceSpec {
 
 fn default_alpha() -> f64 {
     0.05
+}
+
+/// A value of the varied parameter: a number (the steps tested in ascending order) or a
+/// name (the steps in the campaign's order).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum Level {
+    Number(f64),
+    Name(String),
+}
+
+impl Level {
+    fn of(v: &serde_json::Value) -> Option<Self> {
+        match v {
+            serde_json::Value::String(s) => Some(Self::Name(s.clone())),
+            v => v.as_f64().map(Self::Number),
+        }
+    }
+
+    fn same(&self, o: &Self) -> bool {
+        match (self, o) {
+            (Self::Number(a), Self::Number(b)) => {
+                (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-300)
+            }
+            (a, b) => a == b,
+        }
+    }
+}
+
+impl std::fmt::Display for Level {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Number(x) => write!(f, "{x}"),
+            Self::Name(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+/// The runs grouped by their value of `x` (a job's JSON path): numbers ascending, names in
+/// the order they first appear; runs without a value are left out.
+fn by_level<'a>(runs: &[&'a JobRow], x: &str) -> Vec<(Level, Vec<&'a JobRow>)> {
+    let mut out: Vec<(Level, Vec<&JobRow>)> = Vec::new();
+    for r in runs {
+        let Some(v) = crate::json_path::get(&r.job, x).and_then(Level::of) else {
+            continue;
+        };
+        match out.iter_mut().find(|s| s.0 == v) {
+            Some(s) => s.1.push(r),
+            None => out.push((v, vec![r])),
+        }
+    }
+    if out.iter().all(|(v, _)| matches!(v, Level::Number(_))) {
+        out.sort_by(|a, b| match (&a.0, &b.0) {
+            (Level::Number(x), Level::Number(y)) => x.total_cmp(y),
+            _ => std::cmp::Ordering::Equal,
+        });
+    }
+    out
 }
 
 impl EquivalenceSpec {
@@ -54,8 +113,10 @@ impl EquivalenceSpec {
         if !(self.alpha > 0.0 && self.alpha < 0.5) {
             return Err(format!("alpha: must lie in (0, 0.5), got {}", self.alpha));
         }
-        if !self.reference.is_finite() {
-            return Err("reference: must be a number".into());
+        if let Level::Number(x) = self.reference
+            && !x.is_finite()
+        {
+            return Err("reference: must be a finite number or a name".into());
         }
         if self.margins.is_empty() {
             return Err("margins: give at least one device".into());
@@ -125,7 +186,7 @@ pub struct MetricTest {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct StepTest {
-    pub x: f64,
+    pub x: Level,
     pub runs: usize,
     pub left_out: LeftOut,
     pub tests: Vec<MetricTest>,
@@ -138,16 +199,12 @@ pub struct StepTest {
 #[derive(Clone, Debug, Serialize)]
 pub struct DeviceEquivalence {
     pub device: String,
-    pub reference: f64,
+    pub reference: Level,
     pub reference_runs: usize,
     pub reference_left_out: LeftOut,
-    /// Ascending `x`, the reference left out.
+    /// Ascending `x` (or the campaign's order of names), the reference left out.
     pub steps: Vec<StepTest>,
-    pub largest_free: Option<f64>,
-}
-
-fn same(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-300)
+    pub largest_free: Option<Level>,
 }
 
 /// The campaign's runs (`rows`), tested per device named in the spec's margins.
@@ -164,9 +221,9 @@ pub fn equivalence(
                 spec.campaign
             ));
         }
-        let (refs, others): (Vec<_>, Vec<_>) = by_value(&runs, &spec.x)
+        let (refs, others): (Vec<_>, Vec<_>) = by_level(&runs, &spec.x)
             .into_iter()
-            .partition(|(x, _)| same(*x, spec.reference));
+            .partition(|(x, _)| x.same(&spec.reference));
         let Some((_, refs)) = refs.into_iter().next() else {
             return Err(format!(
                 "reference: no {dev} run of campaign \"{}\" has {} = {}",
@@ -207,10 +264,10 @@ pub fn equivalence(
         }
         out.push(DeviceEquivalence {
             device: dev.clone(),
-            reference: spec.reference,
+            reference: spec.reference.clone(),
             reference_runs: refs.len(),
             reference_left_out: left_out(&refs),
-            largest_free: steps.iter().rev().find(|s| s.free).map(|s| s.x),
+            largest_free: steps.iter().rev().find(|s| s.free).map(|s| s.x.clone()),
             steps,
         });
     }
@@ -264,7 +321,7 @@ mod tests {
             campaign: "c".into(),
             description: String::new(),
             x: "dt_fraction".into(),
-            reference: 0.1,
+            reference: Level::Number(0.1),
             alpha: 0.05,
             margins: BTreeMap::from([(
                 "plane-strain".to_string(),
@@ -331,21 +388,26 @@ mod campaign_tests {
         }
         let spec = super::tests::plane_strain_spec("aor_deg", 1.0);
         let d = &equivalence(&rows, &spec).unwrap()[0];
-        let verdicts: Vec<(f64, bool, bool)> = d
+        let verdicts: Vec<(Level, bool, bool)> = d
             .steps
             .iter()
-            .map(|s| (s.x, s.equivalent, s.free))
+            .map(|s| (s.x.clone(), s.equivalent, s.free))
             .collect();
+        let n = Level::Number;
         assert_eq!(
             verdicts,
-            [(0.2, false, false), (0.3, true, false), (0.4, false, false)]
+            [
+                (n(0.2), false, false),
+                (n(0.3), true, false),
+                (n(0.4), false, false)
+            ]
         );
         assert_eq!(d.steps[2].left_out.unstable, 1);
         assert_eq!(d.largest_free, None);
         // Without the 0.2 runs, 0.3 is free; 0.4 still is not (a run was unstable).
         rows.retain(|r| r.job["dt_fraction"] != json!(0.2));
         let d = &equivalence(&rows, &spec).unwrap()[0];
-        assert_eq!(d.largest_free, Some(0.3));
+        assert_eq!(d.largest_free, Some(Level::Number(0.3)));
         let mut wrong = spec.clone();
         wrong.margins.insert(
             "axisymmetric".into(),
@@ -356,5 +418,38 @@ mod campaign_tests {
                 .unwrap_err()
                 .contains("margins.axisymmetric")
         );
+    }
+
+    /// A parameter of names: the reference by name, the other names in campaign order; a
+    /// file's string reference is read as a name.
+    #[test]
+    fn a_named_reference_tests_the_other_names() {
+        let spread = [-1.0, -0.5, 0.0, 0.5, 1.0];
+        let mut rows = Vec::new();
+        for (k, (solver, shift)) in [("interior-point", 0.0), ("newton", 0.1), ("other", 2.5)]
+            .iter()
+            .flat_map(|s| std::iter::repeat_n(*s, 30))
+            .enumerate()
+        {
+            rows.push(crate::report::series::test_row(
+                k as i64,
+                json!({ "device": "plane-strain", "potential_solver": solver }),
+                json!({ "status": "settled", "aor_deg": 36.0 + shift + spread[k % 5] }),
+            ));
+        }
+        let spec: EquivalenceSpec = serde_json::from_value(json!({
+            "campaign": "c", "x": "potential_solver", "reference": "interior-point",
+            "margins": { "plane-strain": { "aor_deg": 1.0 } }
+        }))
+        .unwrap();
+        spec.check().unwrap();
+        let d = &equivalence(&rows, &spec).unwrap()[0];
+        assert_eq!(d.reference_runs, 30);
+        let verdicts: Vec<(Level, bool)> = (d.steps.iter())
+            .map(|s| (s.x.clone(), s.equivalent))
+            .collect();
+        let name = |s: &str| Level::Name(s.into());
+        assert_eq!(verdicts, [(name("newton"), true), (name("other"), false)]);
+        assert_eq!(d.largest_free, Some(name("newton")));
     }
 }

@@ -35,6 +35,7 @@ pub(super) fn collapse_context(job: &Job) -> CollapseContext {
             Params::default().gravity.norm(),
             dt,
         ),
+        potential_solver: job.potential_solver,
         ..Params::default()
     };
     job.stability.apply(&mut params, job.free_fall_overlap());

@@ -5,6 +5,7 @@ use super::job::{ContactSpec, Job, Model};
 use super::progress::{RunContext, RunObserver};
 use super::result::RunResult;
 use super::{RunError, RunOptions, interrupted};
+use crate::dem::potential::Solver as PotentialSolver;
 use crate::scene::generation::GenerationError;
 use crate::scene::{
     DeviceGeometry, DeviceKind, GenerationSpec, GenerationStart, GrainSpec, RunStatus, Sample,
@@ -45,6 +46,10 @@ struct GenerationKey<'a> {
     max_time_s: f64,
     #[serde(skip_serializing_if = "StabilityChecks::is_default")]
     stability: &'a StabilityChecks,
+    /// A potential-particle sample's solver, named even at its default: samples of the
+    /// interior-point solver, the default before, are not read for the Newton solver.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    potential_solver: Option<PotentialSolver>,
 }
 
 /// The cache key of a filled job's sample, as canonical JSON.
@@ -73,6 +78,7 @@ pub fn generation_key(job: &Job, dt: f64) -> String {
         ke_ratio_unbalanced: s.generation_ke_ratio_unbalanced,
         max_time_s: s.generation_max_time_s,
         stability: &job.stability,
+        potential_solver: (job.model == Model::Potential).then_some(job.potential_solver),
     };
     serde_json::to_string(&key).expect("plain data")
 }
@@ -92,6 +98,7 @@ pub fn generation_spec(job: &Job) -> GenerationSpec {
         stop: job.stop.clone(),
         stability: job.stability.clone(),
         mix: job.mix(),
+        potential_solver: job.potential_solver,
     }
 }
 

@@ -2,6 +2,7 @@
 //! (`simulate --job`, campaign expansion, the store). Defaults fill what a job leaves out;
 //! the stored job is the filled one (`Job::filled`, in `fill` with its checks).
 
+use crate::dem::potential::Solver as PotentialSolver;
 use crate::dem::{ContactModel, DampingRecipe, Distribution, SurfacePair};
 use crate::measure::MeasureSettings;
 use crate::scene::walls::Release;
@@ -236,11 +237,15 @@ pub struct Job {
     /// they hold their defaults).
     #[serde(default, skip_serializing_if = "StabilityChecks::is_default")]
     pub stability: StabilityChecks,
+    /// How the potential particles' contacts are solved (model `"potential"` only; left out
+    /// of the job's JSON, and so of its key, at its default `"newton"`).
+    #[serde(default, skip_serializing_if = "PotentialSolver::is_default")]
+    pub potential_solver: PotentialSolver,
 }
 
 /// A stored job's JSON with the blocks that are left out while they hold their defaults
-/// (`sleep`, `measure.tetrahedra`, `stop.generation_damping_in_flight`: left out so that
-/// older jobs keep their keys) put back,
+/// (`sleep`, `measure.tetrahedra`, `stop.generation_damping_in_flight`, a potential-particle
+/// job's `potential_solver`: left out so that older jobs keep their keys) put back,
 /// so that reports and charts can select on them (`sleep.enabled=false`).
 pub fn with_defaults_shown(mut job: serde_json::Value) -> serde_json::Value {
     if let Some(o) = job.as_object_mut() {
@@ -256,6 +261,11 @@ pub fn with_defaults_shown(mut job: serde_json::Value) -> serde_json::Value {
         if let Some(s) = o.get_mut("stop").and_then(|s| s.as_object_mut()) {
             s.entry("generation_damping_in_flight")
                 .or_insert(serde_json::Value::Bool(true));
+        }
+        if o.get("model").and_then(|m| m.as_str()) == Some(Model::Potential.name()) {
+            o.entry("potential_solver").or_insert_with(|| {
+                serde_json::to_value(PotentialSolver::default()).expect("plain data")
+            });
         }
     }
     job
@@ -311,6 +321,7 @@ impl Job {
             measure: MeasureSettings::default(),
             sleep: SleepSpec::default(),
             stability: StabilityChecks::default(),
+            potential_solver: PotentialSolver::default(),
         }
     }
 

@@ -39,6 +39,8 @@ pub struct GenerationSpec {
     pub stability: super::StabilityChecks,
     /// The size classes (one for a single grain); class `k` is the world's template `k`.
     pub mix: GrainMix,
+    /// How potential particles' contacts are solved.
+    pub potential_solver: crate::dem::potential::Solver,
 }
 
 #[derive(Debug, Clone, thiserror::Error)]
@@ -107,6 +109,7 @@ pub fn generation_world(spec: &GenerationSpec) -> World {
         contact,
         local_damping: spec.stop.generation_damping,
         damp_in_flight: spec.stop.generation_damping_in_flight,
+        potential_solver: spec.potential_solver,
         ..Params::default()
     };
     let free_fall = free_fall_overlap(

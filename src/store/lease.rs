@@ -38,8 +38,10 @@ pub struct Reclaimed {
 }
 
 impl Store {
-    /// Claims the first pending job (expansion order) of `campaign` (or of any campaign)
-    /// whose sample key is not in `busy_samples`.
+    /// Claims the first pending job of `campaign` (or of any campaign) whose sample key is
+    /// not in `busy_samples`: every group's first seed before any group's second, and so
+    /// on (expansion order within a replicate), so that a campaign stopped part way has
+    /// as many seeds in every group.
     pub fn claim(
         &mut self,
         owner: &Owner,
@@ -59,7 +61,7 @@ impl Store {
                  WHERE state IN ('pending', 'interrupted') AND current = 1
                    AND (?1 IS NULL OR campaign = ?1)
                    AND sample_key NOT IN (SELECT value FROM json_each(?2))
-                 ORDER BY campaign, position LIMIT 1",
+                 ORDER BY campaign, replicate, position LIMIT 1",
                 params![campaign, busy],
                 |r| {
                     Ok(ClaimedJob {

@@ -3,7 +3,7 @@
 //! vertex-to-face) and the checks of a solve against a dense sampling of `max(f_A, f_B)`.
 //! Used by the `pp-minimax-brute-force` case and by the property test.
 
-use crate::dem::potential::{Posed, PotentialShape, Start, detect};
+use crate::dem::potential::{Posed, PotentialShape, Solver, Start, detect};
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -174,7 +174,8 @@ pub fn check_pose(seed: u64, n: usize, levels: usize, chord_samples: usize) -> R
         point: cb * 0.5,
         lambda_a: None,
     };
-    let det = detect(&a, &b, start).map_err(|e| format!("solver failed: {e:?}"))?;
+    let det =
+        detect(&a, &b, start, Solver::default()).map_err(|e| format!("solver failed: {e:?}"))?;
     let bf = brute_force(&a, &b, cb * 0.5, 5.1e-3, n, levels);
     let m = &det.minimax;
     // The solver's value is the minimum: never above a sample (1e-9: its gap tolerance

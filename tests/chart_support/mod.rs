@@ -65,10 +65,12 @@ pub fn fixture(name: &str) -> Fixture {
         .register(&campaign.registration(), "synth.json")
         .unwrap();
     let me = Owner::this_process();
-    for i in 0..total {
+    for _ in 0..total {
         let Claim::Job(job) = store.claim(&me, None, &[]).unwrap() else {
             panic!("a job")
         };
+        // The job's place in expansion order (jobs are claimed seed by seed).
+        let i = (campaign.jobs.iter().position(|j| j.key == job.key)).expect("a job of the file");
         if i == total - 1 {
             assert!(store.fail(job.id, &me, "disk full").unwrap());
             continue;

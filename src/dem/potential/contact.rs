@@ -4,7 +4,8 @@
 //! through `x*` along the normal between the two surfaces (each end a bracketed root of a
 //! convex function of one variable).
 
-use super::minimax::{Minimax, NotConverged, Potential, Start, minimise_max};
+use super::minimax::{Minimax, NotConverged, Potential, Solver, Start, minimise_max_by};
+use super::placed::Placed;
 use super::shape::{Posed, bracketed_root};
 use crate::dem::contact::ContactGeometry;
 use nalgebra::Vector3;
@@ -17,10 +18,40 @@ pub struct Detection {
     pub touch: Option<ContactGeometry>,
 }
 
-/// Detects the contact of `a` and `b`, starting the solver at `start`.
-pub fn detect(a: &Posed, b: &Posed, start: Start) -> Result<Detection, NotConverged> {
+/// Detects the contact of `a` and `b`, starting `solver` at `start`. The Newton solver
+/// works on the particles placed in the world (`Placed`: faces turned once, the chord's
+/// ends exact); the interior-point solver, and the Newton solver for shapes of more faces
+/// than a placed particle holds, on the posed particles.
+pub fn detect(
+    a: &Posed,
+    b: &Posed,
+    start: Start,
+    solver: Solver,
+) -> Result<Detection, NotConverged> {
     let scale = a.shape.big_r.min(b.shape.big_r);
-    let minimax = minimise_max(a, b, start, scale)?;
+    let reach = 2.0 * (a.shape.big_r + b.shape.big_r);
+    if solver == Solver::Newton
+        && let (Some(pa), Some(pb)) = (Placed::of(a), Placed::of(b))
+    {
+        return detect_with(&pa, &pb, start, (solver, scale), |p, x, dir| {
+            p.ray_exit(x, dir)
+        });
+    }
+    detect_with(a, b, start, (solver, scale), |p, x, dir| {
+        exit_distance(p, x, dir, reach)
+    })
+}
+
+/// The detection on either form of the particles: the minimax point, the normal from the
+/// two gradients there, the chord's ends by `exit`.
+fn detect_with<P: Potential>(
+    a: &P,
+    b: &P,
+    start: Start,
+    (solver, scale): (Solver, f64),
+    exit: impl Fn(&P, &Vector3<f64>, &Vector3<f64>) -> f64,
+) -> Result<Detection, NotConverged> {
+    let minimax = minimise_max_by(solver, a, b, start, scale)?;
     if minimax.value >= 0.0 {
         return Ok(Detection {
             minimax,
@@ -32,9 +63,7 @@ pub fn detect(a: &Posed, b: &Posed, start: Start) -> Result<Detection, NotConver
     // At the optimum the gradients are opposite; their normalised difference averages the
     // small misalignment the solver's tolerance leaves.
     let normal = (ga / ga.norm() - gb / gb.norm()).normalize();
-    let reach = 2.0 * (a.shape.big_r + b.shape.big_r);
-    let s_a = exit_distance(a, &x, &normal, reach);
-    let s_b = exit_distance(b, &x, &(-normal), reach);
+    let (s_a, s_b) = (exit(a, &x, &normal), exit(b, &x, &(-normal)));
     Ok(Detection {
         minimax,
         touch: Some(ContactGeometry {
@@ -43,6 +72,22 @@ pub fn detect(a: &Posed, b: &Posed, start: Start) -> Result<Detection, NotConver
             point: x + normal * (0.5 * (s_a - s_b)),
         }),
     })
+}
+
+/// Distance from `x` (inside) to the surface of `p` along the unit `dir`: exactly with the
+/// Newton solver (for a shape a placed particle holds), by bracketed roots (within `reach`
+/// or doubling it) otherwise.
+pub fn chord_end(
+    solver: Solver,
+    p: &Posed,
+    x: &Vector3<f64>,
+    dir: &Vector3<f64>,
+    reach: f64,
+) -> f64 {
+    match (solver, Placed::of(p)) {
+        (Solver::Newton, Some(placed)) => placed.ray_exit(x, dir),
+        _ => exit_distance(p, x, dir, reach),
+    }
 }
 
 /// Distance from `x` (inside, `f(x) < 0`) to the surface of `p` along the unit `dir`.

@@ -8,6 +8,25 @@
 
 use super::shape::Eval;
 use nalgebra::{SMatrix, SVector, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// How a warm-started contact is solved (docs/physics.md#potential-particle-contact).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Solver {
+    /// Newton's method on the optimality conditions from the warm start, the interior-point
+    /// method for a cold start and whenever Newton fails; the chord's ends exactly.
+    #[default]
+    Newton,
+    /// The interior-point method for every solve, the chord's ends by bracketed roots.
+    InteriorPoint,
+}
+
+impl Solver {
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
 
 /// A convex function of a world point: value, gradient and Hessian.
 pub trait Potential {
@@ -83,6 +102,35 @@ pub fn minimise_max(
             ..m
         }),
         Err((e, _)) => Err(NotConverged {
+            iterations: e.iterations + spent,
+            ..e
+        }),
+    }
+}
+
+/// Minimises `max(a, b)` by `solver`: Newton's method from a warm start, the interior-point
+/// method from the same start where Newton fails (its iterations counted in); the
+/// interior-point method for a cold start or with [`Solver::InteriorPoint`].
+pub fn minimise_max_by(
+    solver: Solver,
+    a: &impl Potential,
+    b: &impl Potential,
+    start: Start,
+    scale: f64,
+) -> Result<Minimax, NotConverged> {
+    if solver != Solver::Newton || start.lambda_a.is_none() {
+        return minimise_max(a, b, start, scale);
+    }
+    let spent = match super::newton::minimise_max_newton(a, b, start, scale) {
+        Ok(m) => return Ok(m),
+        Err(e) => e.iterations,
+    };
+    match minimise_max(a, b, start, scale) {
+        Ok(m) => Ok(Minimax {
+            iterations: m.iterations + spent,
+            ..m
+        }),
+        Err(e) => Err(NotConverged {
             iterations: e.iterations + spent,
             ..e
         }),

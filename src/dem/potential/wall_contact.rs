@@ -11,8 +11,9 @@
 //! * A line contact (live edge, segment or circle) is at the edge point where `f` is least;
 //!   the normal is `-grad f` there and the overlap the distance to the surface along it.
 
-use super::contact::exit_distance;
-use super::minimax::{Minimax, NotConverged, Potential, Start, minimise_max};
+use super::contact::chord_end;
+use super::minimax::{Minimax, NotConverged, Potential, Solver, Start, minimise_max_by};
+use super::placed::Placed;
 use super::shape::{Eval, Posed, bracketed_root};
 use crate::dem::contact::ContactGeometry;
 use crate::dem::walls::{Wall, WallShape};
@@ -56,29 +57,43 @@ pub fn detect_wall(
     bound: f64,
     wall: &Wall,
     start: Option<Start>,
+    solver: Solver,
 ) -> Result<WallDetection, NotConverged> {
     if !wall.active || wall.support_distance(&p.center) > bound {
         return Ok(NONE);
     }
     match &wall.shape {
-        WallShape::Plane { normal } => face(p, *normal, wall.position, start, |_| true),
+        WallShape::Plane { normal } => face(p, (*normal, wall.position), start, solver, |_| true),
         WallShape::Rect {
             normal,
             u,
             half_u,
             half_v,
             edges,
-        } => rect(p, wall, (normal, u), (*half_u, *half_v), edges, start),
+        } => rect(
+            p,
+            wall,
+            (normal, u),
+            (*half_u, *half_v),
+            edges,
+            (start, solver),
+        ),
         WallShape::Disc {
             normal,
             radius,
             edge,
-        } => disc(p, bound, wall, normal, *radius, *edge, start),
+        } => disc(p, bound, wall, (normal, *radius, *edge), (start, solver)),
         WallShape::Cylinder {
             radius,
             height,
             top_edge,
-        } => cylinder(p, bound, wall, (*radius, *height), *top_edge, start),
+        } => cylinder(
+            p,
+            bound,
+            wall,
+            (*radius, *height, *top_edge),
+            (start, solver),
+        ),
     }
 }
 
@@ -89,14 +104,14 @@ fn rect(
     (normal, u): (&Vector3<f64>, &Vector3<f64>),
     (hu, hv): (f64, f64),
     edges: &[bool; 4],
-    start: Option<Start>,
+    (start, solver): (Option<Start>, Solver),
 ) -> Result<WallDetection, NotConverged> {
     let v = normal.cross(u);
     let inside = |x: &Vector3<f64>| {
         let d = x - wall.position;
         d.dot(u).abs() <= hu && d.dot(&v).abs() <= hv
     };
-    let hit = face(p, *normal, wall.position, start, inside)?;
+    let hit = face(p, (*normal, wall.position), start, solver, inside)?;
     if hit.touch.is_some() {
         return Ok(hit);
     }
@@ -111,7 +126,7 @@ fn rect(
         segments
             .iter()
             .filter(|s| s.0)
-            .map(|s| segment(p, s.1, s.2)),
+            .map(|s| segment(p, s.1, s.2, solver)),
     ))
 }
 
@@ -120,20 +135,18 @@ fn disc(
     p: &Posed,
     bound: f64,
     wall: &Wall,
-    normal: &Vector3<f64>,
-    radius: f64,
-    edge: bool,
-    start: Option<Start>,
+    (normal, radius, edge): (&Vector3<f64>, f64, bool),
+    (start, solver): (Option<Start>, Solver),
 ) -> Result<WallDetection, NotConverged> {
     let inside = |x: &Vector3<f64>| {
         let d = x - wall.position;
         (d - normal * d.dot(normal)).norm() <= radius
     };
-    let hit = face(p, *normal, wall.position, start, inside)?;
+    let hit = face(p, (*normal, wall.position), start, solver, inside)?;
     if hit.touch.is_some() || !edge {
         return Ok(hit);
     }
-    Ok(circle(p, wall.position, *normal, radius, bound))
+    Ok(circle(p, (wall.position, *normal, radius), bound, solver))
 }
 
 /// The inside of a vertical cylinder (radius, height), then its top rim when it has one.
@@ -141,9 +154,8 @@ fn cylinder(
     p: &Posed,
     bound: f64,
     wall: &Wall,
-    (radius, height): (f64, f64),
-    top_edge: bool,
-    start: Option<Start>,
+    (radius, height, top_edge): (f64, f64, bool),
+    (start, solver): (Option<Start>, Solver),
 ) -> Result<WallDetection, NotConverged> {
     let c = p.center - wall.position;
     let rho = (c.x * c.x + c.y * c.y).sqrt();
@@ -157,7 +169,7 @@ fn cylinder(
             let z = x.z - wall.position.z;
             (0.0..=height).contains(&z)
         };
-        let hit = face(p, -radial, at, start, inside)?;
+        let hit = face(p, (-radial, at), start, solver, inside)?;
         if hit.touch.is_some() {
             return Ok(hit);
         }
@@ -166,16 +178,16 @@ fn cylinder(
         return Ok(NONE);
     }
     let top = wall.position + Vector3::z() * height;
-    Ok(circle(p, top, Vector3::z(), radius, bound))
+    Ok(circle(p, (top, Vector3::z(), radius), bound, solver))
 }
 
 /// A one-sided face through `at` with inward normal `n`; `inside` tells whether a contact
 /// point lies on the bounded face.
 fn face(
     p: &Posed,
-    n: Vector3<f64>,
-    at: Vector3<f64>,
+    (n, at): (Vector3<f64>, Vector3<f64>),
     start: Option<Start>,
+    solver: Solver,
     inside: impl Fn(&Vector3<f64>) -> bool,
 ) -> Result<WallDetection, NotConverged> {
     // One-sided: a particle whose centre has passed the plane no longer touches it.
@@ -192,7 +204,10 @@ fn face(
         point: p.center - n * n.dot(&(p.center - at)),
         lambda_a: None,
     });
-    let m = minimise_max(p, &half, start, scale)?;
+    let m = match (solver, Placed::of(p)) {
+        (Solver::Newton, Some(placed)) => minimise_max_by(solver, &placed, &half, start, scale)?,
+        _ => minimise_max_by(solver, p, &half, start, scale)?,
+    };
     if m.value >= 0.0 {
         return Ok(WallDetection {
             touch: None,
@@ -200,7 +215,7 @@ fn face(
         });
     }
     let x = m.point;
-    let s_p = exit_distance(p, &x, &(-n), 4.0 * scale);
+    let s_p = chord_end(solver, p, &x, &(-n), 4.0 * scale);
     let s_w = n.dot(&(at - x));
     let surface = x - n * s_p;
     let overlap = s_p + s_w;
@@ -229,7 +244,12 @@ fn deepest(hits: impl Iterator<Item = Option<ContactGeometry>>) -> WallDetection
 
 /// Line contact with the segment `[e0, e1]`: `f` is convex along it, so its least value is
 /// at an end or at the root of the derivative.
-fn segment(p: &Posed, e0: Vector3<f64>, e1: Vector3<f64>) -> Option<ContactGeometry> {
+fn segment(
+    p: &Posed,
+    e0: Vector3<f64>,
+    e1: Vector3<f64>,
+    solver: Solver,
+) -> Option<ContactGeometry> {
     let len = (e1 - e0).norm();
     let d = (e1 - e0) / len;
     let slope = |s: f64| {
@@ -243,17 +263,16 @@ fn segment(p: &Posed, e0: Vector3<f64>, e1: Vector3<f64>) -> Option<ContactGeome
     } else {
         bracketed_root(slope, 0.0, len)
     };
-    edge_touch(p, e0 + d * s)
+    edge_touch(p, e0 + d * s, solver)
 }
 
 /// Line contact with the circle of `radius` about `center` in the plane of `axis`: the
 /// least `f` over the arc facing the particle, by golden-section search in the angle.
 fn circle(
     p: &Posed,
-    center: Vector3<f64>,
-    axis: Vector3<f64>,
-    radius: f64,
+    (center, axis, radius): (Vector3<f64>, Vector3<f64>, f64),
     bound: f64,
+    solver: Solver,
 ) -> WallDetection {
     let c = p.center - center;
     let radial = c - axis * axis.dot(&c);
@@ -275,19 +294,19 @@ fn circle(
         }
     }
     WallDetection {
-        touch: edge_touch(p, at(0.5 * (lo + hi))),
+        touch: edge_touch(p, at(0.5 * (lo + hi)), solver),
         minimax: None,
     }
 }
 
 /// The contact at edge point `y` if it lies inside the particle.
-fn edge_touch(p: &Posed, y: Vector3<f64>) -> Option<ContactGeometry> {
+fn edge_touch(p: &Posed, y: Vector3<f64>, solver: Solver) -> Option<ContactGeometry> {
     let e = p.eval(&y);
     if e.f >= 0.0 {
         return None;
     }
     let out = e.grad.normalize();
-    let overlap = exit_distance(p, &y, &out, 4.0 * p.shape.big_r);
+    let overlap = chord_end(solver, p, &y, &out, 4.0 * p.shape.big_r);
     Some(ContactGeometry {
         normal: -out,
         overlap,

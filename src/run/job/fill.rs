@@ -159,6 +159,13 @@ impl Job {
                 "sleep.enabled is implemented for model \"clump\" only: potential-particle contacts cannot wake a sleeping grain yet".into(),
             );
         }
+        if !self.potential_solver.is_default() && self.model != Model::Potential {
+            return Err(format!(
+                "potential_solver {} applies to model \"potential\" only, the job's model is \"{}\"",
+                serde_json::to_value(self.potential_solver).expect("plain data"),
+                self.model.name()
+            ));
+        }
         validate_measure(&self.measure)?;
         self.stability.validate()?;
         self.check_step_count()

@@ -121,7 +121,7 @@ fn pair_contact(
             lambda_a: Some(w.lambda_a),
         });
         solve(&mut tally, clock, warm, cold, |s| {
-            detect(&pa, &pb, s).map(|d| (d.touch, Some(d.minimax)))
+            detect(&pa, &pb, s, p.potential_solver).map(|d| (d.touch, Some(d.minimax)))
         })
         .map(|(touch, m)| {
             let m = m.expect("a pair's detection has a minimax point");
@@ -177,7 +177,7 @@ fn wall_contact(
     let touch = solve(&mut tally, clock, warm, cold, |s| {
         // A cold start lets the face choose its own start point.
         let start = s.lambda_a.is_some().then_some(s);
-        detect_wall(&posed, bound, wall, start).map(|d| (d.touch, d.minimax))
+        detect_wall(&posed, bound, wall, start, p.potential_solver).map(|d| (d.touch, d.minimax))
     })
     .map(|(touch, m)| {
         slot.extra = m.map(|m| Warm {
