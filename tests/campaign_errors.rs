@@ -339,3 +339,23 @@ fn a_flag_that_names_nothing_or_zero_is_refused() {
     let out = run(&["report", "--db", d, "--by", "n_part"]);
     assert!(out.status.success(), "{}", stderr(&out));
 }
+
+/// A vary value is judged in the base job: `potential_solver` varies over a potential
+/// base, and is refused at its place over a clump base.
+#[test]
+fn a_vary_value_is_judged_with_the_base_it_joins() {
+    let file = |model: &str| {
+        format!(
+            r#"{{"name": "s", "base": {{"device": "plane-strain", "model": "{model}", "n_part": 30}},
+                "vary": [{{"param": "potential_solver", "values": ["interior-point", "newton"]}}],
+                "seeds": 1}}"#
+        )
+    };
+    let c = expand("campaigns/x.json", &file("potential")).unwrap();
+    assert_eq!(c.jobs.len(), 2);
+    let e = error_of(&file("clump"));
+    assert!(
+        e.contains("vary[0].values[0]") && e.contains("\"potential\" only"),
+        "{e}"
+    );
+}

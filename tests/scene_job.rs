@@ -345,3 +345,47 @@ fn default_valued_switches_leave_the_job_and_its_key_unchanged() {
         .unwrap();
     assert!(serde_json::to_string(&on).unwrap().contains("\"sleep\""));
 }
+
+/// `potential_solver`: out of the job's JSON (and key) at its default `"newton"`, in it as
+/// `"interior-point"`, refused by name on a clump job or with an unknown solver; the
+/// sample cache key of a potential-particle job names the solver even at its default.
+#[test]
+fn the_potential_solver_is_a_potential_particle_job_field() {
+    let newton = Job::from_json(r#"{"device": "plane-strain", "model": "potential"}"#)
+        .unwrap()
+        .filled()
+        .unwrap()
+        .0;
+    let json = serde_json::to_value(&newton).unwrap();
+    assert!(json.get("potential_solver").is_none(), "{json}");
+    let ip = Job::from_json(
+        r#"{"device": "plane-strain", "model": "potential", "potential_solver": "interior-point"}"#,
+    )
+    .unwrap()
+    .filled()
+    .unwrap()
+    .0;
+    assert_eq!(
+        serde_json::to_value(&ip).unwrap()["potential_solver"],
+        "interior-point"
+    );
+    let (kn, ki) = (generation_key(&newton, 1e-5), generation_key(&ip, 1e-5));
+    assert!(kn.contains(r#""potential_solver":"newton""#), "{kn}");
+    assert!(ki.contains(r#""potential_solver":"interior-point""#), "{ki}");
+    let clump = Job::from_json(r#"{"device": "plane-strain"}"#)
+        .unwrap()
+        .filled()
+        .unwrap()
+        .0;
+    assert!(!generation_key(&clump, 1e-5).contains("potential_solver"));
+    let e = filled_error(r#"{"device": "plane-strain", "potential_solver": "interior-point"}"#);
+    assert!(
+        e.contains("potential_solver") && e.contains("\"potential\" only"),
+        "{e}"
+    );
+    let e = Job::from_json(
+        r#"{"device": "plane-strain", "model": "potential", "potential_solver": "simplex"}"#,
+    )
+    .unwrap_err();
+    assert!(e.contains("potential_solver") || e.contains("simplex"), "{e}");
+}
