@@ -371,7 +371,10 @@ fn the_potential_solver_is_a_potential_particle_job_field() {
     );
     let (kn, ki) = (generation_key(&newton, 1e-5), generation_key(&ip, 1e-5));
     assert!(kn.contains(r#""potential_solver":"newton""#), "{kn}");
-    assert!(ki.contains(r#""potential_solver":"interior-point""#), "{ki}");
+    assert!(
+        ki.contains(r#""potential_solver":"interior-point""#),
+        "{ki}"
+    );
     let clump = Job::from_json(r#"{"device": "plane-strain"}"#)
         .unwrap()
         .filled()
@@ -387,5 +390,8 @@ fn the_potential_solver_is_a_potential_particle_job_field() {
         r#"{"device": "plane-strain", "model": "potential", "potential_solver": "simplex"}"#,
     )
     .unwrap_err();
-    assert!(e.contains("potential_solver") || e.contains("simplex"), "{e}");
+    assert!(
+        e.contains("potential_solver") || e.contains("simplex"),
+        "{e}"
+    );
 }

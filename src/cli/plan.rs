@@ -151,10 +151,14 @@ fn table(name: &str, p: &CampaignPlan) -> String {
         .groups
         .iter()
         .map(|g| {
+            let kind = crate::plan::CostKind {
+                device: g.device,
+                model: g.model,
+                solver: g.potential_solver.unwrap_or_default(),
+            };
             format!(
-                "{:?} {:?}: generation {:.3e} s, collapse {:.3e} s per grain-step",
-                g.device,
-                g.model,
+                "{}: generation {:.3e} s, collapse {:.3e} s per grain-step",
+                kind.label(),
                 g.rates.generation_s_per_grain_step,
                 g.rates.collapse_s_per_grain_step
             )

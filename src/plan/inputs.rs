@@ -2,10 +2,10 @@
 //! have finished, what their stored runs cost, and the rates to price the rest.
 
 use super::PlanJob;
-use super::rates::{Rates, StoredCost, calibrated};
+use super::rates::{CostKind, Rates, StoredCost, calibrated};
 use crate::campaign::Campaign;
-use crate::run::{Job, Model, generation_key};
-use crate::scene::{DeviceKind, cache};
+use crate::run::{Job, generation_key};
+use crate::scene::cache;
 use crate::store::JobRow;
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -98,11 +98,12 @@ fn stored_cost(job: &Job, row: &JobRow) -> Option<StoredCost> {
     StoredCost::from_columns(job.n_part(), &row.result)
 }
 
-/// Where each device and model's rates come from: the campaign's own runs of that device
-/// and model, else the calibration (run now if `calibrate` and not cached; else an error).
+/// Where each kind's rates come from (device, model, potential solver): the campaign's own
+/// runs of that kind, else the calibration (run now if `calibrate` and not cached; else an
+/// error).
 #[derive(Clone)]
 pub struct RateBook<'a> {
-    pub stored: Vec<(DeviceKind, Model, StoredCost)>,
+    pub stored: Vec<(CostKind, StoredCost)>,
     pub cache_dir: &'a Path,
     pub calibrate: bool,
 }
@@ -114,15 +115,15 @@ impl RateBook<'_> {
         cache_dir: &'a Path,
         calibrate: bool,
     ) -> RateBook<'a> {
-        let kind: BTreeMap<&str, (DeviceKind, Model)> = jobs
+        let kind: BTreeMap<&str, CostKind> = jobs
             .iter()
-            .map(|j| (j.group.as_str(), (j.job.device, j.job.model)))
+            .map(|j| (j.group.as_str(), CostKind::of(&j.job)))
             .collect();
         let stored = stored
             .iter()
             .flat_map(|(g, costs)| {
-                let (d, m) = kind[g.as_str()];
-                costs.iter().map(move |c| (d, m, c.clone()))
+                let k = kind[g.as_str()];
+                costs.iter().map(move |c| (k, c.clone()))
             })
             .collect();
         RateBook {
@@ -139,23 +140,23 @@ impl RateBook<'_> {
             ..self.clone()
         };
         jobs.iter()
-            .any(|j| cached_only.rates(j.job.device, j.job.model).is_err())
+            .any(|j| cached_only.rates(CostKind::of(&j.job)).is_err())
     }
 
-    pub fn rates(&self, device: DeviceKind, model: Model) -> Result<Rates, String> {
+    pub fn rates(&self, kind: CostKind) -> Result<Rates, String> {
         let own: Vec<StoredCost> = self
             .stored
             .iter()
-            .filter(|(d, m, _)| *d == device && *m == model)
-            .map(|(_, _, c)| c.clone())
+            .filter(|(k, _)| *k == kind)
+            .map(|(_, c)| c.clone())
             .collect();
         if let Some(r) = Rates::from_runs(&own) {
             return Ok(r);
         }
         if self.calibrate {
-            calibrated(device, model, self.cache_dir)
+            calibrated(kind, self.cache_dir)
         } else {
-            super::rates::cached(device, model, self.cache_dir).ok_or_else(|| {
+            super::rates::cached(kind, self.cache_dir).ok_or_else(|| {
                 "no stored runs and no calibration on this machine yet: run `aor-campaign plan FILE` once".into()
             })
         }
@@ -172,11 +173,5 @@ pub fn priced(
     slurm_tasks: Option<usize>,
 ) -> Result<super::CampaignPlan, String> {
     let book = RateBook::new(jobs, stored, cache_dir, calibrate);
-    super::plan(
-        jobs,
-        stored,
-        &mut |d, m| book.rates(d, m),
-        workers,
-        slurm_tasks,
-    )
+    super::plan(jobs, stored, &mut |k| book.rates(k), workers, slurm_tasks)
 }

@@ -9,7 +9,7 @@ pub mod rates;
 
 pub use inputs::{RateBook, from_campaign, from_rows, group_label, priced};
 pub use phases::PhaseTimes;
-pub use rates::{RateSource, Rates, StoredCost, calibrated};
+pub use rates::{CostKind, RateSource, Rates, StoredCost, calibrated};
 
 use crate::run::{Job, Model};
 use crate::scene::DeviceKind;
@@ -47,6 +47,9 @@ pub struct GroupPlan {
     pub jobs_left: usize,
     pub device: DeviceKind,
     pub model: Model,
+    /// The potential particles' contact solver (absent for clumps).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub potential_solver: Option<crate::dem::potential::Solver>,
     pub grains: usize,
     pub spheres: usize,
     pub dt_s: f64,
@@ -82,11 +85,12 @@ pub struct CampaignPlan {
 }
 
 /// Estimates `jobs`. `stored` holds the stored runs' costs by group label; `rates` gives the
-/// rates of a device and model (the campaign's own where it has runs, else calibrated).
+/// rates of a device, model and potential solver (the campaign's own where it has runs,
+/// else calibrated).
 pub fn plan(
     jobs: &[PlanJob],
     stored: &BTreeMap<String, Vec<StoredCost>>,
-    rates: &mut dyn FnMut(DeviceKind, Model) -> Result<Rates, String>,
+    rates: &mut dyn FnMut(CostKind) -> Result<Rates, String>,
     workers: usize,
     slurm_tasks: Option<usize>,
 ) -> Result<CampaignPlan, String> {
@@ -142,7 +146,7 @@ fn group_plan<'a>(
     name: &str,
     members: &[&'a PlanJob],
     runs: &[StoredCost],
-    rates: &mut dyn FnMut(DeviceKind, Model) -> Result<Rates, String>,
+    rates: &mut dyn FnMut(CostKind) -> Result<Rates, String>,
     generated: &mut Generated<'a>,
     left_costs: &mut Vec<f64>,
 ) -> Result<GroupPlan, String> {
@@ -157,7 +161,8 @@ fn group_plan<'a>(
         Some(t) => (t, TimesSource::StoredRuns),
         None => (PhaseTimes::model(job), TimesSource::Model),
     };
-    let r = rates(job.device, job.model)?;
+    let kind = CostKind::of(job);
+    let r = rates(kind)?;
     let steps_generation = (times.generation_s / dt).ceil();
     let steps_collapse = (times.collapse_s() / dt).ceil();
     let generation_s = steps_generation * grains as f64 * r.generation_s_per_grain_step;
@@ -184,6 +189,7 @@ fn group_plan<'a>(
         jobs_left: members.iter().filter(|m| !m.finished).count(),
         device: job.device,
         model: job.model,
+        potential_solver: (job.model == Model::Potential).then_some(kind.solver),
         grains,
         spheres,
         dt_s: dt,
@@ -279,7 +285,7 @@ mod tests {
             plan_job("a", 2, "s1", false),
             plan_job("a", 3, "s3", true),
         ];
-        let p = plan(&jobs, &BTreeMap::new(), &mut |_, _| Ok(fixed), 2, Some(3)).unwrap();
+        let p = plan(&jobs, &BTreeMap::new(), &mut |_| Ok(fixed), 2, Some(3)).unwrap();
         let g = &p.groups[0];
         assert_eq!((g.jobs, g.jobs_left, g.generations_left), (3, 2, 1));
         let gen_s = g.steps_generation * 300.0 * 1e-6;
@@ -290,5 +296,63 @@ mod tests {
         // The steps follow the model's times at the job's step.
         assert!((g.steps_collapse - (g.times.collapse_s() / g.dt_s).ceil()).abs() < 1e-9);
         assert_eq!(g.times_source, TimesSource::Model);
+    }
+
+    /// A potential-particle group priced at its own solver's rates: the interior-point
+    /// group at the rates asked for its kind, the Newton group at Newton's.
+    #[test]
+    fn each_potential_solver_is_priced_at_its_own_rates() {
+        let job = |solver: &str| {
+            let text = format!(
+                r#"{{"device": "plane-strain", "model": "potential", "n_part": 40, "potential_solver": "{solver}"}}"#
+            );
+            Job::from_json(&text).unwrap().filled().unwrap().0
+        };
+        let entry = |group: &str, solver: &str| PlanJob {
+            group: group.into(),
+            job: job(solver),
+            sample_key: group.into(),
+            sample_cached: false,
+            finished: false,
+        };
+        let jobs = vec![entry("n", "newton"), entry("ip", "interior-point")];
+        let rate = |per_step: f64| Rates {
+            generation_s_per_grain_step: per_step,
+            collapse_s_per_grain_step: per_step,
+            measure_s_per_grain: 0.0,
+            source: RateSource::Calibration,
+            runs: 1,
+        };
+        let mut asked = Vec::new();
+        let p = plan(
+            &jobs,
+            &BTreeMap::new(),
+            &mut |k| {
+                asked.push(k);
+                Ok(rate(match k.solver {
+                    crate::dem::potential::Solver::Newton => 1e-6,
+                    crate::dem::potential::Solver::InteriorPoint => 5e-6,
+                }))
+            },
+            1,
+            None,
+        )
+        .unwrap();
+        let (n, ip) = (&p.groups[0], &p.groups[1]);
+        assert!(
+            (ip.run_s / n.run_s - 5.0).abs() < 1e-9,
+            "{} {}",
+            ip.run_s,
+            n.run_s
+        );
+        assert_eq!(
+            asked.iter().map(|k| k.label()).collect::<Vec<_>>(),
+            [
+                "PlaneStrain Potential",
+                "PlaneStrain Potential (interior-point)"
+            ]
+        );
+        let clump = CostKind::of(&Job::from_json(r#"{"device": "plane-strain"}"#).unwrap());
+        assert_eq!(clump.label(), "PlaneStrain Clump");
     }
 }

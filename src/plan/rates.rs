@@ -3,6 +3,7 @@
 //! own stored runs.
 
 use crate::campaign::run_one::{JobOutcome, run_one, single_thread_pool};
+use crate::dem::potential::Solver;
 use crate::run::{Job, Model, RunOptions, RunResult};
 use crate::scene::DeviceKind;
 use serde::{Deserialize, Serialize};
@@ -30,11 +31,50 @@ pub struct Rates {
     pub runs: usize,
 }
 
-/// The calibration job of a device and shape model: a small heap that goes through every
+/// What sets a grain-step's cost: the device, the shape model and, for potential particles,
+/// their contact solver (the interior-point one costs several times Newton's).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CostKind {
+    pub device: DeviceKind,
+    pub model: Model,
+    /// The default for clumps, which have no such solver.
+    pub solver: Solver,
+}
+
+impl CostKind {
+    pub fn of(job: &Job) -> Self {
+        Self {
+            device: job.device,
+            model: job.model,
+            solver: match job.model {
+                Model::Potential => job.potential_solver,
+                Model::Clump => Solver::default(),
+            },
+        }
+    }
+
+    /// `PlaneStrain Potential`, with a solver other than the default named.
+    pub fn label(&self) -> String {
+        let base = format!("{:?} {:?}", self.device, self.model);
+        if self.solver.is_default() {
+            base
+        } else {
+            let name = serde_json::to_value(self.solver).expect("plain data");
+            format!("{base} ({})", name.as_str().unwrap_or_default())
+        }
+    }
+}
+
+/// The calibration job of a device and shape model (and solver): a small heap that goes through every
 /// phase in seconds (300 clumps or 40 potential particles; plane strain at V/V_ref 10^4,
 /// where the collapse is a flow; the axisymmetric device at 10, a slow slide as in its
 /// series, stopped after 1 cm).
-pub fn calibration_job(device: DeviceKind, model: Model) -> Job {
+pub fn calibration_job(kind: CostKind) -> Job {
+    let CostKind {
+        device,
+        model,
+        solver,
+    } = kind;
     let mut job = serde_json::json!({
         "device": device,
         "model": model,
@@ -50,6 +90,7 @@ pub fn calibration_job(device: DeviceKind, model: Model) -> Job {
     if model == Model::Potential {
         job["n_part"] = 40.into();
         job["contact"] = serde_json::json!({"damping": "ratio"});
+        job["potential_solver"] = serde_json::to_value(solver).expect("plain data");
     }
     Job::from_json(&job.to_string()).expect("a valid calibration job")
 }
@@ -165,20 +206,21 @@ struct CachedRates {
     rates: Rates,
 }
 
-fn cache_file(dir: &Path, device: DeviceKind, model: Model) -> PathBuf {
-    let model = match model {
-        Model::Clump => "clump",
-        Model::Potential => "potential",
+fn cache_file(dir: &Path, kind: CostKind) -> PathBuf {
+    let model = match (kind.model, kind.solver) {
+        (Model::Clump, _) => "clump",
+        (Model::Potential, Solver::Newton) => "potential",
+        (Model::Potential, Solver::InteriorPoint) => "potential-interior-point",
     };
-    dir.join(format!("plan-rates-{}-{model}.json", device.name()))
+    dir.join(format!("plan-rates-{}-{model}.json", kind.device.name()))
 }
 
 /// The calibrated rates in `cache_dir`, if this machine and version measured them with the
 /// current calibration job.
-pub fn cached(device: DeviceKind, model: Model, cache_dir: &Path) -> Option<Rates> {
+pub fn cached(kind: CostKind, cache_dir: &Path) -> Option<Rates> {
     let machine = machine_tag();
-    let job = calibration_job(device, model);
-    std::fs::read_to_string(cache_file(cache_dir, device, model))
+    let job = calibration_job(kind);
+    std::fs::read_to_string(cache_file(cache_dir, kind))
         .ok()
         .and_then(|t| serde_json::from_str::<CachedRates>(&t).ok())
         .filter(|c| c.machine == machine && c.kernel == KERNEL_REVISION && c.job == job)
@@ -187,11 +229,11 @@ pub fn cached(device: DeviceKind, model: Model, cache_dir: &Path) -> Option<Rate
 
 /// The calibrated rates of a device and model: read from `cache_dir` when this machine and
 /// version measured them, else measured now (seconds) and stored there.
-pub fn calibrated(device: DeviceKind, model: Model, cache_dir: &Path) -> Result<Rates, String> {
-    if let Some(rates) = cached(device, model, cache_dir) {
+pub fn calibrated(kind: CostKind, cache_dir: &Path) -> Result<Rates, String> {
+    if let Some(rates) = cached(kind, cache_dir) {
         return Ok(rates);
     }
-    let job = calibration_job(device, model);
+    let job = calibration_job(kind);
     let rates = calibrate(&job)?;
     let record = CachedRates {
         machine: machine_tag(),
@@ -202,7 +244,7 @@ pub fn calibrated(device: DeviceKind, model: Model, cache_dir: &Path) -> Result<
     // A cache that cannot be written only costs the next plan a few seconds.
     let _ = std::fs::create_dir_all(cache_dir).and_then(|()| {
         std::fs::write(
-            cache_file(cache_dir, device, model),
+            cache_file(cache_dir, kind),
             serde_json::to_string_pretty(&record).expect("plain data"),
         )
     });
