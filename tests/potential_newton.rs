@@ -205,3 +205,62 @@ fn newton_detection_gives_the_interior_point_contact() {
     }
     assert!(touching > 1000, "{touching} of 2000 poses touching");
 }
+
+/// A grain against a plane wall: the face contact from a warm Newton solve (on the placed
+/// grain and the half-space) against a cold interior-point one, over grains pressed into
+/// the wall at random depths and orientations.
+#[test]
+fn newton_face_detection_gives_the_interior_point_contact() {
+    use aor_campaign::dem::potential::wall_contact::detect_wall;
+    use aor_campaign::dem::walls::{Wall, WallShape};
+    let s = PotentialShape::jgs_tetra_pp();
+    let wall = Wall::new(
+        "floor",
+        WallShape::Plane {
+            normal: Vector3::z(),
+        },
+        Vector3::zeros(),
+    );
+    let bound = 1.2 * s.big_r;
+    let mut rng = ChaCha8Rng::seed_from_u64(19);
+    let mut touching = 0;
+    for i in 0..2000 {
+        let p = Posed {
+            shape: &s,
+            center: Vector3::new(1e-3, 2e-3, rng.random_range(0.2..1.1) * s.big_r),
+            orientation: random_rotation(&mut rng),
+        };
+        let old = detect_wall(&p, bound, &wall, None, Solver::InteriorPoint).unwrap();
+        let Some(m) = old.minimax else { continue };
+        let warm = Start {
+            point: m.point + unit(&mut rng) * (1e-4 * s.big_r),
+            lambda_a: Some(m.lambda_a),
+        };
+        let new = detect_wall(&p, bound, &wall, Some(warm), Solver::Newton).unwrap();
+        let n = new.minimax.expect("a face solve");
+        assert!(
+            (n.point - m.point).norm() < 4e-6 * s.big_r,
+            "pose {i}: point {:e} R off",
+            (n.point - m.point).norm() / s.big_r
+        );
+        match (old.touch, new.touch) {
+            (Some(o), Some(t)) => {
+                touching += 1;
+                assert!(
+                    (o.overlap - t.overlap).abs() < 1e-9 * s.big_r,
+                    "pose {i}: overlap {} against {}",
+                    t.overlap,
+                    o.overlap
+                );
+                assert!((o.normal - t.normal).norm() < 1e-12, "pose {i}: normal");
+                assert!(
+                    (o.point - t.point).norm() < 4e-6 * s.big_r,
+                    "pose {i}: point"
+                );
+            }
+            (None, None) => {}
+            (o, t) => panic!("pose {i}: touching {} against {}", t.is_some(), o.is_some()),
+        }
+    }
+    assert!(touching > 500, "{touching} of 2000 poses touching");
+}
