@@ -264,3 +264,35 @@ fn newton_face_detection_gives_the_interior_point_contact() {
     }
     assert!(touching > 500, "{touching} of 2000 poses touching");
 }
+
+/// One step of a settled packing from the same state with either solver: every grain's
+/// force agrees to 1e-9 of the largest (about 5e-12 seen: the contacts' geometry differs by
+/// the solvers' tolerances, about 1e-6 R in the point and far less in the overlap), so the
+/// solvers differ by perturbations near rounding, not in their physics.
+#[test]
+fn one_step_from_the_same_state_gives_the_same_forces_with_either_solver() {
+    use aor_campaign::bench::{Settle, potential_packing_box, settle_packing};
+    let settle = Settle {
+        ke_ratio: 1e-2,
+        max_time_s: 0.3,
+        rest_ratio: 1e-3,
+        rest_max_time_s: 0.0,
+    };
+    let w =
+        settle_packing(potential_packing_box(60, 3), 60, 3, settle, |_, _, _| {}).expect("settles");
+    let step = |solver: Solver| {
+        let mut w = w.clone();
+        w.set_potential_solver(solver);
+        w.run(1).unwrap();
+        w.bodies().force.clone()
+    };
+    let (ip, newton) = (step(Solver::InteriorPoint), step(Solver::Newton));
+    let largest = ip.iter().map(|f| f.norm()).fold(0.0, f64::max);
+    assert!(largest > 0.0);
+    for (k, (a, b)) in ip.iter().zip(&newton).enumerate() {
+        assert!(
+            (a - b).norm() <= 1e-9 * largest,
+            "grain {k}: {a:?} against {b:?} (largest {largest:e})"
+        );
+    }
+}
