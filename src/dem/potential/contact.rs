@@ -84,9 +84,9 @@ pub fn chord_end(
     dir: &Vector3<f64>,
     reach: f64,
 ) -> f64 {
-    match (solver, Placed::of(p)) {
-        (Solver::Newton, Some(placed)) => placed.ray_exit(x, dir),
-        _ => exit_distance(p, x, dir, reach),
+    match (solver == Solver::Newton).then(|| Placed::of(p)).flatten() {
+        Some(placed) => placed.ray_exit(x, dir),
+        None => exit_distance(p, x, dir, reach),
     }
 }
 

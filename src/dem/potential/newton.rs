@@ -80,7 +80,7 @@ pub fn minimise_max_newton(
         Vector3::zeros(),
         lambda0.clamp(LAMBDA_MARGIN, 1.0 - LAMBDA_MARGIN),
     );
-    for n in 0..MAX_ITER {
+    for n in 0..=MAX_ITER {
         if it.converged() {
             return Ok(Minimax {
                 point: at(&it.xi),
@@ -89,50 +89,42 @@ pub fn minimise_max_newton(
                 iterations: n,
             });
         }
-        let failed = || NotConverged {
-            iterations: n + 1,
-            gap: (it.fa.f - it.fb.f).abs(),
-            dual_residual: it.residual().0.norm(),
-        };
-        let Some((dx, dl)) = newton_step(&it) else {
-            return Err(failed());
-        };
-        // The largest step up to 1 keeping the multiplier inside (0, 1), then halved until
-        // the residual falls.
-        let mut s = 1.0f64;
-        if dl > 0.0 {
-            s = s.min((1.0 - LAMBDA_MARGIN - it.lambda) / dl);
-        } else if dl < 0.0 {
-            s = s.min((LAMBDA_MARGIN - it.lambda) / dl);
-        }
-        let norm = it.residual_norm();
-        let mut next = None;
-        for _ in 0..MAX_HALVINGS {
-            let trial = iterate(it.xi + dx * s, it.lambda + dl * s);
-            if trial.residual_norm() < (1.0 - 1e-4 * s) * norm {
-                next = Some(trial);
-                break;
-            }
-            s *= 0.5;
-        }
-        let Some(next) = next else {
-            return Err(failed());
+        let step = (n < MAX_ITER).then(|| newton_step(&it)).flatten();
+        let Some(next) = step.and_then(|(dx, dl)| line_search(&it, dx, dl, &iterate)) else {
+            return Err(NotConverged {
+                iterations: (n + 1).min(MAX_ITER),
+                gap: (it.fa.f - it.fb.f).abs(),
+                dual_residual: it.residual().0.norm(),
+            });
         };
         it = next;
     }
-    if it.converged() {
-        return Ok(Minimax {
-            point: at(&it.xi),
-            value: it.fa.f.max(it.fb.f),
-            lambda_a: it.lambda,
-            iterations: MAX_ITER,
-        });
+    unreachable!("the last pass returns")
+}
+
+/// The largest step up to 1 along `(dx, dl)` keeping the multiplier inside (0, 1), halved
+/// until the residual falls; `None` when no halving does.
+fn line_search(
+    it: &Iterate,
+    dx: Vector3<f64>,
+    dl: f64,
+    iterate: &impl Fn(Vector3<f64>, f64) -> Iterate,
+) -> Option<Iterate> {
+    let mut s = 1.0f64;
+    if dl > 0.0 {
+        s = s.min((1.0 - LAMBDA_MARGIN - it.lambda) / dl);
+    } else if dl < 0.0 {
+        s = s.min((LAMBDA_MARGIN - it.lambda) / dl);
     }
-    Err(NotConverged {
-        iterations: MAX_ITER,
-        gap: (it.fa.f - it.fb.f).abs(),
-        dual_residual: it.residual().0.norm(),
-    })
+    let norm = it.residual_norm();
+    for _ in 0..MAX_HALVINGS {
+        let trial = iterate(it.xi + dx * s, it.lambda + dl * s);
+        if trial.residual_norm() < (1.0 - 1e-4 * s) * norm {
+            return Some(trial);
+        }
+        s *= 0.5;
+    }
+    None
 }
 
 /// `p` at `x` in scaled units: gradient times `L`, Hessian times `L^2`.

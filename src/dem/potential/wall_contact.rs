@@ -11,7 +11,7 @@
 //! * A line contact (live edge, segment or circle) is at the edge point where `f` is least;
 //!   the normal is `-grad f` there and the overlap the distance to the surface along it.
 
-use super::contact::chord_end;
+use super::contact::{chord_end, exit_distance};
 use super::minimax::{Minimax, NotConverged, Potential, Solver, Start, minimise_max_by};
 use super::placed::Placed;
 use super::shape::{Eval, Posed, bracketed_root};
@@ -204,9 +204,11 @@ fn face(
         point: p.center - n * n.dot(&(p.center - at)),
         lambda_a: None,
     });
-    let m = match (solver, Placed::of(p)) {
-        (Solver::Newton, Some(placed)) => minimise_max_by(solver, &placed, &half, start, scale)?,
-        _ => minimise_max_by(solver, p, &half, start, scale)?,
+    // The Newton solver works on the placed particle, for the solve and the chord alike.
+    let placed = (solver == Solver::Newton).then(|| Placed::of(p)).flatten();
+    let m = match &placed {
+        Some(placed) => minimise_max_by(solver, placed, &half, start, scale)?,
+        None => minimise_max_by(solver, p, &half, start, scale)?,
     };
     if m.value >= 0.0 {
         return Ok(WallDetection {
@@ -215,7 +217,10 @@ fn face(
         });
     }
     let x = m.point;
-    let s_p = chord_end(solver, p, &x, &(-n), 4.0 * scale);
+    let s_p = match &placed {
+        Some(placed) => placed.ray_exit(&x, &(-n)),
+        None => exit_distance(p, &x, &(-n), 4.0 * scale),
+    };
     let s_w = n.dot(&(at - x));
     let surface = x - n * s_p;
     let overlap = s_p + s_w;
