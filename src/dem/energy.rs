@@ -2,7 +2,7 @@
 //! moving walls have given, and what left with removed bodies. Their balance closes for a
 //! stable run and is a diagnostic of the time step.
 
-use super::contact_law::{ContactState, Dissipation, Stiffness};
+use super::contact::linear::{ContactState, Dissipation, Stiffness};
 use serde::Serialize;
 
 /// The ledger at one instant, J.

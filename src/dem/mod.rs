@@ -4,11 +4,8 @@
 
 pub mod bodies;
 pub mod contact;
-pub mod contact_law;
-pub mod distribution;
 pub mod energy;
 pub mod error;
-pub mod material;
 pub mod min_box;
 pub mod neighbors;
 pub mod packing_scene;
@@ -20,19 +17,18 @@ mod rows;
 pub mod shape;
 pub mod shape_indices;
 pub mod shape_metrics;
-mod slots;
 pub mod split;
 pub mod walls;
 pub mod world;
 
 pub use bodies::{Bodies, Spheres};
-pub use contact_law::{
+pub use contact::distribution::Distribution;
+pub use contact::linear::{
     ContactProps, DampingRecipe, damping_for_restitution, restitution_of_damping,
 };
-pub use distribution::Distribution;
+pub use contact::material::{ContactModel, SurfacePair};
 pub use energy::EnergyReport;
 pub use error::Unstable;
-pub use material::{ContactModel, SurfacePair};
 pub use shape::{ClumpTemplate, MemberSphere};
 pub use walls::{Wall, WallShape};
 pub use world::{

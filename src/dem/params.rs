@@ -2,7 +2,7 @@
 //! seed, damping, the broad phase's skin and the stability limits. A world changes them only
 //! through its setters, which keep its energy books and sleeping bodies consistent.
 
-use super::material::ContactModel;
+use super::contact::material::ContactModel;
 use nalgebra::Vector3;
 
 /// Every numerical knob of the kernel, in one place.

@@ -12,9 +12,9 @@
 use super::bodies::{Bodies, Spheres};
 use super::contact::ContactId;
 use super::contact::id::Worst;
-use super::contact::list::KeyedContacts;
+use super::contact::list::{KeyedContacts, Slot};
+use super::contact::material::ContactModel;
 use super::energy::Ledger;
-use super::material::ContactModel;
 use super::potential::{DetectionStats, PassCounters, PotentialGrain, PotentialModel};
 use super::shape::ClumpTemplate;
 use super::walls::Wall;
@@ -44,6 +44,8 @@ use sleep::WakeFlags;
 
 /// The sphere–wall contacts: keyed by `(wall, sphere key)`.
 type SphereWalls = KeyedContacts<(u32, u64)>;
+/// One sphere–wall contact: keyed by wall and sphere key.
+type WallSlot = Slot<(u32, u64), ()>;
 
 /// A body taken out of the world (a lost grain).
 #[derive(Clone, Debug, PartialEq)]

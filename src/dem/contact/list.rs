@@ -4,11 +4,14 @@
 //! the gather reads, and each body's entries.
 
 use super::ContactOut;
+use super::evaluate::Evaluated;
 use super::gather::{Adjacency, Outputs, entry};
+use super::id::{ContactId, Worst};
 use super::view::{ContactView, Partner};
-use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
+use crate::dem::contact::linear::{ContactState, Dissipation, Stiffness};
+use crate::dem::contact::slots::merge;
 use crate::dem::energy::{ClosedContacts, EnergyReport};
-use crate::dem::slots::merge;
+use rayon::prelude::*;
 
 /// One candidate's contact. For a pair, `a` and `b` are its two partners (`b` takes the
 /// output's force); for a wall contact, `a` is the sphere or body and `b` the wall.
@@ -25,6 +28,15 @@ pub(crate) struct Slot<K, X> {
     pub work: f64,
     /// What a kind keeps besides (a potential contact's warm start).
     pub extra: X,
+}
+
+impl<K, X> Slot<K, X> {
+    /// Adds an evaluation's books to the contact's.
+    #[inline]
+    pub fn book(&mut self, e: &Evaluated) {
+        self.dissipated += e.dissipated;
+        self.work += e.work;
+    }
 }
 
 #[derive(Clone, Debug, Default)]
@@ -58,6 +70,34 @@ impl<K: Ord + Copy + Default, X: Default> KeyedContacts<K, X> {
             |s, a, b| (s.a, s.b) = (a, b),
             |s| closed.close(&s.state, k, s.dissipated, s.work),
         );
+    }
+}
+
+impl<K: Send, X: Send> KeyedContacts<K, X> {
+    /// The one pass over the store, in parallel pieces of at least `min_len` slots:
+    /// `contact` evaluates a slot into its output and returns its overlap ratio and a tally
+    /// (`add` sums two); returns the largest ratio, named by `at` from the slot's index, and
+    /// the tallies' sum, the same on any number of threads.
+    pub fn pass<T: Send + Default>(
+        &mut self,
+        min_len: usize,
+        at: fn(u32) -> ContactId,
+        contact: impl Fn(&mut Slot<K, X>, &mut ContactOut) -> (f64, T) + Sync + Send,
+        add: impl Fn(T, T) -> T + Sync + Send,
+    ) -> (Worst, T) {
+        (self.slots.par_iter_mut())
+            .zip(self.out.par_iter_mut())
+            .enumerate()
+            .with_min_len(min_len)
+            .map(|(k, (slot, out))| {
+                let (ratio, tally) = contact(slot, out);
+                let at = at(k as u32);
+                (Worst { ratio, at }, tally)
+            })
+            .reduce(
+                || (Worst::none(at(0)), T::default()),
+                |a, b| (a.0.max(b.0), add(a.1, b.1)),
+            )
     }
 }
 

@@ -1,16 +1,21 @@
 //! The contact pipeline every pair of shapes goes through (ARCHITECTURE.md, the kernel's
 //! step): a geometry function per kind of pair gives the same [`ContactGeometry`] (normal,
 //! overlap, point) — sphere–sphere and sphere–wall here, potential particle pairs and
-//! walls in `potential` —, the one law ([`law`]) turns it and the partners' motion into a
-//! force and what it dissipated, each contact store keeps that output, and the one gather
+//! walls in `potential` —, the one evaluation ([`evaluate`]) turns it and the partners'
+//! motion into a force and what it dissipated by the law ([`linear`], its properties drawn
+//! by [`material`]), each contact store keeps that output, and the one gather
 //! ([`gather`]) sums a body's outputs in a fixed order. A contact is named by its
 //! [`ContactId`]; outside the kernel it is seen as a [`ContactView`].
 
+pub mod distribution;
+pub(crate) mod evaluate;
 pub(crate) mod gather;
 pub mod geometry;
 pub mod id;
-pub(crate) mod law;
+pub mod linear;
 pub(crate) mod list;
+pub mod material;
+pub(crate) mod slots;
 pub mod view;
 
 pub use geometry::ContactGeometry;

@@ -11,9 +11,9 @@
 use super::grain::PotentialGrain;
 use super::shape::Posed;
 use crate::dem::bodies::Bodies;
+use crate::dem::contact::linear::Stiffness;
 use crate::dem::contact::list::KeyedContacts;
 use crate::dem::contact::{ContactId, ContactView};
-use crate::dem::contact_law::Stiffness;
 use crate::dem::energy::{ClosedContacts, EnergyReport};
 use crate::dem::neighbors::{candidate_pairs, in_key_order};
 use crate::dem::walls::Wall;

@@ -4,7 +4,7 @@
 
 use super::World;
 use crate::dem::bodies::Spheres;
-use crate::dem::contact_law::Dissipation;
+use crate::dem::contact::linear::Dissipation;
 use crate::dem::neighbors::candidate_pairs;
 use crate::dem::split::{POSE_PIECE, piece};
 use crate::dem::walls::Wall;

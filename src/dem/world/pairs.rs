@@ -16,8 +16,8 @@
 
 use crate::dem::bodies::{inverse, permute, renumber, retain_by};
 use crate::dem::contact::gather::{Adjacency, Outputs, entry};
+use crate::dem::contact::linear::{ContactState, Dissipation};
 use crate::dem::contact::{ContactOut, NO_FORCE};
-use crate::dem::contact_law::{ContactState, Dissipation};
 use crate::dem::split::{CANDIDATE_PIECE, piece};
 use rayon::prelude::*;
 

@@ -4,7 +4,7 @@
 
 use super::World;
 use crate::dem::bodies::{renumber, retain_by};
-use crate::dem::contact_law::Dissipation;
+use crate::dem::contact::linear::Dissipation;
 
 impl World {
     /// Keeps the bodies with `keep[k]`: bodies, spheres, pair and wall slots and the

@@ -19,7 +19,7 @@
 use super::{Ledger, World};
 use crate::codec::{Reader, Writer};
 use crate::dem::contact::ContactOut;
-use crate::dem::contact_law::{ContactState, Dissipation};
+use crate::dem::contact::linear::{ContactState, Dissipation};
 use crate::dem::potential::PotentialModel;
 use nalgebra::Vector3;
 use std::collections::HashMap;

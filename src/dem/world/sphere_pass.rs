@@ -13,12 +13,11 @@ use super::World;
 use super::pairs::{BOOK_BLOCK, NO_CONTACT, OPENING, PAIR_BLOCK};
 use super::sleep::WakeFlags;
 use crate::dem::bodies::{Bodies, Spheres};
+use crate::dem::contact::evaluate::{Partners, evaluate};
 use crate::dem::contact::geometry::sphere_sphere;
 use crate::dem::contact::id::Worst;
-use crate::dem::contact::law::{Motion, between_bodies, draw_once, effective_mass};
+use crate::dem::contact::linear::{ContactState, Dissipation, Stiffness};
 use crate::dem::contact::{ContactId, ContactOut};
-use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
-use crate::dem::material::pair_identity;
 use crate::dem::params::Params;
 use crate::dem::pieces::Pieces;
 use crate::dem::split::{BOOK_PIECE_BLOCKS, PAIR_PIECE_BLOCKS, piece};
@@ -169,10 +168,12 @@ fn pair_contact(
             sc.wake.request(sleeper);
         }
     }
-    let identity = pair_identity(s.key[i], s.key[j]);
-    draw_once(state, p, identity, false, || effective_mass(b, ba, bb));
-    let (ma, mb) = (Motion::of(b, ba), Motion::of(b, bb));
-    let (o, dissipated) = between_bodies(state, sc.springs, &g, &ma, &mb, p.dt);
-    *out = o;
-    (g.overlap / ri.min(rj), dissipated)
+    let partners = Partners::Bodies {
+        a: ba,
+        b: bb,
+        key_a: s.key[i],
+        key_b: s.key[j],
+    };
+    let e = evaluate(p, b, sc.springs, state, out, &g, partners, ri.min(rj));
+    (e.ratio, e.dissipated)
 }

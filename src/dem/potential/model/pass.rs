@@ -7,17 +7,15 @@ use super::super::wall_contact::detect_wall;
 use super::counters::{PassCounters, SolveClock};
 use super::{DetectionStats, PotentialModel, Warm, bound, posed};
 use crate::dem::bodies::{Bodies, Spheres};
+use crate::dem::contact::evaluate::{Partners, evaluate};
 use crate::dem::contact::geometry::ContactGeometry;
 use crate::dem::contact::id::Worst;
-use crate::dem::contact::law::{Motion, against_wall, between_bodies, draw_once, effective_mass};
 use crate::dem::contact::list::Slot;
 use crate::dem::contact::{ContactId, ContactOut};
-use crate::dem::material::{pair_identity, wall_identity};
 use crate::dem::params::Params;
 use crate::dem::potential::PotentialGrain;
 use crate::dem::split::{POTENTIAL_PIECE, piece};
 use crate::dem::walls::Wall;
-use rayon::prelude::*;
 
 type PotentialSlot = Slot<(u32, u32), Option<Warm>>;
 
@@ -26,7 +24,7 @@ type Touch = (Option<ContactGeometry>, Option<Minimax>);
 
 /// A slot's counters: the saved ones and the benchmark's.
 #[derive(Clone, Copy, Default)]
-struct Tally {
+pub(crate) struct Tally {
     stats: DetectionStats,
     counters: PassCounters,
 }
@@ -61,32 +59,19 @@ impl PotentialModel {
         params: &Params,
     ) -> Worst {
         let (grains, clock) = (&self.grains, self.clock);
-        let (worst_p, tally_p) = (self.pairs.slots.par_iter_mut())
-            .zip(self.pairs.out.par_iter_mut())
-            .enumerate()
-            .with_min_len(piece(POTENTIAL_PIECE))
-            .map(|(s, (slot, out))| {
-                let (ratio, tally) = pair_contact(grains, bodies, params, clock, slot, out);
-                let at = ContactId::PotentialPair(s as u32);
-                (Worst { ratio, at }, tally)
-            })
-            .reduce(
-                || (Worst::none(ContactId::PotentialPair(0)), Default::default()),
-                |a, b| (a.0.max(b.0), a.1.add(b.1)),
-            );
-        let (worst_w, tally_w) = (self.walls.slots.par_iter_mut())
-            .zip(self.walls.out.par_iter_mut())
-            .enumerate()
-            .with_min_len(piece(POTENTIAL_PIECE))
-            .map(|(s, (slot, out))| {
-                let (ratio, tally) = wall_contact(grains, bodies, walls, params, clock, slot, out);
-                let at = ContactId::PotentialWall(s as u32);
-                (Worst { ratio, at }, tally)
-            })
-            .reduce(
-                || (Worst::none(ContactId::PotentialWall(0)), Default::default()),
-                |a, b| (a.0.max(b.0), a.1.add(b.1)),
-            );
+        let min_len = piece(POTENTIAL_PIECE);
+        let (worst_p, tally_p) = self.pairs.pass(
+            min_len,
+            ContactId::PotentialPair,
+            |slot, out| pair_contact(grains, bodies, params, clock, slot, out),
+            Tally::add,
+        );
+        let (worst_w, tally_w) = self.walls.pass(
+            min_len,
+            ContactId::PotentialWall,
+            |slot, out| wall_contact(grains, bodies, walls, params, clock, slot, out),
+            Tally::add,
+        );
         let tally = tally_p.add(tally_w);
         self.stats = self.stats.add(tally.stats);
         self.counters = self.counters + tally.counters;
@@ -135,19 +120,17 @@ fn pair_contact(
     let Some(g) = settle(touch, slot, out, p.dt) else {
         return (0.0, tally);
     };
-    let (kya, kyb) = (
-        Spheres::key_of(slot.key.0, 0),
-        Spheres::key_of(slot.key.1, 0),
-    );
-    draw_once(&mut slot.state, p, pair_identity(kya, kyb), false, || {
-        effective_mass(b, ka, kb)
-    });
-    let (ma, mb) = (Motion::of(b, ka), Motion::of(b, kb));
+    let partners = Partners::Bodies {
+        a: ka,
+        b: kb,
+        key_a: Spheres::key_of(slot.key.0, 0),
+        key_b: Spheres::key_of(slot.key.1, 0),
+    };
     let springs = p.contact.stiffness();
-    let (o, dissipated) = between_bodies(&mut slot.state, springs, &g, &ma, &mb, p.dt);
-    slot.dissipated += dissipated;
-    *out = o;
-    (g.overlap / pa.shape.r.min(pb.shape.r), tally)
+    let radius = pa.shape.r.min(pb.shape.r);
+    let e = evaluate(p, b, springs, &mut slot.state, out, &g, partners, radius);
+    slot.book(&e);
+    (e.ratio, tally)
 }
 
 /// One body against one wall, as [`pair_contact`].
@@ -189,17 +172,25 @@ fn wall_contact(
     let Some(g) = settle(touch, slot, out, p.dt) else {
         return (0.0, tally);
     };
-    let key = Spheres::key_of(slot.key.1, 0);
-    draw_once(&mut slot.state, p, wall_identity(key, slot.b), true, || {
-        b.mass[k]
-    });
+    let partners = Partners::Wall {
+        body: k,
+        key: Spheres::key_of(slot.key.1, 0),
+        index: slot.b,
+        velocity: &wall.velocity,
+    };
     let springs = p.contact.stiffness();
-    let motion = Motion::of(b, k);
-    let (o, dissipated) = against_wall(&mut slot.state, springs, &g, &motion, &wall.velocity, p.dt);
-    slot.dissipated += dissipated;
-    slot.work += o.force.dot(&wall.velocity) * p.dt;
-    *out = o;
-    (g.overlap / posed.shape.r, tally)
+    let e = evaluate(
+        p,
+        b,
+        springs,
+        &mut slot.state,
+        out,
+        &g,
+        partners,
+        posed.shape.r,
+    );
+    slot.book(&e);
+    (e.ratio, tally)
 }
 
 /// The geometry of a touching contact; a contact found apart is released (its output

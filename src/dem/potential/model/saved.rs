@@ -9,7 +9,7 @@ use crate::dem::contact::ContactOut;
 use crate::dem::contact::list::Slot;
 
 type PotentialSlot = Slot<(u32, u32), Option<Warm>>;
-use crate::dem::contact_law::{ContactState, Dissipation, Stiffness};
+use crate::dem::contact::linear::{ContactState, Dissipation, Stiffness};
 
 fn put_slot_common(
     w: &mut Writer,

@@ -3,8 +3,8 @@
 //! that depends only on the run seed and the contact's identity, so any thread count gives
 //! the same values and a pair that separates and touches again gets the same ones.
 
-use super::contact_law::{ContactProps, DampingRecipe, Stiffness, damping_for_restitution};
 use super::distribution::Distribution;
+use super::linear::{ContactProps, DampingRecipe, Stiffness, damping_for_restitution};
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 
