@@ -125,7 +125,7 @@ fn check_run_reads_its_grain(job: &Job, what: &str) -> RunResult {
     let free_fall = aor_campaign::scene::free_fall_overlap(
         &aor_campaign::scene::GrainMix::single(grain.clone()),
         job.rho,
-        filled.contact.kn,
+        &filled.contact.model(),
         &filled.device_geometry(),
         filled.n_part(),
     );

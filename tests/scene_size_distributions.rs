@@ -117,7 +117,7 @@ fn the_step_the_fall_and_the_container_read_the_classes() {
     let mixed = free_fall_overlap(
         &mix,
         job.rho,
-        filled.contact.kn,
+        &filled.contact.model(),
         &filled.device_geometry(),
         filled.n_part(),
     );

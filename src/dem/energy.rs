@@ -2,7 +2,7 @@
 //! moving walls have given, and what left with removed bodies. Their balance closes for a
 //! stable run and is a diagnostic of the time step.
 
-use super::contact::linear::{ContactState, Dissipation, Stiffness};
+use super::contact::linear::Dissipation;
 use serde::Serialize;
 
 /// The ledger at one instant, J.
@@ -36,9 +36,9 @@ pub struct EnergyReport {
 }
 
 impl EnergyReport {
-    /// Adds one contact's springs.
-    pub fn add_springs(&mut self, state: &ContactState, k: Stiffness) {
-        self.elastic += state.elastic_energy(k);
+    /// Adds one contact's springs (their elastic energy, J).
+    pub fn add_springs(&mut self, elastic: f64) {
+        self.elastic += elastic;
     }
 
     /// Adds what contacts dissipated and the work walls did through them.
@@ -68,18 +68,12 @@ pub(crate) struct ClosedContacts {
 }
 
 impl ClosedContacts {
-    /// Books a contact slot that is dropped from the lists: its springs, and its books
-    /// where it kept them itself (zero for a sphere pair, booked as it went).
-    pub fn close(
-        &mut self,
-        state: &ContactState,
-        k: Stiffness,
-        dissipated: Dissipation,
-        wall_work: f64,
-    ) {
+    /// Books a contact slot that is dropped from the lists: its springs' energy (J), and its
+    /// books where it kept them itself (zero for a sphere pair, booked as it went).
+    pub fn close(&mut self, elastic: f64, dissipated: Dissipation, wall_work: f64) {
         self.dissipated += dissipated;
         self.wall_work += wall_work;
-        self.elastic += state.elastic_energy(k);
+        self.elastic += elastic;
     }
 
     /// Adds these books to a report (the springs of dropped contacts count as removed).

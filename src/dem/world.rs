@@ -12,7 +12,8 @@
 use super::bodies::{Bodies, Spheres};
 use super::contact::ContactId;
 use super::contact::id::Worst;
-use super::contact::list::{KeyedContacts, Slot};
+use super::contact::law::{ContactLaw, effective_radius};
+use super::contact::list::{KeyedContacts, Slot, StoreLaw};
 use super::contact::material::ContactModel;
 use super::energy::Ledger;
 use super::potential::{DetectionStats, PassCounters, PotentialGrain, PotentialModel};
@@ -46,6 +47,21 @@ use sleep::WakeFlags;
 type SphereWalls = KeyedContacts<(u32, u64)>;
 /// One sphere–wall contact: keyed by wall and sphere key.
 type WallSlot = Slot<(u32, u64), ()>;
+
+/// The sphere–wall store's law outside the step: a wall contact's effective radius is its
+/// sphere's.
+fn wall_law(law: ContactLaw, radius: &[f64]) -> StoreLaw<impl Fn(u32, u32) -> f64 + '_> {
+    StoreLaw {
+        law,
+        wall: true,
+        r_eff: move |a, _| radius[a as usize],
+    }
+}
+
+/// The effective radius of the sphere pair `(a, b)`.
+fn pair_r_eff(radius: &[f64], (a, b): (u32, u32)) -> f64 {
+    effective_radius(radius[a as usize], radius[b as usize])
+}
 
 /// A body taken out of the world (a lost grain).
 #[derive(Clone, Debug, PartialEq)]

@@ -2,6 +2,7 @@
 //! (`simulate --job`, campaign expansion, the store). Defaults fill what a job leaves out;
 //! the stored job is the filled one (`Job::filled`, in `fill` with its checks).
 
+use crate::dem::contact::hertz::{Elastic, Hertz};
 use crate::dem::potential::Solver as PotentialSolver;
 use crate::dem::{ContactModel, DampingRecipe, Distribution, SurfacePair};
 use crate::measure::MeasureSettings;
@@ -87,6 +88,38 @@ pub struct ContactSpec {
     pub e_n_pp: Distribution,
     pub e_n_pw: Distribution,
     pub damping: DampingRecipe,
+    /// The law: `"linear"` (the study's, the default; left out of the job's JSON, and so of
+    /// its key) or `"hertz-mindlin"` (docs/physics.md#hertz-mindlin).
+    #[serde(skip_serializing_if = "LawName::is_linear")]
+    pub model: LawName,
+    /// Hertz–Mindlin: the grains' Young's modulus and Poisson's ratio.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grain_material: Option<Elastic>,
+    /// Hertz–Mindlin: the walls'; default: the grains'.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_material: Option<Elastic>,
+}
+
+/// The name of a contact law in a job.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LawName {
+    #[default]
+    Linear,
+    HertzMindlin,
+}
+
+impl LawName {
+    pub fn is_linear(&self) -> bool {
+        *self == Self::Linear
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Linear => "linear",
+            Self::HertzMindlin => "hertz-mindlin",
+        }
+    }
 }
 
 impl Default for ContactSpec {
@@ -102,6 +135,9 @@ impl Default for ContactSpec {
             e_n_pp: m.particle_particle.restitution,
             e_n_pw: m.particle_wall.restitution,
             damping: m.damping,
+            model: LawName::Linear,
+            grain_material: None,
+            wall_material: None,
         }
     }
 }
@@ -120,12 +156,67 @@ impl ContactSpec {
                 friction_deg: self.phi_pw.clone(),
                 restitution: self.e_n_pw.clone(),
             },
+            hertz: self.hertz(),
             friction_override_deg: None,
             wall_friction_override_deg: None,
         }
     }
 
+    /// Hertz–Mindlin's constants, for a job that asks for the law (checked by `validate`).
+    fn hertz(&self) -> Option<Hertz> {
+        let grain = self.grain_material?;
+        (self.model == LawName::HertzMindlin)
+            .then(|| Hertz::new(&grain, &self.wall_material.unwrap_or(grain)))
+    }
+
+    /// The Rayleigh time of a Hertz–Mindlin job's smallest contact radius `r_min` (m) at
+    /// density `rho`; `None` for the linear law.
+    pub fn rayleigh_time(&self, r_min: f64, rho: f64) -> Option<f64> {
+        let grain = self.grain_material?;
+        (self.model == LawName::HertzMindlin).then(|| grain.rayleigh_time(r_min, rho))
+    }
+
+    /// The law's own fields: each read by one law only, so one set for the other is refused.
+    fn validate_law(&self) -> Result<(), String> {
+        let linear = Self::default();
+        match self.model {
+            LawName::Linear => {
+                for (field, set) in [
+                    ("grain_material", self.grain_material.is_some()),
+                    ("wall_material", self.wall_material.is_some()),
+                ] {
+                    if set {
+                        return Err(format!(
+                            "contact.{field} is read by contact.model \"hertz-mindlin\" only; this job's law is \"linear\""
+                        ));
+                    }
+                }
+            }
+            LawName::HertzMindlin => {
+                let Some(grain) = &self.grain_material else {
+                    return Err("contact.model \"hertz-mindlin\" needs contact.grain_material: {\"youngs_modulus\": Pa, \"poisson_ratio\": ...}".into());
+                };
+                grain.validate("contact.grain_material")?;
+                if let Some(wall) = &self.wall_material {
+                    wall.validate("contact.wall_material")?;
+                }
+                for (field, same) in [
+                    ("kn", self.kn == linear.kn),
+                    ("ks_over_kn", self.ks_over_kn == linear.ks_over_kn),
+                ] {
+                    if !same {
+                        return Err(format!(
+                            "contact.{field} is the linear law's; contact.model \"hertz-mindlin\" takes its springs from contact.grain_material and contact.wall_material: leave contact.{field} out"
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn validate(&self) -> Result<(), String> {
+        self.validate_law()?;
         let (kn_lo, kn_hi) = limits::KN;
         if !(self.kn.is_finite() && self.kn >= kn_lo && self.kn <= kn_hi) {
             return Err(format!(
@@ -262,6 +353,10 @@ pub fn with_defaults_shown(mut job: serde_json::Value) -> serde_json::Value {
             s.entry("generation_damping_in_flight")
                 .or_insert(serde_json::Value::Bool(true));
         }
+        if let Some(c) = o.get_mut("contact").and_then(|c| c.as_object_mut()) {
+            c.entry("model")
+                .or_insert(serde_json::Value::from(LawName::Linear.name()));
+        }
         if o.get("model").and_then(|m| m.as_str()) == Some(Model::Potential.name()) {
             o.entry("potential_solver").or_insert_with(|| {
                 serde_json::to_value(PotentialSolver::default()).expect("plain data")
@@ -352,14 +447,31 @@ impl Job {
         job
     }
 
-    /// The time step of a filled job and `t_ref = sqrt(m_min / K_n)`, s (`m_min`: the
-    /// lightest size class's grain).
+    /// The time step of a filled job and its reference time, s: `t_ref = sqrt(m_min / K_n)`
+    /// (`m_min`: the lightest size class's grain) for the linear law; for Hertz–Mindlin the
+    /// shortest Hertz impact of that grain at the scene's free-fall speed over pi, which is
+    /// what `sqrt(m / K_n)` is to a linear spring's impact (docs/physics.md#time-step).
     pub fn time_step(&self) -> (f64, f64) {
-        let t_ref = (self.rho * self.mix().lightest_volume() / self.contact.kn).sqrt();
+        let mix = self.mix();
+        let m_min = self.rho * mix.lightest_volume();
+        let t_ref = match self.contact.model().hertz {
+            None => (m_min / self.contact.kn).sqrt(),
+            Some(h) => {
+                let v = crate::scene::free_fall_speed(&mix, &self.device_geometry(), self.n_part());
+                h.shortest_contact(m_min, self.smallest_contact_radius(), v) / std::f64::consts::PI
+            }
+        };
         let dt = self
             .dt
             .unwrap_or_else(|| self.dt_fraction.expect("filled job") * t_ref);
         (dt, t_ref)
+    }
+
+    /// The smallest contact radius of the job's grains, m.
+    pub fn smallest_contact_radius(&self) -> f64 {
+        (self.mix().classes().iter())
+            .map(|c| c.grain.contact_radius())
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The scene's free-fall overlap ([`crate::scene::free_fall_overlap`]): a fall through
@@ -368,7 +480,7 @@ impl Job {
         crate::scene::free_fall_overlap(
             &self.mix(),
             self.rho,
-            self.contact.kn,
+            &self.contact.model(),
             &self.device_geometry(),
             self.n_part(),
         )

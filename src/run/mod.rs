@@ -220,6 +220,7 @@ pub(crate) fn fresh_result(job: &Job, warnings: Vec<String>) -> RunResult {
         dt,
         dt_fraction: dt / t_ref,
         t_ref_s: t_ref,
+        t_rayleigh_s: (job.contact).rayleigh_time(job.smallest_contact_radius(), job.rho),
         rho: job.rho,
         wall_speed_m_s: match job.release() {
             Release::Speed(v) => Some(v),

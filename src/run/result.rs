@@ -21,6 +21,10 @@ pub struct RunResult {
     pub dt: f64,
     pub dt_fraction: f64,
     pub t_ref_s: f64,
+    /// A Hertz–Mindlin run's Rayleigh time of its smallest contact radius, s (the reference
+    /// step of EDEM and LIGGGHTS users); absent for the linear law.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_rayleigh_s: Option<f64>,
     pub rho: f64,
     /// Speed of the moving wall, m/s (`None` for an instant release).
     pub wall_speed_m_s: Option<f64>,

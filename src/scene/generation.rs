@@ -115,7 +115,7 @@ pub fn generation_world(spec: &GenerationSpec) -> World {
     let free_fall = free_fall_overlap(
         &spec.mix,
         spec.rho,
-        spec.contact.kn,
+        &spec.contact,
         &spec.geometry,
         spec.n_part,
     );

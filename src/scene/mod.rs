@@ -30,7 +30,7 @@ pub use observer::{Flow, Observer, Phase, PhaseState, Progress, Silent};
 pub use sample::{Sample, SampleBody, SettleReport};
 pub use sizes::{GrainMix, SizeSpec};
 pub use sleep::SleepSpec;
-pub use stability::{OverlapRule, StabilityChecks, free_fall_overlap};
+pub use stability::{OverlapRule, StabilityChecks, free_fall_overlap, free_fall_speed};
 pub use stop::StopRules;
 pub use walls::{Release, Stage, WallDrive, device_walls};
 

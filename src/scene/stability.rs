@@ -12,7 +12,7 @@
 use super::device::DeviceGeometry;
 use super::grain::Grain;
 use super::sizes::GrainMix;
-use crate::dem::Params;
+use crate::dem::{ContactModel, Params};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -67,29 +67,45 @@ impl Default for StabilityChecks {
 pub fn free_fall_overlap(
     mix: &GrainMix,
     rho: f64,
-    kn: f64,
+    contact: &ContactModel,
     geometry: &DeviceGeometry,
     n_part: usize,
 ) -> f64 {
-    let height = super::generation_height(geometry, mix, n_part);
+    let speed = free_fall_speed(mix, geometry, n_part);
     let classes = mix.classes().iter().map(|c| &c.grain);
     let heaviest = classes.clone().map(Grain::volume).fold(0.0, f64::max);
     let smallest = classes
         .map(Grain::contact_radius)
         .fold(f64::INFINITY, f64::min);
-    let g = Params::default().gravity.norm();
-    impact_overlap(rho * heaviest, smallest, kn, g, height)
+    let mass = rho * heaviest;
+    match &contact.hertz {
+        None => impact_overlap(mass, smallest, contact.kn, speed),
+        Some(h) => hertz_impact_overlap(mass, smallest, h.wall.e_star, speed),
+    }
+}
+
+/// The speed of a fall through the generation container (m/s), the longest fall of both
+/// phases: the fastest impact of a scene.
+pub fn free_fall_speed(mix: &GrainMix, geometry: &DeviceGeometry, n_part: usize) -> f64 {
+    let height = super::generation_height(geometry, mix, n_part);
+    (2.0 * Params::default().gravity.norm() * height).sqrt()
 }
 
 /// The largest overlap a grain of mass `mass` (kg) makes on a contact of normal stiffness
-/// `kn` (N/m) when it lands on a wall after falling `height` (m) under gravity `g`
-/// (m/s^2), as a fraction of the contact radius `radius` (m): the undamped spring's
-/// `v sqrt(m / K_n)` at `v = sqrt(2 g height)`. A wall contact has the grain's whole mass
-/// as its reduced mass, the most any contact of the scene has; the moving walls slide
-/// along their faces, so they add no approach speed.
-fn impact_overlap(mass: f64, radius: f64, kn: f64, g: f64, height: f64) -> f64 {
-    let speed = (2.0 * g * height).sqrt();
+/// `kn` (N/m) when it lands on a wall at `speed` (m/s, `sqrt(2 g height)` after its fall),
+/// as a fraction of the contact radius `radius` (m): the undamped spring's
+/// `v sqrt(m / K_n)`. A wall contact has the grain's whole mass as its reduced mass, the
+/// most any contact of the scene has; the moving walls slide along their faces, so they add
+/// no approach speed.
+fn impact_overlap(mass: f64, radius: f64, kn: f64, speed: f64) -> f64 {
     speed * (mass / kn).sqrt() / radius
+}
+
+/// As [`impact_overlap`] for a Hertz contact of effective modulus `e_star` (Pa) and
+/// effective radius `radius`: `(15 m v^2 / (16 E* sqrt(R)))^{2/5}` (the undamped Hertz
+/// impact's largest overlap) over `radius`.
+fn hertz_impact_overlap(mass: f64, radius: f64, e_star: f64, speed: f64) -> f64 {
+    (15.0 * mass * speed * speed / (16.0 * e_star * radius.sqrt())).powf(0.4) / radius
 }
 
 impl StabilityChecks {
@@ -149,11 +165,11 @@ mod tests {
         // 3.101e-3 m (hand values, to their 4 digits).
         let clump = Grain::default_of(crate::scene::Model::Clump);
         let (m, r) = (1111.0 * clump.volume(), clump.contact_radius());
-        let f = impact_overlap(m, r, 1200.0, 9.81, 0.57);
+        let f = impact_overlap(m, r, 1200.0, (2.0 * 9.81 * 0.57f64).sqrt());
         assert!((f - 0.599).abs() < 1e-3, "{f}");
         // Four times the stiffness halves it; four times the height doubles it.
-        let stiff = impact_overlap(m, r, 4800.0, 9.81, 0.57);
-        let tall = impact_overlap(m, r, 1200.0, 9.81, 4.0 * 0.57);
+        let stiff = impact_overlap(m, r, 4800.0, (2.0 * 9.81 * 0.57f64).sqrt());
+        let tall = impact_overlap(m, r, 1200.0, (2.0 * 9.81 * 4.0 * 0.57f64).sqrt());
         assert!((stiff / f - 0.5).abs() < 1e-12 && (tall / f - 2.0).abs() < 1e-12);
     }
 

@@ -4,6 +4,7 @@
 
 mod collisions;
 mod fixtures;
+mod hertz_cases;
 mod invariants;
 mod potential_cases;
 pub mod pp_poses;
@@ -60,6 +61,14 @@ pub const CASES: &[(&str, CaseFn)] = &[
     ("restitution-ratio", collisions::restitution_ratio),
     ("contact-duration", collisions::contact_duration),
     ("elastic-energy", collisions::elastic_energy),
+    ("hertz-impact-spheres", hertz_cases::hertz_impact_spheres),
+    ("hertz-impact-plane", hertz_cases::hertz_impact_plane),
+    ("hertz-restitution", hertz_cases::hertz_restitution),
+    (
+        "hertz-oblique-resultant",
+        hertz_cases::hertz_oblique_resultant,
+    ),
+    ("hertz-oblique-normal", hertz_cases::hertz_oblique_normal),
     ("rest-overlap", static_cases::rest_overlap),
     ("incline-stick-slip", static_cases::incline_stick_slip),
     ("free-rotation", invariants::free_rotation),

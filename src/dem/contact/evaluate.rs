@@ -5,8 +5,9 @@
 
 use super::ContactOut;
 use super::geometry::ContactGeometry;
+use super::law::Law;
 use crate::dem::bodies::Bodies;
-use crate::dem::contact::linear::{ContactState, Dissipation, Stiffness};
+use crate::dem::contact::linear::{ContactState, Dissipation};
 use crate::dem::contact::material::{pair_identity, wall_identity};
 use crate::dem::params::Params;
 use nalgebra::Vector3;
@@ -70,19 +71,21 @@ pub(crate) struct Evaluated {
 /// One touching contact after its geometry, whatever its kind: the properties drawn at
 /// first touch from the run's seed and the contact's identity, both partners' motion, the
 /// law, the output for the gather, and the books; `radius` is what the overlap ratio is
-/// measured by. Always inlined: a call per contact in the sphere pairs' loop costs a few
+/// measured by, `r_eff` the contact's effective radius (read by laws whose springs depend on
+/// it). Always inlined: a call per contact in the sphere pairs' loop costs a few
 /// per cent of the step's instructions.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn evaluate(
+pub(crate) fn evaluate<L: Law>(
     p: &Params,
     b: &Bodies,
-    springs: Stiffness,
+    law: &L,
     state: &mut ContactState,
     out: &mut ContactOut,
     g: &ContactGeometry,
     partners: Partners,
     radius: f64,
+    r_eff: f64,
 ) -> Evaluated {
     let (o, dissipated, work) = match partners {
         Partners::Bodies {
@@ -97,7 +100,7 @@ pub(crate) fn evaluate(
             let (ma, mb) = (Motion::of(b, a), Motion::of(b, bb));
             let (va, vb) = (ma.at(&g.point), mb.at(&g.point));
             let spin = 0.5 * (ma.spin + mb.spin).dot(&g.normal);
-            let (o, d) = respond(state, springs, g, vb - va, spin, p.dt);
+            let (o, d) = respond(state, law, false, r_eff, g, vb - va, spin, p.dt);
             (o, d, 0.0)
         }
         Partners::Wall {
@@ -110,7 +113,7 @@ pub(crate) fn evaluate(
             let motion = Motion::of(b, body);
             let v = motion.at(&g.point);
             let spin = motion.spin.dot(&g.normal) * 0.5;
-            let (o, d) = respond(state, springs, g, v - velocity, spin, p.dt);
+            let (o, d) = respond(state, law, true, r_eff, g, v - velocity, spin, p.dt);
             let work = o.force.dot(velocity) * p.dt;
             (o, d, work)
         }
@@ -139,23 +142,35 @@ fn draw_once(
     }
 }
 
-/// The spring-dashpot-slider at the contact, given the second partner's velocity relative
-/// to the first's and the spin about the normal.
+/// The law at the contact, given the second partner's velocity relative to the first's and
+/// the spin about the normal.
 #[inline]
-fn respond(
+#[allow(clippy::too_many_arguments)]
+fn respond<L: Law>(
     state: &mut ContactState,
-    springs: Stiffness,
+    law: &L,
+    wall: bool,
+    r_eff: f64,
     g: &ContactGeometry,
     relative_velocity: Vector3<f64>,
     spin: f64,
     dt: f64,
 ) -> (ContactOut, Dissipation) {
-    let law = state.evaluate(springs, g.normal, g.overlap, relative_velocity, spin, dt);
-    let out = ContactOut {
-        force: law.force,
+    let out = state.evaluate(
+        law,
+        wall,
+        r_eff,
+        g.normal,
+        g.overlap,
+        relative_velocity,
+        spin,
+        dt,
+    );
+    let o = ContactOut {
+        force: out.force,
         point: g.point,
     };
-    (out, law.dissipated)
+    (o, out.dissipated)
 }
 
 /// Effective mass of two bodies.

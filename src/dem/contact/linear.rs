@@ -3,6 +3,7 @@
 //! recipes that turn a restitution coefficient into the normal dashpot `c_n`
 //! (docs/physics.md#damping-recipes).
 
+use super::law::Law;
 use crate::codec::{Reader, Writer};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -214,8 +215,9 @@ impl ContactState {
     /// Normal force at the last evaluation, N (0 while not touching): the elastic part
     /// `K_n u_n` plus the pending rest, `F_n` to within a rounding of it (exact where the
     /// force was cut at zero).
-    pub fn normal_force(&self, k: Stiffness) -> f64 {
+    pub fn normal_force(&self, law: &impl Law, wall: bool, r_eff: f64) -> f64 {
         if self.touching() {
+            let k = law.local(wall, self.props.cn, self.overlap, r_eff);
             self.pending_force + k.kn * self.overlap
         } else {
             0.0
@@ -233,11 +235,16 @@ impl ContactState {
 
     /// Evaluates the law for a touching pair: `n` the unit normal from the first to the second
     /// body, `un > 0` the overlap, `vrel` the velocity of the second surface relative to the
-    /// first at the contact point, `spin` the bodies' mean angular velocity about `n`.
+    /// first at the contact point, `spin` the bodies' mean angular velocity about `n`;
+    /// `wall` and `r_eff` (the contact's effective radius) for laws whose springs depend on
+    /// them.
     #[inline]
-    pub fn evaluate(
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate<L: Law>(
         &mut self,
-        k: Stiffness,
+        law: &L,
+        wall: bool,
+        r_eff: f64,
         n: Vector3<f64>,
         un: f64,
         vrel: Vector3<f64>,
@@ -245,9 +252,10 @@ impl ContactState {
         dt: f64,
     ) -> LawOutput {
         let p = self.props;
+        let k = law.local(wall, p.cn, un, r_eff);
         let mut dissipated = Dissipation::default();
         let un_dot = -vrel.dot(&n);
-        let fn_trial = k.kn * un + p.cn * un_dot;
+        let fn_trial = k.kn * un + k.cn * un_dot;
         let fn_ = fn_trial.max(0.0);
         let touching = self.touching();
         if touching {
@@ -277,7 +285,8 @@ impl ContactState {
         let limit = p.mu * fn_;
         // Compared squared: a sticking contact (most of them) takes no square root.
         let trial2 = k.kt * k.kt * trial.norm_squared();
-        let ut_new = if trial2 > limit * limit {
+        let sliding = trial2 > limit * limit;
+        let ut_new = if sliding {
             let trial_force = trial2.sqrt();
             let kept = if trial_force > 0.0 {
                 trial * (limit / trial_force)
@@ -293,10 +302,15 @@ impl ContactState {
         };
         self.ut = ut_new;
         self.overlap = un;
-        LawOutput {
-            force: n * fn_ - ut_new * k.kt,
-            dissipated,
+        let mut force = n * fn_ - ut_new * k.kt;
+        if law.damps_tangent() && !sliding {
+            // The tangential dashpot of a sticking contact (the slider caps the spring alone,
+            // and a sliding contact has no dashpot, as in LIGGGHTS); booked with the
+            // normal dashpots.
+            force -= vt * k.ct;
+            dissipated.normal += k.ct * vt.norm_squared() * dt;
         }
+        LawOutput { force, dissipated }
     }
 
     /// Ends a contact found apart: forgets its spring and clears its output slot (no-op for
@@ -327,8 +341,8 @@ impl ContactState {
     }
 
     /// Writes the state for a saved world as ten exact words (see `to_words`).
-    pub(crate) fn write(self, w: &mut Writer, k: Stiffness) {
-        self.to_words(k).iter().for_each(|&v| w.u64(v));
+    pub(crate) fn write(self, w: &mut Writer, normal_force: f64) {
+        self.to_words(normal_force).iter().for_each(|&v| w.u64(v));
     }
 
     /// The state [`Self::write`] wrote.
@@ -341,8 +355,8 @@ impl ContactState {
     }
 
     /// The state as ten exact words: the two flags in one word, the values, and the normal
-    /// force (`k`'s, for a reader that wants it; derived again on reading).
-    fn to_words(self, k: Stiffness) -> [u64; 10] {
+    /// force (given, for a reader that wants it; derived again on reading).
+    fn to_words(self, normal_force: f64) -> [u64; 10] {
         let flags = self.has_props() as u64 | (self.touching() as u64) << 1;
         let f = [
             self.props.cn,
@@ -351,7 +365,7 @@ impl ContactState {
             self.ut.y,
             self.ut.z,
             self.overlap(),
-            self.normal_force(k),
+            normal_force,
             self.pending_force,
             self.pending_rate,
         ];
@@ -379,12 +393,16 @@ impl ContactState {
         }
     }
 
-    /// Elastic energy stored in the springs.
-    pub fn elastic_energy(&self, k: Stiffness) -> f64 {
+    /// Elastic energy stored in the springs (the tangential spring's at its stiffness now:
+    /// exact for the linear law, an estimate for Hertz–Mindlin's, whose tangential stiffness
+    /// changes with the overlap).
+    pub fn elastic_energy(&self, law: &impl Law, wall: bool, r_eff: f64) -> f64 {
         if !self.touching() {
             return 0.0;
         }
-        0.5 * k.kn * self.overlap * self.overlap + 0.5 * k.kt * self.ut.norm_squared()
+        let k = law.local(wall, self.props.cn, self.overlap, r_eff);
+        law.normal_energy_factor() * k.kn * self.overlap * self.overlap
+            + 0.5 * k.kt * self.ut.norm_squared()
     }
 }
 
@@ -413,17 +431,17 @@ mod tests {
         let n = Vector3::z();
         let (un, dt) = (1e-5, 1e-6);
         // Approaching at 0.1 m/s: the dashpot adds to the spring.
-        s.evaluate(k, n, un, -n * 0.1, 0.0, dt);
+        s.evaluate(&k, false, 1.0, n, un, -n * 0.1, 0.0, dt);
         assert!(s.touching());
         let expected = k.kn * un + 2.0 * 0.1;
-        assert!((s.normal_force(k) - expected).abs() <= 1e-15 * expected);
+        assert!((s.normal_force(&k, false, 1.0) - expected).abs() <= 1e-15 * expected);
         assert_eq!(s.overlap(), un);
         // Parting at 10 m/s: the dashpot's pull exceeds the spring, the force is cut at 0.
-        s.evaluate(k, n, un, n * 10.0, 0.0, dt);
-        assert_eq!(s.normal_force(k), 0.0);
+        s.evaluate(&k, false, 1.0, n, un, n * 10.0, 0.0, dt);
+        assert_eq!(s.normal_force(&k, false, 1.0), 0.0);
         s.release(&mut (), dt);
         assert!(!s.touching() && s.has_props());
-        assert_eq!((s.normal_force(k), s.overlap()), (0.0, 0.0));
+        assert_eq!((s.normal_force(&k, false, 1.0), s.overlap()), (0.0, 0.0));
         s.forget_props();
         assert!(!s.has_props());
     }

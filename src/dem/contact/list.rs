@@ -7,8 +7,9 @@ use super::ContactOut;
 use super::evaluate::Evaluated;
 use super::gather::{Adjacency, Outputs, entry};
 use super::id::{ContactId, Worst};
+use super::law::ContactLaw;
 use super::view::{ContactView, Partner};
-use crate::dem::contact::linear::{ContactState, Dissipation, Stiffness};
+use crate::dem::contact::linear::{ContactState, Dissipation};
 use crate::dem::contact::slots::merge;
 use crate::dem::energy::{ClosedContacts, EnergyReport};
 use rayon::prelude::*;
@@ -28,6 +29,30 @@ pub(crate) struct Slot<K, X> {
     pub work: f64,
     /// What a kind keeps besides (a potential contact's warm start).
     pub extra: X,
+}
+
+/// How a store's contacts read their law outside the step (energy, views, closing): the
+/// run's law, whether they are wall contacts, and a contact's effective radius from its
+/// partners `a`, `b`.
+#[derive(Clone, Copy)]
+pub(crate) struct StoreLaw<F> {
+    pub law: ContactLaw,
+    pub wall: bool,
+    pub r_eff: F,
+}
+
+impl<F: Fn(u32, u32) -> f64> StoreLaw<F> {
+    /// The energy a slot's springs hold, J.
+    pub fn elastic<K, X>(&self, s: &Slot<K, X>) -> f64 {
+        let r = (self.r_eff)(s.a, s.b);
+        s.state.elastic_energy(&self.law, self.wall, r)
+    }
+
+    /// A slot's normal force, N.
+    pub fn normal_force<K, X>(&self, s: &Slot<K, X>) -> f64 {
+        let r = (self.r_eff)(s.a, s.b);
+        s.state.normal_force(&self.law, self.wall, r)
+    }
 }
 
 impl<K, X> Slot<K, X> {
@@ -54,7 +79,12 @@ impl<K: Ord + Copy + Default, X: Default> KeyedContacts<K, X> {
     /// Merges the new candidates `(key, a, b)`, sorted by key: a key that persists keeps its
     /// slot (state, books and output), a new one starts afresh, and a slot whose key is gone
     /// is booked into `closed`.
-    pub fn rebuild(&mut self, cand: &[(K, u32, u32)], closed: &mut ClosedContacts, k: Stiffness) {
+    pub fn rebuild(
+        &mut self,
+        cand: &[(K, u32, u32)],
+        closed: &mut ClosedContacts,
+        law: &StoreLaw<impl Fn(u32, u32) -> f64>,
+    ) {
         merge(
             &mut self.slots,
             &mut self.out,
@@ -68,7 +98,7 @@ impl<K: Ord + Copy + Default, X: Default> KeyedContacts<K, X> {
                 ..Slot::default()
             },
             |s, a, b| (s.a, s.b) = (a, b),
-            |s| closed.close(&s.state, k, s.dissipated, s.work),
+            |s| closed.close(law.elastic(s), s.dissipated, s.work),
         );
     }
 }
@@ -124,9 +154,9 @@ impl<K, X> KeyedContacts<K, X> {
     }
 
     /// Adds the contacts' springs and books to `r`, slot by slot.
-    pub fn add_energy(&self, r: &mut EnergyReport, k: Stiffness) {
+    pub fn add_energy(&self, r: &mut EnergyReport, law: &StoreLaw<impl Fn(u32, u32) -> f64>) {
         for s in &self.slots {
-            r.add_springs(&s.state, k);
+            r.add_springs(law.elastic(s));
             r.add_books(s.dissipated, s.work);
         }
     }
@@ -134,7 +164,7 @@ impl<K, X> KeyedContacts<K, X> {
     /// The touching contacts of a pair store; `who` maps a partner to its body and member.
     pub fn pair_views(
         &self,
-        k: Stiffness,
+        law: StoreLaw<impl Fn(u32, u32) -> f64>,
         who: impl Fn(u32) -> (usize, u32),
     ) -> impl Iterator<Item = ContactView> {
         self.touching().map(move |(s, out)| {
@@ -146,7 +176,7 @@ impl<K, X> KeyedContacts<K, X> {
                 point: out.point,
                 force_on_a: -out.force,
                 overlap: s.state.overlap(),
-                normal_force: s.state.normal_force(k),
+                normal_force: law.normal_force(s),
             }
         })
     }
@@ -155,7 +185,7 @@ impl<K, X> KeyedContacts<K, X> {
     /// member.
     pub fn wall_views(
         &self,
-        k: Stiffness,
+        law: StoreLaw<impl Fn(u32, u32) -> f64>,
         who: impl Fn(u32) -> (usize, u32),
     ) -> impl Iterator<Item = ContactView> {
         self.touching().map(move |(s, out)| {
@@ -167,7 +197,7 @@ impl<K, X> KeyedContacts<K, X> {
                 point: out.point,
                 force_on_a: out.force,
                 overlap: s.state.overlap(),
-                normal_force: s.state.normal_force(k),
+                normal_force: law.normal_force(s),
             }
         })
     }

@@ -4,6 +4,8 @@
 //! the same values and a pair that separates and touches again gets the same ones.
 
 use super::distribution::Distribution;
+use super::hertz::Hertz;
+use super::law::ContactLaw;
 use super::linear::{ContactProps, DampingRecipe, Stiffness, damping_for_restitution};
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
@@ -25,6 +27,8 @@ pub struct ContactModel {
     pub damping: DampingRecipe,
     pub particle_particle: SurfacePair,
     pub particle_wall: SurfacePair,
+    /// Hertz–Mindlin's moduli; `None` for the linear law (`kn`, `ks_over_kn`, `damping`).
+    pub hertz: Option<Hertz>,
     /// When set (sample generation, `phi_gen`), every contact takes this friction angle (degrees).
     pub friction_override_deg: Option<f64>,
     /// When set (sample generation, `phi_gen_wall`), wall contacts take this friction angle
@@ -48,6 +52,7 @@ impl ContactModel {
                 friction_deg: Distribution::normal(27.2, 2.0, 2.0),
                 restitution: Distribution::normal(0.8, 0.05, 2.0),
             },
+            hertz: None,
             friction_override_deg: None,
             wall_friction_override_deg: None,
         }
@@ -67,6 +72,7 @@ impl ContactModel {
                 friction_deg: Distribution::Fixed(phi_pw),
                 restitution: Distribution::Fixed(e_n),
             },
+            hertz: None,
             friction_override_deg: None,
             wall_friction_override_deg: None,
         }
@@ -115,9 +121,17 @@ impl ContactModel {
         }
     }
 
-    /// Draws the properties of the contact `identity` (see [`pair_identity`] and
-    /// [`wall_identity`]) whose reduced mass is `m_eff`.
-    pub fn draw(&self, seed: u64, identity: u64, wall: bool, m_eff: f64) -> ContactProps {
+    /// The law every contact follows.
+    pub fn law(&self) -> ContactLaw {
+        match self.hertz {
+            None => ContactLaw::Linear(self.stiffness()),
+            Some(h) => ContactLaw::HertzMindlin(h),
+        }
+    }
+
+    /// The friction coefficient and restitution of the contact `identity` (see
+    /// [`pair_identity`] and [`wall_identity`]): the same for either law.
+    pub fn drawn(&self, seed: u64, identity: u64, wall: bool) -> Drawn {
         let mut rng =
             rand_chacha::ChaCha8Rng::seed_from_u64(mix(seed ^ 0x05ee_dc04_7ac7, identity));
         let pair = if wall {
@@ -134,12 +148,33 @@ impl ContactModel {
             self.friction_override_deg
         };
         let phi = over.unwrap_or(phi);
-        let b = damping_for_restitution(e, self.damping);
-        ContactProps {
-            cn: 2.0 * b * (self.kn * m_eff).sqrt(),
+        Drawn {
             mu: phi.to_radians().tan(),
+            restitution: e,
         }
     }
+
+    /// Draws the properties of the contact `identity` whose reduced mass is `m_eff`: its
+    /// friction, and its damping by the law.
+    pub fn draw(&self, seed: u64, identity: u64, wall: bool, m_eff: f64) -> ContactProps {
+        let d = self.drawn(seed, identity, wall);
+        let cn = match &self.hertz {
+            None => {
+                let b = damping_for_restitution(d.restitution, self.damping);
+                2.0 * b * (self.kn * m_eff).sqrt()
+            }
+            Some(h) => h.damping(wall, d.restitution, m_eff, self.damping),
+        };
+        ContactProps { cn, mu: d.mu }
+    }
+}
+
+/// A contact's drawn values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drawn {
+    /// Coulomb coefficient `tan(phi)`.
+    pub mu: f64,
+    pub restitution: f64,
 }
 
 /// A 64-bit identity of a sphere–sphere contact from the two spheres' stable keys

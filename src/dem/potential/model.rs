@@ -11,8 +11,10 @@
 use super::grain::PotentialGrain;
 use super::shape::Posed;
 use crate::dem::bodies::Bodies;
+use crate::dem::contact::law::ContactLaw;
 use crate::dem::contact::linear::Stiffness;
 use crate::dem::contact::list::KeyedContacts;
+use crate::dem::contact::list::StoreLaw;
 use crate::dem::contact::{ContactId, ContactView};
 use crate::dem::energy::{ClosedContacts, EnergyReport};
 use crate::dem::neighbors::{candidate_pairs, in_key_order};
@@ -171,7 +173,8 @@ impl PotentialModel {
         .into_iter()
         .map(|(a, b)| ((uid(a), uid(b)), a, b))
         .collect();
-        self.pairs.rebuild(&pairs, &mut self.closed, k);
+        self.pairs
+            .rebuild(&pairs, &mut self.closed, &linear(k, false));
 
         let mut wall_cand = Vec::new();
         for (w, wall) in walls.iter().enumerate() {
@@ -185,7 +188,8 @@ impl PotentialModel {
             }
         }
         wall_cand.sort_unstable_by_key(|c| c.0);
-        self.walls.rebuild(&wall_cand, &mut self.closed, k);
+        self.walls
+            .rebuild(&wall_cand, &mut self.closed, &linear(k, true));
 
         self.index_bodies(n);
         self.built = (0..n)
@@ -203,8 +207,8 @@ impl PotentialModel {
 
     /// Adds the live and closed contacts' energy to `r` (before the world's ledger completes it).
     pub fn add_energy(&self, r: &mut EnergyReport, k: Stiffness) {
-        self.pairs.add_energy(r, k);
-        self.walls.add_energy(r, k);
+        self.pairs.add_energy(r, &linear(k, false));
+        self.walls.add_energy(r, &linear(k, true));
         self.closed.add_to(r);
     }
 
@@ -212,7 +216,8 @@ impl PotentialModel {
     /// and `member` are 0.
     pub fn views(&self, k: Stiffness) -> impl Iterator<Item = ContactView> + '_ {
         let body = |k: u32| (k as usize, 0);
-        (self.pairs.pair_views(k, body)).chain(self.walls.wall_views(k, body))
+        let (pairs, walls) = (linear(k, false), linear(k, true));
+        (self.pairs.pair_views(pairs, body)).chain(self.walls.wall_views(walls, body))
     }
 
     /// Names a potential contact of an overlap report.
@@ -242,6 +247,16 @@ impl PotentialModel {
 }
 
 /// The bounding radius of body `k`'s grain.
+/// A store's law outside the step: potential particles follow the linear law alone (a job
+/// refuses Hertz–Mindlin for them), which reads no effective radius.
+fn linear(k: Stiffness, wall: bool) -> StoreLaw<impl Fn(u32, u32) -> f64> {
+    StoreLaw {
+        law: ContactLaw::Linear(k),
+        wall,
+        r_eff: |_, _| f64::NAN,
+    }
+}
+
 fn bound(grains: &[PotentialGrain], bodies: &Bodies, k: usize) -> f64 {
     grains[bodies.template[k] as usize].mass.bounding_radius
 }

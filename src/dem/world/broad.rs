@@ -2,7 +2,7 @@
 //! once a sphere has moved half the skin (or a wall's support surface has moved), with the
 //! persistent contact state merged by key.
 
-use super::World;
+use super::{World, pair_r_eff, wall_law};
 use crate::dem::bodies::Spheres;
 use crate::dem::contact::linear::Dissipation;
 use crate::dem::neighbors::candidate_pairs;
@@ -122,16 +122,18 @@ impl World {
         } else {
             Vec::new()
         };
-        let (ledger, k) = (&mut self.ledger, self.params.contact.stiffness());
-        self.pairs.rebuild(pairs, &s.key, |p| {
-            ledger.contacts.close(p, k, Dissipation::default(), 0.0)
+        let (ledger, law) = (&mut self.ledger, self.params.contact.law());
+        self.pairs.rebuild(pairs, &s.key, |p, ab| {
+            let elastic = p.elastic_energy(&law, false, pair_r_eff(&s.radius, ab));
+            ledger.contacts.close(elastic, Dissipation::default(), 0.0)
         });
         let walls = if spheres_interact {
             wall_candidates(&self.walls, s, skin)
         } else {
             Vec::new()
         };
-        self.sphere_walls.rebuild(&walls, &mut ledger.contacts, k);
+        let closed = &mut ledger.contacts;
+        (self.sphere_walls).rebuild(&walls, closed, &wall_law(law, &s.radius));
         self.index_bodies();
         // clone_from keeps the old allocation: a rebuild comes every few steps.
         self.built_sphere_pos.clone_from(&self.spheres.position);

@@ -1,7 +1,7 @@
 //! The step's checks: the overlap limit, the energy balance and its ledger, and the
 //! reports of an unstable run that name the contact or body at fault.
 
-use super::World;
+use super::{World, pair_r_eff, wall_law};
 use crate::dem::contact::ContactId;
 use crate::dem::contact::id::Worst;
 use crate::dem::energy::EnergyReport;
@@ -110,13 +110,14 @@ impl World {
             r.gravitational -= b.mass[k] * self.params.gravity.dot(&b.position[k]);
             r.dissipated_damping += b.damping_dissipated[k];
         }
-        let k = self.params.contact.stiffness();
-        for state in &self.pairs.state {
-            r.add_springs(state, k);
+        let (law, radius) = (self.params.contact.law(), &self.spheres.radius);
+        for (state, &k) in self.pairs.state.iter().zip(&self.pairs.owner) {
+            let r_eff = pair_r_eff(radius, self.pairs.ab[k as usize]);
+            r.add_springs(state.elastic_energy(&law, false, r_eff));
         }
-        self.sphere_walls.add_energy(&mut r, k);
+        self.sphere_walls.add_energy(&mut r, &wall_law(law, radius));
         if let Some(pm) = &self.potential {
-            pm.add_energy(&mut r, k);
+            pm.add_energy(&mut r, self.params.contact.stiffness());
         }
         self.ledger.complete(&mut r);
         r

@@ -236,12 +236,13 @@ impl SpherePairs {
 
     /// Replaces the candidates by `pairs` (`(i, j)`, `i < j`, sorted, from the broad phase).
     /// A pair that persists and touches keeps its contact; every other contact is handed to
-    /// `close` (to book what it dissipated and stored). `key` orients each pair.
+    /// `close` with its spheres (to book what it dissipated and stored). `key` orients each
+    /// pair.
     pub fn rebuild(
         &mut self,
         pairs: Vec<(u32, u32)>,
         key: &[u64],
-        mut close: impl FnMut(&ContactState),
+        mut close: impl FnMut(&ContactState, (u32, u32)),
     ) {
         let old_ab = std::mem::replace(&mut self.ab, pairs);
         let old_contact = std::mem::replace(&mut self.contact, vec![NO_CONTACT; self.ab.len()]);
@@ -267,16 +268,17 @@ impl SpherePairs {
                 o += 1;
             }
         }
-        drop(old_ab);
         drop(old_contact);
         let mut next = carried;
         for (c, g) in goes_to.iter_mut().enumerate() {
             if *g == NO_CONTACT {
-                close(&self.state[c]);
+                // Not carried, so its owner is still the old candidate's index.
+                close(&self.state[c], old_ab[self.owner[c] as usize]);
                 *g = next;
                 next += 1;
             }
         }
+        drop(old_ab);
         // `permute` takes, for each new place, the old item that goes there.
         let mut order = vec![0u32; n_old];
         for (c, &g) in goes_to.iter().enumerate() {
@@ -302,12 +304,12 @@ impl SpherePairs {
     }
 
     /// Keeps the candidates whose spheres both stay (`keep`), their spheres renumbered by
-    /// `new_sphere`; the contacts of the others go to `close`.
+    /// `new_sphere`; the contacts of the others go to `close` with their spheres.
     pub fn retain(
         &mut self,
         keep: &[bool],
         new_sphere: &[u32],
-        mut close: impl FnMut(&ContactState),
+        mut close: impl FnMut(&ContactState, (u32, u32)),
     ) {
         let keep_pair: Vec<bool> = self
             .ab
@@ -315,8 +317,11 @@ impl SpherePairs {
             .map(|&(a, b)| keep[a as usize] && keep[b as usize])
             .collect();
         let keep_contact: Vec<bool> = self.owner.iter().map(|&k| keep_pair[k as usize]).collect();
-        for (s, _) in self.state.iter().zip(&keep_contact).filter(|(_, k)| !**k) {
-            close(s);
+        for ((s, &k), _) in (self.state.iter().zip(&self.owner))
+            .zip(&keep_contact)
+            .filter(|(_, k)| !**k)
+        {
+            close(s, self.ab[k as usize]);
         }
         let (new_pair, new_contact) = (renumber(&keep_pair), renumber(&keep_contact));
         retain_by(&mut self.ab, &keep_pair);

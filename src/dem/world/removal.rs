@@ -2,7 +2,7 @@
 //! them are dropped and the rest renumbered in place, in the lists' order, without a new
 //! broad phase (a rebuild per removal would be a thousand rebuilds in a plane-strain run).
 
-use super::World;
+use super::{World, pair_r_eff, wall_law};
 use crate::dem::bodies::{renumber, retain_by};
 use crate::dem::contact::linear::Dissipation;
 
@@ -21,15 +21,11 @@ impl World {
         let new_sphere = renumber(&sphere_keep);
         self.bodies.retain(keep);
 
-        self.spheres.retain(&sphere_keep, &new_body);
-        self.find_r_min();
-        if self.built_sphere_pos.len() == sphere_keep.len() {
-            retain_by(&mut self.built_sphere_pos, &sphere_keep);
-        }
-
-        let (ledger, k) = (&mut self.ledger, self.params.contact.stiffness());
-        self.pairs.retain(&sphere_keep, &new_sphere, |p| {
-            ledger.contacts.close(p, k, Dissipation::default(), 0.0)
+        let (ledger, law) = (&mut self.ledger, self.params.contact.law());
+        let radius = &self.spheres.radius;
+        self.pairs.retain(&sphere_keep, &new_sphere, |p, ab| {
+            let elastic = p.elastic_energy(&law, false, pair_r_eff(radius, ab));
+            ledger.contacts.close(elastic, Dissipation::default(), 0.0)
         });
 
         let walls = &mut self.sphere_walls;
@@ -38,15 +34,23 @@ impl World {
             .iter()
             .map(|w| sphere_keep[w.a as usize])
             .collect();
-        for (w, _) in walls.slots.iter().zip(&wall_keep).filter(|(_, k)| !**k) {
-            self.ledger
-                .contacts
-                .close(&w.state, k, w.dissipated, w.work);
+        {
+            let law = wall_law(law, radius);
+            for (w, _) in walls.slots.iter().zip(&wall_keep).filter(|(_, k)| !**k) {
+                let elastic = law.elastic(w);
+                self.ledger.contacts.close(elastic, w.dissipated, w.work);
+            }
         }
         retain_by(&mut walls.slots, &wall_keep);
         retain_by(&mut walls.out, &wall_keep);
         for w in &mut walls.slots {
             w.a = new_sphere[w.a as usize];
+        }
+        // The spheres last: the dropped contacts' springs read their radii.
+        self.spheres.retain(&sphere_keep, &new_body);
+        self.find_r_min();
+        if self.built_sphere_pos.len() == sphere_keep.len() {
+            retain_by(&mut self.built_sphere_pos, &sphere_keep);
         }
         self.index_bodies();
     }

@@ -16,7 +16,7 @@
 //! parted since the last rebuild that keep no books (their properties are drawn again from
 //! the seed if they touch again); the stage times, which start again.
 
-use super::{Ledger, World};
+use super::{Ledger, World, pair_r_eff};
 use crate::codec::{Reader, Writer};
 use crate::dem::contact::ContactOut;
 use crate::dem::contact::linear::{ContactState, Dissipation};
@@ -90,7 +90,7 @@ impl World {
 
     /// Every sphere-pair contact and the wall contacts that keep books (see the module note).
     fn put_contacts(&self, w: &mut Writer) {
-        let k_springs = self.params.contact.stiffness();
+        let (law, radius) = (self.params.contact.law(), &self.spheres.radius);
         // Every sphere-pair contact in its order, parted ones too: the contact pass sums
         // what its blocks dissipate in that order.
         let (p, key) = (&self.pairs, &self.spheres.key);
@@ -100,7 +100,8 @@ impl World {
             let (a, b) = p.ab[k as usize];
             w.u64(key[a as usize]);
             w.u64(key[b as usize]);
-            p.state[c].write(w, k_springs);
+            let force = p.state[c].normal_force(&law, false, pair_r_eff(radius, (a, b)));
+            p.state[c].write(w, force);
             p.out[c].write(w);
         }
         w.u64(ordered as u64);
@@ -118,7 +119,8 @@ impl World {
             let s = &walls.slots[k];
             w.u32(s.b);
             w.u64(s.key.1);
-            s.state.write(w, k_springs);
+            let force = s.state.normal_force(&law, true, radius[s.a as usize]);
+            s.state.write(w, force);
             s.dissipated.write(w);
             w.f64(s.work);
             walls.out[k].write(w);
@@ -283,7 +285,6 @@ impl World {
         }
         // A parted wall contact that is no longer a candidate closes, as at a rebuild (in
         // the order of the lists: the same sums on every restore).
-        let k_springs = self.params.contact.stiffness();
         let mut left: Vec<_> = slots.into_iter().collect();
         left.sort_unstable_by_key(|(id, _)| *id);
         for ((wall, key), (state, dissipated, work, _)) in left {
@@ -292,9 +293,8 @@ impl World {
                     "the contact of sphere {key:#x} with wall {wall} is not a candidate of the restored world"
                 ));
             }
-            self.ledger
-                .contacts
-                .close(&state, k_springs, dissipated, work);
+            // Parted: its springs hold nothing.
+            self.ledger.contacts.close(0.0, dissipated, work);
         }
         Ok(())
     }

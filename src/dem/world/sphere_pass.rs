@@ -16,7 +16,8 @@ use crate::dem::bodies::{Bodies, Spheres};
 use crate::dem::contact::evaluate::{Partners, evaluate};
 use crate::dem::contact::geometry::sphere_sphere;
 use crate::dem::contact::id::Worst;
-use crate::dem::contact::linear::{ContactState, Dissipation, Stiffness};
+use crate::dem::contact::law::{Law, effective_radius, with_law};
+use crate::dem::contact::linear::{ContactState, Dissipation};
 use crate::dem::contact::{ContactId, ContactOut};
 use crate::dem::params::Params;
 use crate::dem::pieces::Pieces;
@@ -25,22 +26,26 @@ use rayon::prelude::*;
 
 /// What a sphere pair's contact reads.
 #[derive(Clone, Copy)]
-struct PairInputs<'a> {
+struct PairInputs<'a, L> {
     s: &'a Spheres,
     b: &'a Bodies,
     p: &'a Params,
-    springs: Stiffness,
+    law: L,
     wake: &'a WakeFlags,
 }
 
 impl World {
     /// The contact law over all sphere pairs; returns the largest overlap ratio and where.
     pub(super) fn sphere_pair_pass(&mut self) -> Worst {
+        with_law!(self.params.contact.law(), law => self.sphere_pair_pass_with(law))
+    }
+
+    fn sphere_pair_pass_with<L: Law>(&mut self, law: L) -> Worst {
         let inputs = PairInputs {
             s: &self.spheres,
             b: &self.bodies,
             p: &self.params,
-            springs: self.params.contact.stiffness(),
+            law,
             wake: &self.wake,
         };
         let parts = self.pairs.pass_parts();
@@ -89,7 +94,7 @@ impl World {
 /// The distance of every candidate, so that the rare branch is the only one (testing for a
 /// contact first mispredicted for a third of them).
 #[inline]
-fn mark_opening(sc: PairInputs, ab: &[(u32, u32)], marks: &mut [u32]) -> usize {
+fn mark_opening<L>(sc: PairInputs<L>, ab: &[(u32, u32)], marks: &mut [u32]) -> usize {
     let (s, b) = (sc.s, sc.b);
     let mut opening = 0usize;
     for (c, &(i, j)) in marks.iter_mut().zip(ab) {
@@ -110,8 +115,8 @@ fn mark_opening(sc: PairInputs, ab: &[(u32, u32)], marks: &mut [u32]) -> usize {
 /// A run of contacts in order, with their candidates: the largest overlap ratio, and what
 /// they dissipated into their book.
 #[inline]
-fn contact_run(
-    sc: PairInputs,
+fn contact_run<L: Law>(
+    sc: PairInputs<L>,
     ab: &[(u32, u32)],
     states: &mut [ContactState],
     outs: &mut [ContactOut],
@@ -136,8 +141,8 @@ fn contact_run(
 
 /// The contact of spheres `(i, j)`: its overlap ratio (0 apart) and what it dissipated.
 #[inline]
-fn pair_contact(
-    sc: PairInputs,
+fn pair_contact<L: Law>(
+    sc: PairInputs<L>,
     state: &mut ContactState,
     out: &mut ContactOut,
     (i, j): (u32, u32),
@@ -174,6 +179,7 @@ fn pair_contact(
         key_a: s.key[i],
         key_b: s.key[j],
     };
-    let e = evaluate(p, b, sc.springs, state, out, &g, partners, ri.min(rj));
+    let r_eff = effective_radius(ri, rj);
+    let e = evaluate(p, b, &sc.law, state, out, &g, partners, ri.min(rj), r_eff);
     (e.ratio, e.dissipated)
 }

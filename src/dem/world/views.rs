@@ -1,6 +1,6 @@
 //! The world's contacts as seen from outside the kernel, and what is measured of them.
 
-use super::{ContactView, Partner, World};
+use super::{ContactView, Partner, World, pair_r_eff, wall_law};
 
 impl World {
     /// Mean net force on the bodies over the mean contact force (YADE's unbalanced force).
@@ -24,7 +24,7 @@ impl World {
     /// The touching contacts with their forces (pairs in key order, then walls).
     pub fn contacts(&self) -> impl Iterator<Item = ContactView> + '_ {
         let s = &self.spheres;
-        let springs = self.params.contact.stiffness();
+        let (law, springs) = (self.params.contact.law(), self.params.contact.stiffness());
         let pp = &self.pairs;
         let pairs = (0..pp.len()).filter_map(move |k| {
             let c = pp.contact[k] as usize;
@@ -40,11 +40,11 @@ impl World {
                 point: out.point,
                 force_on_a: -out.force,
                 overlap: state.overlap(),
-                normal_force: state.normal_force(springs),
+                normal_force: state.normal_force(&law, false, pair_r_eff(&s.radius, (a, b))),
             })
         });
         let member = |i: u32| (s.body[i as usize] as usize, s.member[i as usize]);
-        let walls = self.sphere_walls.wall_views(springs, member);
+        let walls = (self.sphere_walls).wall_views(wall_law(law, &s.radius), member);
         pairs
             .chain(walls)
             .chain(self.potential.iter().flat_map(move |pm| pm.views(springs)))

@@ -7,6 +7,7 @@ use super::World;
 use crate::dem::contact::evaluate::{Partners, evaluate};
 use crate::dem::contact::geometry::sphere_wall;
 use crate::dem::contact::id::Worst;
+use crate::dem::contact::law::{Law, with_law};
 use crate::dem::contact::{ContactId, ContactOut};
 use crate::dem::split::{WALL_PIECE, piece};
 use nalgebra::Vector3;
@@ -15,9 +16,12 @@ impl World {
     /// The contact law over all sphere–wall candidates; returns the largest overlap ratio
     /// and where.
     pub(super) fn sphere_wall_pass(&mut self) -> Worst {
+        with_law!(self.params.contact.law(), law => self.sphere_wall_pass_with(law))
+    }
+
+    fn sphere_wall_pass_with<L: Law>(&mut self, law: L) -> Worst {
         let (s, b, p, walls) = (&self.spheres, &self.bodies, &self.params, &self.walls);
         let wake = &self.wake;
-        let springs = p.contact.stiffness();
         let contact = |slot: &mut WallSlot, out: &mut ContactOut| {
             let i = slot.a as usize;
             let wall = &walls[slot.b as usize];
@@ -41,7 +45,7 @@ impl World {
                 index: slot.b,
                 velocity: &wall.velocity,
             };
-            let e = evaluate(p, b, springs, &mut slot.state, out, &g, partners, r);
+            let e = evaluate(p, b, &law, &mut slot.state, out, &g, partners, r, r);
             slot.book(&e);
             (e.ratio, ())
         };

@@ -159,6 +159,12 @@ impl Job {
                 "sleep.enabled is implemented for model \"clump\" only: potential-particle contacts cannot wake a sleeping grain yet".into(),
             );
         }
+        if !self.contact.model.is_linear() && self.model == Model::Potential {
+            return Err(format!(
+                "contact.model \"{}\" is not defined for model \"potential\" (a potential particle has no contact radius for Hertz's springs yet): use \"linear\"",
+                self.contact.model.name()
+            ));
+        }
         if !self.potential_solver.is_default() && self.model != Model::Potential {
             return Err(format!(
                 "potential_solver {} applies to model \"potential\" only, the job's model is \"{}\"",

@@ -126,9 +126,20 @@ fn pair_contact(
         key_a: Spheres::key_of(slot.key.0, 0),
         key_b: Spheres::key_of(slot.key.1, 0),
     };
+    // The linear law only: a job refuses Hertz–Mindlin for potential particles.
     let springs = p.contact.stiffness();
     let radius = pa.shape.r.min(pb.shape.r);
-    let e = evaluate(p, b, springs, &mut slot.state, out, &g, partners, radius);
+    let e = evaluate(
+        p,
+        b,
+        &springs,
+        &mut slot.state,
+        out,
+        &g,
+        partners,
+        radius,
+        radius,
+    );
     slot.book(&e);
     (e.ratio, tally)
 }
@@ -179,16 +190,8 @@ fn wall_contact(
         velocity: &wall.velocity,
     };
     let springs = p.contact.stiffness();
-    let e = evaluate(
-        p,
-        b,
-        springs,
-        &mut slot.state,
-        out,
-        &g,
-        partners,
-        posed.shape.r,
-    );
+    let r = posed.shape.r;
+    let e = evaluate(p, b, &springs, &mut slot.state, out, &g, partners, r, r);
     slot.book(&e);
     (e.ratio, tally)
 }

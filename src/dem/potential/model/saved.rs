@@ -18,7 +18,7 @@ fn put_slot_common(
     warm: &Option<Warm>,
     k: Stiffness,
 ) {
-    state.write(w, k);
+    state.write(w, state.normal_force(&k, false, f64::NAN));
     dissipated.write(w);
     w.u32(warm.is_some() as u32);
     let warm = warm.unwrap_or(Warm {

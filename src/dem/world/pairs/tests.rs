@@ -35,14 +35,17 @@ fn rebuild_carries_touching_contacts_only() {
     p.state[2] = state(true, 3.0); // its pair leaves the list
     let mut closed = Vec::new();
     let key = [10u64, 20, 30, 5];
-    p.rebuild(vec![(0, 1), (0, 2), (2, 3)], &key, |s| closed.push(s.ut.x));
+    p.rebuild(vec![(0, 1), (0, 2), (2, 3)], &key, |s, ab| {
+        closed.push((s.ut.x, ab))
+    });
     assert_eq!(p.ab, vec![(0, 1), (0, 2), (3, 2)]);
     assert_eq!(p.contact, vec![0, NO_CONTACT, NO_CONTACT]);
     assert_eq!(p.state.len(), 1);
     assert_eq!(p.state[0].ut.x, 1.0);
     assert_eq!(p.owner, vec![0]);
-    closed.sort_by(f64::total_cmp);
-    assert_eq!(closed, vec![2.0, 3.0]);
+    closed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Each with its spheres (their springs' energy reads the radii).
+    assert_eq!(closed, vec![(2.0, (0, 2)), (3.0, (1, 3))]);
 }
 
 /// The gather adds every candidate's output without testing for a live contact: in a
@@ -91,7 +94,7 @@ fn blocks_hold_their_candidates_contacts() {
     for s in &mut p.state {
         *s = ContactState::touching_at(1e-5);
     }
-    p.rebuild(ab.clone(), &key, |_| panic!("nothing closes"));
+    p.rebuild(ab.clone(), &key, |_, _| panic!("nothing closes"));
     assert_eq!(p.ordered, touching.len());
     p.open(5); // a pair that starts touching: appended after every block's contacts
     assert_eq!(
@@ -137,11 +140,11 @@ fn retain_drops_the_pairs_of_removed_spheres() {
     p.state[1].ut.x = 1.0;
     let mut closed = Vec::new();
     // Sphere 1 goes: pairs (0, 1) and (1, 2) with it, and both contacts.
-    p.retain(&[true, false, true], &[0, u32::MAX, 1], |s| {
-        closed.push(s.ut.x)
+    p.retain(&[true, false, true], &[0, u32::MAX, 1], |s, ab| {
+        closed.push((s.ut.x, ab))
     });
     assert_eq!(p.ab, vec![(0, 1)]);
     assert_eq!(p.contact, vec![NO_CONTACT]);
     assert!(p.state.is_empty() && p.owner.is_empty());
-    assert_eq!(closed, vec![12.0, 1.0]);
+    assert_eq!(closed, vec![(12.0, (1, 2)), (1.0, (0, 1))]);
 }
