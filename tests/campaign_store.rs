@@ -322,9 +322,15 @@ fn the_results_table_holds_exactly_the_result_fields() {
     let mut result = aor_campaign::run::run_job(&job, &Default::default()).unwrap();
     result.checkpoints_set_aside = vec!["a reason".into()];
     let json = serde_json::to_value(&result).unwrap();
-    // Left out while empty: the sleep report, the profile, and the size table of a run of
-    // one size.
-    let skipped_while_empty = ["sleep", "aor_profile", "size_ratio", "sizes"];
+    // Left out while empty: the sleep report, the profile, the size table of a run of one
+    // size, and the Rayleigh time of a linear-law run.
+    let skipped_while_empty = [
+        "sleep",
+        "aor_profile",
+        "size_ratio",
+        "sizes",
+        "t_rayleigh_s",
+    ];
     for c in result_columns() {
         assert!(
             json.get(&c.name).is_some() || skipped_while_empty.contains(&c.name.as_str()),

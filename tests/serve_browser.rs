@@ -10,10 +10,10 @@
 //! ran), on the terminal and as a line of the file `$AOR_BROWSER_VERDICT` when set.
 
 mod campaign_support;
+mod debian_support;
 mod serve_support;
 
 use campaign_support::{TINY, binary, temp_dir, write_campaign};
-use std::io::Write;
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -24,17 +24,9 @@ const TOKEN: &str = "browser-test-token-0123456789";
 /// campaign, still running when the test is done with it (and kills it).
 const SEEDS: u64 = 25;
 
-/// Says on the terminal (past the test harness's capture) and in `$AOR_BROWSER_VERDICT`
-/// (one line, appended).
+/// Says on the terminal and in `$AOR_BROWSER_VERDICT` (one line, appended).
 fn verdict(line: &str) {
-    let _ = writeln!(std::io::stderr(), "{line}");
-    if let Some(path) = std::env::var_os("AOR_BROWSER_VERDICT") {
-        let _ = std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(path)
-            .and_then(|mut f| writeln!(f, "{line}"));
-    }
+    debian_support::verdict("AOR_BROWSER_VERDICT", line);
 }
 
 /// The child processes of the test (`submit`, `serve`), killed and reaped when dropped,
@@ -51,13 +43,6 @@ impl Drop for Children {
     }
 }
 
-fn is_root() -> bool {
-    Command::new("id")
-        .arg("-u")
-        .output()
-        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
-}
-
 /// What `chromium --version` says, when it runs.
 fn chromium_version() -> Option<String> {
     let out = Command::new(CHROMIUM)
@@ -72,28 +57,6 @@ fn chromium_version() -> Option<String> {
     Some(version.to_string())
 }
 
-/// Runs apt-get with `args`, its output appended to `log`; whether it succeeded.
-fn apt_get(args: &[&str], log: &Path) -> bool {
-    let Ok(file) = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(log)
-    else {
-        return false;
-    };
-    let Ok(err) = file.try_clone() else {
-        return false;
-    };
-    Command::new("apt-get")
-        .args(args)
-        .env("DEBIAN_FRONTEND", "noninteractive")
-        .stdin(Stdio::null())
-        .stdout(file)
-        .stderr(err)
-        .status()
-        .is_ok_and(|s| s.success())
-}
-
 /// Chromium, installed with apt-get when missing (as root: `install`, and `update` then
 /// `install` again only when the first install fails): its version, or the reason when it
 /// cannot be had.
@@ -104,26 +67,7 @@ fn chromium() -> Result<String, String> {
     if Path::new(CHROMIUM).exists() {
         return Err(format!("{CHROMIUM} is there but `--version` fails"));
     }
-    if !is_root() {
-        return Err("chromium is not installed and installing it needs root".into());
-    }
-    if which::which("apt-get").is_err() {
-        return Err("chromium is not installed and there is no apt-get".into());
-    }
-    let log = std::env::temp_dir().join("aor-campaign-browser-apt.log");
-    let _ = std::fs::remove_file(&log);
-    let install = ["install", "-y", "-q", "chromium"];
-    let _ = writeln!(std::io::stderr(), "installing chromium (apt-get)");
-    let installed =
-        apt_get(&install, &log) || (apt_get(&["update", "-q"], &log) && apt_get(&install, &log));
-    if !installed {
-        let text = std::fs::read_to_string(&log).unwrap_or_default();
-        let lines: Vec<&str> = text.lines().collect();
-        return Err(format!(
-            "apt-get install chromium failed: {}",
-            lines[lines.len().saturating_sub(2)..].join(" ")
-        ));
-    }
+    debian_support::apt_install("chromium")?;
     chromium_version().ok_or(format!(
         "chromium installed but `{CHROMIUM} --version` fails"
     ))

@@ -72,6 +72,7 @@ const MIGRATIONS: &[M<'static>] = &[
     M::up(include_str!("../../migrations/0007_campaign_kind.sql")),
     M::up(include_str!("../../migrations/0008_grain.sql")),
     M::up(include_str!("../../migrations/0009_sizes.sql")),
+    M::up(include_str!("../../migrations/0010_rayleigh.sql")),
 ];
 
 /// A connection to the database file. One per thread or process; SQLite's WAL lets

@@ -183,6 +183,28 @@ impl Impact {
     }
 }
 
+/// Two equal spheres of `material` and `radius` meeting at `velocity` and `-velocity`, the
+/// first above the second (their normal along `z`): the first's velocity and spin after
+/// (for the comparison with LAMMPS, tests/lammps_hertz.rs).
+pub fn sphere_on_sphere(
+    material: (Elastic, f64),
+    radius: f64,
+    velocity: Vector3<f64>,
+    mu: f64,
+    e: f64,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let o = Impact {
+        material,
+        radius,
+        target: Target::Sphere,
+        velocity,
+        mu,
+        e,
+    }
+    .run();
+    (o.velocity, o.spin)
+}
+
 /// The largest error of a case's comparisons, with its figures.
 #[derive(Default)]
 struct Worst {

@@ -12,6 +12,7 @@ mod shape_cases;
 mod static_cases;
 mod step_cases;
 
+pub use hertz_cases::sphere_on_sphere;
 use serde::Serialize;
 
 /// One row of the verification table.

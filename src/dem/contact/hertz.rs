@@ -154,15 +154,25 @@ fn invert(e: f64) -> f64 {
 
 /// The restitution of `u'' = -max(0, u^{3/2} + eta u^{1/4} u')`, `u(0) = 0`, `u'(0) = 1`
 /// (the Hertz impact with its dashpot, in units of its own overlap and time): the speed
-/// at which the force falls to zero on the way out, when the bodies part. Fourth-order
-/// Runge–Kutta at a step of 1/4000 of the undamped contact time (about 3.2 units).
+/// at which the force falls to zero on the way out, when the bodies part.
 pub fn restitution_of_damping(eta: f64) -> f64 {
+    impact_restitution(eta, true)
+}
+
+/// The dimensionless impact's restitution, its force cut at zero (`cut`) or allowed to
+/// pull until the overlap is gone. Fourth-order Runge–Kutta at a step of 1/4000 of the
+/// undamped contact time (about 3.2 units).
+fn impact_restitution(eta: f64, cut: bool) -> f64 {
     if eta <= 0.0 {
         return 1.0;
     }
-    let accel = |u: f64, v: f64| {
+    let force = |u: f64, v: f64| {
         let u = u.max(0.0);
-        -(u.powf(1.5) + eta * u.powf(0.25) * v).max(0.0)
+        u.powf(1.5) + eta * u.powf(0.25) * v
+    };
+    let accel = |u: f64, v: f64| {
+        let f = force(u, v);
+        -(if cut { f.max(0.0) } else { f })
     };
     let h = 8e-4;
     let (mut u, mut v) = (0.0f64, 1.0f64);
@@ -179,9 +189,9 @@ pub fn restitution_of_damping(eta: f64) -> f64 {
         let (k4u, k4v) = (v + h * k3v, accel(u + h * k3u, v + h * k3v));
         u += h / 6.0 * (k1u + 2.0 * k2u + 2.0 * k3u + k4u);
         v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-        // Parted: on the way out with no force left (the dashpot's pull cancels the
-        // spring), or back at zero overlap.
-        if v < 0.0 && (u <= 0.0 || u.powf(1.5) + eta * u.powf(0.25) * v <= 0.0) {
+        // Parted: back at zero overlap, or (cut) on the way out with no force left, the
+        // dashpot's pull cancelling the spring.
+        if v < 0.0 && (u <= 0.0 || (cut && force(u, v) <= 0.0)) {
             return -v;
         }
     }
@@ -266,6 +276,24 @@ mod tests {
         // force is cut at zero.
         let ratio = damping_for_restitution(0.2, DampingRecipe::Ratio);
         assert!(restitution_of_damping(ratio) > 0.3);
+    }
+
+    /// Tsuji, Tanaka & Ishida (1992, Powder Technol. 71:239) fitted the damping of this
+    /// law, the force allowed to pull, as a polynomial `alpha(e)`, which LAMMPS' `damping
+    /// tsuji` applies as `eta = sqrt(2) alpha` in this form. The integration without the
+    /// cut gives back `e` within 2e-3 (the fit's own accuracy) at that damping: an
+    /// independent check of the integration the exact recipe inverts.
+    #[test]
+    fn the_impact_without_the_cut_matches_tsujis_fit() {
+        let alpha = |e: f64| {
+            1.2728 - 4.2783 * e + 11.087 * e.powi(2) - 22.348 * e.powi(3) + 27.467 * e.powi(4)
+                - 18.022 * e.powi(5)
+                + 4.8218 * e.powi(6)
+        };
+        for e in [0.2, 0.4, 0.6, 0.8, 0.9] {
+            let back = impact_restitution(2.0f64.sqrt() * alpha(e), false);
+            assert!((back - e).abs() < 2e-3, "e {e}: {back}");
+        }
     }
 
     #[test]
