@@ -39,7 +39,7 @@ pub struct SmokeGroup {
     /// The group's own grain count, where it is above [`MAX_GRAINS`].
     pub capped_from: Option<usize>,
     /// The group's deposition, as canonical JSON: shape model, device, normal contact
-    /// stiffness `kn`, density, and the deposition protocol: the generation's stop rules
+    /// stiffness `kn` (or Hertz–Mindlin's `contact.model` and materials), density, and the deposition protocol: the generation's stop rules
     /// (damping and settling rule), the stability checks and the lengths set apart from the
     /// device's at the group's size (the cloud fraction among them; the moving wall's
     /// travel aside). What acts along the contact's tangent (`ks_over_kn`, `phi_gen`,
@@ -192,7 +192,10 @@ fn deposition_of(job: &Job) -> String {
         o.remove(k);
     }
     if let Some(Value::Object(c)) = o.get_mut("contact") {
-        c.retain(|k, _| k == "kn");
+        // The normal spring: the linear law's stiffness, or Hertz–Mindlin's law and materials
+        // (absent from a linear job, so its deposition is unchanged).
+        let normal = ["kn", "model", "grain_material", "wall_material"];
+        c.retain(|k, _| normal.contains(&k.as_str()));
     }
     let mut own = own_lengths(job);
     own.wall_travel = None;
@@ -226,6 +229,25 @@ mod tests {
     fn campaign(name: &str, base: &str, vary: &str) -> Campaign {
         let text = format!(r#"{{"name": "{name}", "base": {base}, "vary": {vary}, "seeds": 3}}"#);
         expand::expand(&format!("{name}.json"), &text).unwrap()
+    }
+
+    /// Hertz–Mindlin's springs are its materials: a Hertz group is a deposition of its own,
+    /// apart from the same job under the linear law (which keeps its deposition).
+    #[test]
+    fn the_contact_law_is_part_of_a_deposition() {
+        let laws = campaign(
+            "laws",
+            r#"{"device": "plane-strain", "rho": 10000, "grain": "sphere"}"#,
+            r#"[{"params": ["contact.model", "contact.grain_material"], "values": [
+                ["linear", null],
+                ["hertz-mindlin", {"youngs_modulus": 5e7, "poisson_ratio": 0.35}]]}]"#,
+        );
+        let groups = every_group(std::slice::from_ref(&laws));
+        assert_eq!(groups.len(), 2);
+        assert_ne!(groups[0].deposition, groups[1].deposition);
+        assert!(!groups[0].deposition.contains("model\":\"linear"));
+        assert!(groups[1].deposition.contains("hertz-mindlin"));
+        assert_eq!(covering_set(&[laws]).len(), 2);
     }
 
     #[test]
