@@ -201,3 +201,32 @@ fn a_small_hertz_run_of_each_device_settles() {
         );
     }
 }
+
+/// A campaign that varies the law names the bad value and what the path takes.
+#[test]
+fn a_campaign_varying_the_law_names_a_bad_value() {
+    let campaign = |values: &str| {
+        format!(
+            r#"{{"name": "laws", "base": {{"device": "plane-strain", "grain": "sphere"}},
+              "vary": [{{"params": ["contact.model", "contact.grain_material"], "values": {values}}}],
+              "seeds": 1}}"#
+        )
+    };
+    let expand =
+        |values: &str| aor_campaign::campaign::expand::expand("laws.json", &campaign(values));
+    let good =
+        r#"[["linear", null], ["hertz-mindlin", {"youngs_modulus": 5e7, "poisson_ratio": 0.35}]]"#;
+    assert_eq!(expand(good).unwrap().jobs.len(), 2);
+    let err = expand(r#"[["hooke", null]]"#).unwrap_err().to_string();
+    assert!(
+        err.contains("contact.model") && err.contains("hooke"),
+        "{err}"
+    );
+    let err = expand(r#"[["hertz-mindlin", {"youngs_modulus": 5e7, "poisson_ratio": 0.6}]]"#)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("contact.grain_material.poisson_ratio"),
+        "{err}"
+    );
+}

@@ -343,8 +343,13 @@ fn probe_on(mut v: Value, assigned: &[(String, Value)], folder: &Path) -> Result
             .find(|(p, _)| detail.contains(p.rsplit('.').next().unwrap_or(p)))
             .unwrap_or(&assigned[0]);
         match expectation(path) {
-            // The job's own check names the field, its bounds and the value: keep it.
-            _ if detail.starts_with(&format!("{path} ")) => detail,
+            // The job's own check names the field (or a field within it), its bounds and the
+            // value: keep it.
+            _ if detail.starts_with(&format!("{path} "))
+                || detail.starts_with(&format!("{path}.")) =>
+            {
+                detail
+            }
             Some(expected) if assigned.len() == 1 || detail.contains(path.as_str()) => {
                 format!("{path} must be {expected}, got {value}")
             }
@@ -366,6 +371,16 @@ fn expectation(path: &str) -> Option<&'static str> {
         "model" => "\"clump\"",
         "contact.kn" => "a positive stiffness in N/m",
         "contact.ks_over_kn" => "a ratio >= 0",
+        "contact.model" => "\"linear\" or \"hertz-mindlin\"",
+        "contact.grain_material" | "contact.wall_material" => {
+            "{\"youngs_modulus\": Pa, \"poisson_ratio\": in (-1, 0.5)} or null"
+        }
+        "contact.grain_material.youngs_modulus" | "contact.wall_material.youngs_modulus" => {
+            "a positive modulus in Pa"
+        }
+        "contact.grain_material.poisson_ratio" | "contact.wall_material.poisson_ratio" => {
+            "a Poisson's ratio in (-1, 0.5)"
+        }
         _ => return None,
     })
 }

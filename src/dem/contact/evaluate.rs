@@ -1,7 +1,7 @@
 //! The one evaluation every kind of touching contact goes through after its geometry
 //! (docs/physics.md#contact-law): the contact's properties drawn at first touch, the
-//! relative velocity at the contact point from the partners' rigid motion, the law of
-//! `linear`, the output the gather reads and the books of the pass.
+//! relative velocity at the contact point from the partners' rigid motion, the run's law
+//! (`law`: linear or Hertz–Mindlin), the output the gather reads and the books of the pass.
 
 use super::ContactOut;
 use super::geometry::ContactGeometry;
