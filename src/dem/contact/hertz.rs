@@ -124,9 +124,10 @@ pub fn damping_for_restitution(e: f64, recipe: DampingRecipe) -> f64 {
     }
 }
 
-/// The table's dampings: up to `ETA_MAX`, where the restitution is below 0.01.
-const ETA_STEPS: usize = 800;
-const ETA_MAX: f64 = 8.0;
+/// The table's dampings, steps of 0.01 up to `ETA_MAX`, where the restitution is 0.0047
+/// (a restitution below it takes the last damping).
+const ETA_STEPS: usize = 1600;
+const ETA_MAX: f64 = 16.0;
 
 /// `eta` for `e` by linear interpolation in the table of `(eta, e(eta))`, `e(eta)` falling
 /// from 1; beyond the table's end, its last damping.
@@ -267,7 +268,7 @@ mod tests {
             assert!(e < last && e > 0.0, "{k}: {e}");
             last = e;
         }
-        for e in [0.05, 0.2, 0.4, 0.6, 0.8, 0.95, 0.99] {
+        for e in [0.01, 0.05, 0.2, 0.4, 0.6, 0.8, 0.95, 0.99] {
             let eta = damping_for_restitution(e, DampingRecipe::Exact);
             let back = restitution_of_damping(eta);
             assert!((back - e).abs() < 2e-4, "e {e}: eta {eta} gives {back}");
