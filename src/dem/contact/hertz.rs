@@ -108,18 +108,11 @@ impl Hertz {
 /// restitution of this law depends on `eta` alone, not on the speed), from a table of
 /// [`restitution_of_damping`].
 pub fn damping_for_restitution(e: f64, recipe: DampingRecipe) -> f64 {
-    assert!(
-        e > 0.0 && e <= 1.0,
-        "restitution must be in (0, 1], got {e}"
-    );
-    if e >= 1.0 {
-        return 0.0;
-    }
+    // The linear law's damping ratio is |beta|, and its check of `e` is this one's.
+    let beta = super::linear::damping_for_restitution(e, DampingRecipe::Ratio);
     match recipe {
-        DampingRecipe::Ratio => {
-            let ln = e.ln();
-            5.0f64.sqrt() * ln.abs() / (ln * ln + std::f64::consts::PI.powi(2)).sqrt()
-        }
+        _ if e >= 1.0 => 0.0,
+        DampingRecipe::Ratio => 5.0f64.sqrt() * beta,
         DampingRecipe::Exact => invert(e),
     }
 }
